@@ -1,0 +1,14 @@
+# SPDX-License-Identifier: MIT
+# The volsig command: main.cpp dispatches, one file per subcommand (as Teem's unu).
+add_executable(volsig_cli
+  main.cpp
+  cli_common.cpp
+  cmd_info.cpp
+  cmd_convert.cpp
+  cmd_synth.cpp
+  cmd_demo.cpp
+)
+set_target_properties(volsig_cli PROPERTIES OUTPUT_NAME volsig)
+target_compile_definitions(volsig_cli PRIVATE VOLSIG_VERSION="${PROJECT_VERSION}")
+target_link_libraries(volsig_cli PRIVATE volsig CLI11::CLI11 nlohmann_json::nlohmann_json
+  volsig_warnings)

@@ -1,0 +1,6 @@
+# SPDX-License-Identifier: MIT
+# Benchmarks (make bench): Google Benchmark programs plus scripts that time the peers
+# (VTK, Teem) in the same run and report ratios (docs/PERFORMANCE.md).
+find_package(benchmark REQUIRED)
+add_executable(volsig_bench_io bench_io.cpp)
+target_link_libraries(volsig_bench_io PRIVATE volsig benchmark::benchmark volsig_warnings)

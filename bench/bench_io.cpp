@@ -1,0 +1,4 @@
+// SPDX-License-Identifier: MIT
+// PENDING
+#include <benchmark/benchmark.h>
+BENCHMARK_MAIN();

@@ -1,0 +1,69 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// volsig::io: reading and writing datasets. The format is chosen by extension, or by
+// content where the extension says nothing (.vtk legacy, .bin PLOT3D, raw).
+//
+// Readers (src/io/): NRRD .nrrd/.nhdr (Teem); VTK legacy .vtk, XML .vti/.vtu/.vts, .pvd
+// series, MetaImage .mhd/.mha, SLC .slc, PLOT3D .xyz/.bin + --q (VTK); .off tetrahedral
+// meshes and headerless raw volumes (our own). Writers: .nrrd, .vti, .vtu, .off.
+// Every failure is a volsig::Error naming the file and the field.
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "volsig/dataset.hpp"
+
+namespace volsig::io {
+
+enum class Endian { little, big };
+
+// Layout of a headerless raw volume (`--dims`, `--type`, `--endian`, `--spacing`).
+struct RawLayout {
+  Index3 dims{0, 0, 0};
+  ScalarType type = ScalarType::u8;
+  Endian endian = Endian::little;
+  Vec3 spacing{1, 1, 1};
+  std::uint64_t header_bytes = 0;  // bytes to skip at the start of the file
+};
+
+struct ReadOptions {
+  std::string array;                 // scalar array by name; empty = first scalar array
+  std::filesystem::path q_file;      // PLOT3D solution file for an .xyz/.bin grid
+  std::optional<RawLayout> raw;      // read the file as a headerless raw volume
+  // Sizes above this are refused before allocating (absurd headers, corrupt files).
+  std::uint64_t max_samples = std::uint64_t{1} << 31;
+};
+
+// Reads one file (a .pvd reads the whole series it lists).
+Dataset read(const std::filesystem::path& path, const ReadOptions& options = {});
+
+// Reads a time series: each file one step with the same geometry. Times are the step
+// indices unless the files say otherwise.
+Dataset read_series(const std::vector<std::filesystem::path>& files,
+                    const ReadOptions& options = {});
+
+// Expands a printf-style pattern with one integer conversion ("step_%03d.vti") into the
+// files that exist, in numeric order, starting at 0 or 1, until the first missing index.
+std::vector<std::filesystem::path> expand_pattern(const std::string& pattern);
+
+struct WriteOptions {
+  std::size_t step = 0;         // which time step to write (single-step formats)
+  bool compress = true;         // zlib in .vti/.vtu, gzip in .nrrd
+  // Extra per-sample arrays written beside the main scalar (e.g. analytic derivatives);
+  // formats that hold one scalar only (.off, .nrrd) ignore them.
+  std::vector<ScalarField> extra_arrays;
+};
+
+// Writes atomically: to a temporary name beside `path`, renamed on success. Writing a
+// structured dataset to .vtu/.off tetrahedralises it (5 tets per cell); writing a mesh
+// to .nrrd/.vti is an error (no resampling is implied).
+void write(const Dataset& data, const std::filesystem::path& path,
+           const WriteOptions& options = {});
+
+// Formats by extension, for --help and error messages.
+std::vector<std::string> readable_extensions();
+std::vector<std::string> writable_extensions();
+
+}  // namespace volsig::io

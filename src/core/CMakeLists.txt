@@ -1,0 +1,13 @@
+# SPDX-License-Identifier: MIT
+add_library(volsig_core STATIC
+  error.cpp
+  scalars.cpp
+  geometry.cpp
+  face_adjacency.cpp
+  grid_to_tets.cpp
+  dataset.cpp
+  atomic_file.cpp
+)
+target_include_directories(volsig_core PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(volsig_core PUBLIC TBB::tbb PRIVATE volsig_warnings)
+target_link_libraries(volsig_core PUBLIC volsig_sanitize)

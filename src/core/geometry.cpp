@@ -1,0 +1,46 @@
+// SPDX-License-Identifier: MIT
+#include <algorithm>
+#include <limits>
+
+#include "volsig/geometry.hpp"
+
+namespace volsig {
+
+Vec3 GridGeometry::position(std::int64_t i, std::int64_t j, std::int64_t k) const {
+  const double a[3] = {double(i) * spacing[0], double(j) * spacing[1], double(k) * spacing[2]};
+  Vec3 p = origin;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) p[r] += direction[3 * r + c] * a[c];
+  return p;
+}
+
+bool GridGeometry::axis_aligned() const {
+  return direction == std::array<double, 9>{1, 0, 0, 0, 1, 0, 0, 0, 1};
+}
+
+namespace {
+void grow(std::array<double, 6>& b, const Vec3& p) {
+  for (int a = 0; a < 3; ++a) {
+    b[2 * a] = std::min(b[2 * a], p[a]);
+    b[2 * a + 1] = std::max(b[2 * a + 1], p[a]);
+  }
+}
+constexpr double kInf = std::numeric_limits<double>::infinity();
+}  // namespace
+
+std::array<double, 6> GridGeometry::bounds() const {
+  std::array<double, 6> b{kInf, -kInf, kInf, -kInf, kInf, -kInf};
+  // The node positions are an affine image of the index box: its 8 corners bound it.
+  for (int c = 0; c < 8; ++c)
+    grow(b, position((c & 1) ? dims[0] - 1 : 0, (c & 2) ? dims[1] - 1 : 0,
+                     (c & 4) ? dims[2] - 1 : 0));
+  return b;
+}
+
+std::array<double, 6> TetMesh::bounds() const {
+  std::array<double, 6> b{kInf, -kInf, kInf, -kInf, kInf, -kInf};
+  for (const auto& p : points) grow(b, p);
+  return b;
+}
+
+}  // namespace volsig

@@ -1,0 +1,14 @@
+# SPDX-License-Identifier: MIT
+# VTK's heavy headers stay in src/io/vtk/; everything else here is light.
+add_library(volsig_io STATIC
+  io.cpp
+  convert.cpp
+  nrrd_io.cpp
+  off_io.cpp
+  raw_reader.cpp
+  series.cpp
+)
+add_subdirectory(vtk)
+target_include_directories(volsig_io PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(volsig_io PUBLIC volsig_core PRIVATE volsig_teem ZLIB::ZLIB
+  volsig_warnings)

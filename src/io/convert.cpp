@@ -1,0 +1,140 @@
+// SPDX-License-Identifier: MIT
+#include "io/convert.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include "volsig/error.hpp"
+
+namespace volsig::io::detail {
+
+void check_sample_count(std::uint64_t count, std::uint64_t max_samples, const std::string& file,
+                        const std::string& field) {
+  if (count == 0) throw Error(file, field, "expected at least one sample, got 0");
+  if (count > max_samples)
+    throw Error(file, field,
+                "claims " + std::to_string(count) + " samples, more than the limit of " +
+                    std::to_string(max_samples) + " (refused before allocating)");
+}
+
+std::uint64_t checked_product(std::int64_t a, std::int64_t b, std::int64_t c,
+                              std::uint64_t max_samples, const std::string& file,
+                              const std::string& field) {
+  for (std::int64_t d : {a, b, c})
+    if (d < 1)
+      throw Error(file, field, "expected sizes ≥ 1, got " + std::to_string(a) + " " +
+                                   std::to_string(b) + " " + std::to_string(c));
+  // Each factor is bounded by max_samples first, so the products cannot overflow 64 bits
+  // as long as max_samples < 2^32... check step by step instead of assuming.
+  const auto ua = static_cast<std::uint64_t>(a), ub = static_cast<std::uint64_t>(b),
+             uc = static_cast<std::uint64_t>(c);
+  if (ua > max_samples || ub > max_samples || uc > max_samples || ua * ub > max_samples ||
+      ua * ub * uc > max_samples)
+    throw Error(file, field,
+                "sizes " + std::to_string(a) + " " + std::to_string(b) + " " + std::to_string(c) +
+                    " exceed the limit of " + std::to_string(max_samples) +
+                    " samples (refused before allocating)");
+  return ua * ub * uc;
+}
+
+namespace {
+
+template <typename T>
+T load(const unsigned char* p, bool swap) {
+  T v;
+  std::memcpy(&v, p, sizeof(T));
+  if (swap && sizeof(T) > 1) {
+    unsigned char b[sizeof(T)];
+    std::memcpy(b, &v, sizeof(T));
+    std::reverse(b, b + sizeof(T));
+    std::memcpy(&v, b, sizeof(T));
+  }
+  return v;
+}
+
+struct Accumulator {
+  double min = std::numeric_limits<double>::infinity();
+  double max = -std::numeric_limits<double>::infinity();
+  double sum = 0;
+  std::size_t finite = 0, nonfinite = 0;
+};
+
+template <typename T>
+void convert_typed(const unsigned char* src, std::size_t n, bool swap, float* out,
+                   Accumulator& acc) {
+  for (std::size_t i = 0; i < n; ++i) {
+    const T v = load<T>(src + i * sizeof(T), swap);
+    const double d = static_cast<double>(v);
+    out[i] = static_cast<float>(v);
+    if (std::isfinite(d)) {
+      acc.min = std::min(acc.min, d);
+      acc.max = std::max(acc.max, d);
+      acc.sum += d;
+      ++acc.finite;
+    } else {
+      ++acc.nonfinite;
+    }
+  }
+}
+
+void convert_any(const void* data, ScalarType type, std::size_t n, bool swap, float* out,
+                 Accumulator& acc) {
+  const auto* src = static_cast<const unsigned char*>(data);
+  switch (type) {
+    case ScalarType::u8: return convert_typed<std::uint8_t>(src, n, swap, out, acc);
+    case ScalarType::i8: return convert_typed<std::int8_t>(src, n, swap, out, acc);
+    case ScalarType::u16: return convert_typed<std::uint16_t>(src, n, swap, out, acc);
+    case ScalarType::i16: return convert_typed<std::int16_t>(src, n, swap, out, acc);
+    case ScalarType::u32: return convert_typed<std::uint32_t>(src, n, swap, out, acc);
+    case ScalarType::i32: return convert_typed<std::int32_t>(src, n, swap, out, acc);
+    case ScalarType::u64: return convert_typed<std::uint64_t>(src, n, swap, out, acc);
+    case ScalarType::i64: return convert_typed<std::int64_t>(src, n, swap, out, acc);
+    case ScalarType::f32: return convert_typed<float>(src, n, swap, out, acc);
+    case ScalarType::f64: return convert_typed<double>(src, n, swap, out, acc);
+  }
+}
+
+// The running state of a streaming conversion is kept in a ScalarStats: min/max as is,
+// `mean` holding the running sum until finish_field divides it.
+void merge(ScalarStats& s, const Accumulator& a) {
+  if (a.finite > 0) {
+    s.min = s.finite ? std::min(s.min, a.min) : a.min;
+    s.max = s.finite ? std::max(s.max, a.max) : a.max;
+    s.mean = (s.finite ? s.mean : 0.0) + a.sum;
+  }
+  s.finite += a.finite;
+  s.nonfinite += a.nonfinite;
+}
+
+}  // namespace
+
+void convert_chunk(const void* data, ScalarType type, std::size_t count, bool swap_bytes,
+                   float* out, ScalarStats& original_accumulator) {
+  Accumulator acc;
+  convert_any(data, type, count, swap_bytes, out, acc);
+  merge(original_accumulator, acc);
+}
+
+void finish_field(ScalarField& field, const ScalarStats& original) {
+  field.original = original;
+  if (original.finite > 0)
+    field.original.mean = original.mean / static_cast<double>(original.finite);
+  else
+    field.original.mean = field.original.min = field.original.max =
+        std::numeric_limits<double>::quiet_NaN();
+  field.stats = compute_stats(field.values);
+}
+
+void convert_to_field(const void* data, ScalarType type, std::size_t count, bool swap_bytes,
+                      ScalarField& field) {
+  field.values.resize(count);
+  field.original_type = type;
+  ScalarStats acc;
+  convert_chunk(data, type, count, swap_bytes, field.values.data(), acc);
+  finish_field(field, acc);
+}
+
+}  // namespace volsig::io::detail

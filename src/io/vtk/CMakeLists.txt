@@ -1,0 +1,13 @@
+# SPDX-License-Identifier: MIT
+target_sources(volsig_io PRIVATE
+  vtk_capture.cpp
+  vtk_convert.cpp
+  vtk_legacy.cpp
+  vtk_xml.cpp
+  vtk_pvd.cpp
+  vtk_image_formats.cpp
+  vtk_plot3d.cpp
+  vtk_writers.cpp
+)
+target_link_libraries(volsig_io PRIVATE ${VTK_LIBRARIES})
+vtk_module_autoinit(TARGETS volsig_io MODULES ${VTK_LIBRARIES})

@@ -1,0 +1,7 @@
+// SPDX-License-Identifier: MIT
+// PENDING: placeholder until implemented
+#include "io/formats.hpp"
+#include "volsig/error.hpp"
+namespace volsig::io::detail {
+Dataset read_pvd(const fs::path&, const ReadOptions&) { throw Error("unimplemented"); }
+}  // namespace volsig::io::detail

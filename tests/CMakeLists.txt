@@ -1,0 +1,25 @@
+# SPDX-License-Identifier: MIT
+# Tests mirror src/: one GoogleTest executable per module, each test registered with CTest.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_library(volsig_test_support STATIC support/test_support.cpp)
+target_include_directories(volsig_test_support PUBLIC ${PROJECT_SOURCE_DIR}/tests
+  ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(volsig_test_support PUBLIC volsig GTest::gtest volsig_warnings)
+target_compile_definitions(volsig_test_support PUBLIC
+  VOLSIG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  VOLSIG_CLI_PATH="$<TARGET_FILE:volsig_cli>")
+add_dependencies(volsig_test_support volsig_cli)
+
+function(volsig_add_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE volsig_test_support GTest::gtest_main volsig_warnings)
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+    DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+add_subdirectory(core)
+add_subdirectory(io)
+add_subdirectory(synth)
+add_subdirectory(cli)

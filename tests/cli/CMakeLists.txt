@@ -1,0 +1,8 @@
+# SPDX-License-Identifier: MIT
+volsig_add_test(volsig_cli_tests
+  test_info.cpp
+  test_convert.cpp
+  test_synth_cmd.cpp
+  test_broken_inputs.cpp
+  test_demo.cpp
+)

@@ -1,0 +1,7 @@
+# SPDX-License-Identifier: MIT
+volsig_add_test(volsig_core_tests
+  test_scalars.cpp
+  test_geometry.cpp
+  test_dataset.cpp
+  test_atomic_file.cpp
+)

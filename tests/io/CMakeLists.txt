@@ -1,0 +1,12 @@
+# SPDX-License-Identifier: MIT
+volsig_add_test(volsig_io_tests
+  test_nrrd.cpp
+  test_off.cpp
+  test_raw.cpp
+  test_series.cpp
+  test_vtk_legacy.cpp
+  test_vtk_xml.cpp
+  test_vtk_image_formats.cpp
+  test_plot3d.cpp
+  test_shared_data.cpp
+)
