@@ -23,9 +23,12 @@ endif()
 
 include(cmake/Dependencies.cmake)
 
-# Warnings as an INTERFACE target so every volsig target opts in the same way.
+# Warnings as an INTERFACE target so every volsig target opts in the same way. GCC's
+# -Wmissing-field-initializers fires on designated initialisers that rely on member
+# defaults, which is the style we want for options structs: it is switched off.
 add_library(volsig_warnings INTERFACE)
 target_compile_options(volsig_warnings INTERFACE -Wall -Wextra -Wpedantic
+  -Wno-missing-field-initializers
   $<$<BOOL:${VOLSIG_WERROR}>:-Werror>)
 
 add_library(volsig_sanitize INTERFACE)

@@ -6,15 +6,17 @@ include(GoogleTest)
 add_library(volsig_test_support STATIC support/test_support.cpp)
 target_include_directories(volsig_test_support PUBLIC ${PROJECT_SOURCE_DIR}/tests
   ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(volsig_test_support PUBLIC volsig GTest::gtest volsig_warnings)
+target_link_libraries(volsig_test_support PUBLIC volsig_core GTest::gtest PRIVATE volsig_warnings)
 target_compile_definitions(volsig_test_support PUBLIC
   VOLSIG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   VOLSIG_CLI_PATH="$<TARGET_FILE:volsig_cli>")
-add_dependencies(volsig_test_support volsig_cli)
 
+# volsig_add_test(NAME LIBS <libraries> SOURCES <files>)
 function(volsig_add_test name)
-  add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE volsig_test_support GTest::gtest_main volsig_warnings)
+  cmake_parse_arguments(ARG "" "" "LIBS;SOURCES" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} volsig_test_support GTest::gtest_main
+    volsig_warnings)
   gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
     DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()

@@ -1,1 +1,104 @@
-// PENDING
+// SPDX-License-Identifier: MIT
+#include "cli_common.hpp"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <sstream>
+
+#include "volsig/error.hpp"
+
+namespace volsig::cli {
+
+void add_input_options(CLI::App* cmd, InputOptions& in) {
+  cmd->add_option("--array", in.array, "Scalar array by name (default: the first scalar array)");
+  cmd->add_option("--q", in.q_file, "PLOT3D solution (.q) file for a PLOT3D grid (.xyz/.bin)");
+  cmd->add_option("--dims", in.dims, "Read as a headerless raw volume of these sizes: NXxNYxNZ");
+  cmd->add_option("--type", in.type, "Raw volume scalar type (uint8, int16, float32, ...)");
+  cmd->add_option("--endian", in.endian, "Raw volume byte order: little or big")
+      ->check(CLI::IsMember({"little", "big"}));
+  cmd->add_option("--spacing", in.spacing, "Raw volume spacing: SX,SY,SZ");
+  cmd->add_option("--header-bytes", in.header_bytes, "Raw volume: bytes to skip at the start");
+}
+
+std::array<double, 3> parse_triple(const std::string& text, const std::string& option) {
+  std::string s = text;
+  for (char& c : s)
+    if (c == 'x' || c == 'X' || c == ',') c = ' ';
+  std::istringstream ss(s);
+  std::array<double, 3> v{};
+  for (double& d : v)
+    if (!(ss >> d)) throw Error("", option, "expected three numbers, got '" + text + "'");
+  std::string rest;
+  if (ss >> rest) throw Error("", option, "expected three numbers, got '" + text + "'");
+  return v;
+}
+
+io::ReadOptions to_read_options(const InputOptions& in) {
+  io::ReadOptions r;
+  r.array = in.array;
+  r.q_file = in.q_file;
+  if (!in.dims.empty()) {
+    io::RawLayout raw;
+    const auto d = parse_triple(in.dims, "--dims");
+    for (int a = 0; a < 3; ++a) {
+      if (d[a] < 1 || d[a] != static_cast<double>(static_cast<std::int64_t>(d[a])))
+        throw Error("", "--dims", "expected three positive integers, got '" + in.dims + "'");
+      raw.dims[a] = static_cast<std::int64_t>(d[a]);
+    }
+    const auto t = parse_scalar_type(in.type);
+    if (!t) throw Error("", "--type", "unknown scalar type '" + in.type + "'");
+    raw.type = *t;
+    raw.endian = in.endian == "big" ? io::Endian::big : io::Endian::little;
+    if (!in.spacing.empty()) {
+      raw.spacing = parse_triple(in.spacing, "--spacing");
+      for (double s : raw.spacing)
+        if (!(s > 0)) throw Error("", "--spacing", "expected positive spacings, got '" + in.spacing + "'");
+    }
+    raw.header_bytes = in.header_bytes;
+    r.raw = raw;
+  } else if (!in.spacing.empty()) {
+    throw Error("", "--spacing", "only applies to raw volumes (give --dims and --type too)");
+  }
+  return r;
+}
+
+Dataset read_input(const std::vector<std::string>& inputs, const InputOptions& in, bool quiet) {
+  const io::ReadOptions options = to_read_options(in);
+  if (inputs.empty()) throw Error("", "FILE", "expected an input file");
+  Progress progress("reading " + inputs.front(), quiet);
+  if (inputs.size() > 1) {
+    std::vector<std::filesystem::path> files(inputs.begin(), inputs.end());
+    return io::read_series(files, options);
+  }
+  const std::string& one = inputs.front();
+  if (one.find('%') != std::string::npos && !std::filesystem::exists(one))
+    return io::read_series(io::expand_pattern(one), options);
+  return io::read(one, options);
+}
+
+Progress::Progress(std::string label, bool quiet) : label_(std::move(label)) {
+  if (quiet || !::isatty(2)) return;
+  thread_ = std::thread([this] {
+    using clock = std::chrono::steady_clock;
+    const auto start = clock::now();
+    static const char spin[] = "|/-\\";
+    int tick = 0;
+    while (!done_.load()) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      const double s = std::chrono::duration<double>(clock::now() - start).count();
+      if (s < 1.0 || done_.load()) continue;
+      std::fprintf(stderr, "\r%c %s … %.1f s ", spin[tick++ % 4], label_.c_str(), s);
+      std::fflush(stderr);
+      shown_ = true;
+    }
+  });
+}
+
+Progress::~Progress() {
+  done_.store(true);
+  if (thread_.joinable()) thread_.join();
+  if (shown_) std::fprintf(stderr, "\r\033[K");
+}
+
+}  // namespace volsig::cli

@@ -1,1 +1,92 @@
-// PENDING
+// SPDX-License-Identifier: MIT
+// volsig demo -o DIR: the built-in showcase on generated data. For now it generates the
+// blurred sphere as a grid and as a Delaunay mesh, writes them and their `info`.
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "cli_common.hpp"
+#include "volsig/error.hpp"
+#include "volsig/summary.hpp"
+#include "volsig/synth.hpp"
+
+namespace volsig::cli {
+
+namespace {
+
+struct DemoState {
+  std::string output = "out/demo";
+  std::int64_t grid = 128;
+  std::size_t points = 100000;
+};
+
+void write_info(const Dataset& data, const std::filesystem::path& file,
+                const std::filesystem::path& json_path) {
+  const Dataset back = io::read(file);  // the info is of what was written, read back
+  const DatasetSummary s = summarize(back);
+  nlohmann::json j;
+  j["file"] = file.filename().string();
+  j["kind"] = kind_name(s.kind);
+  j["points"] = s.points;
+  j["cells"] = s.cells;
+  j["range"] = {s.range.min, s.range.max};
+  j["mean_edge"] = s.edges.mean;
+  j["max_edge"] = s.edges.max;
+  j["array"] = s.array;
+  j["source"] = data.source;
+  std::ofstream(json_path) << j.dump(2) << "\n";
+}
+
+void run_demo(const DemoState& st, bool quiet) {
+  const std::filesystem::path dir(st.output);
+  std::filesystem::create_directories(dir);
+  synth::BlurredSphere sphere;
+
+  Dataset grid;
+  {
+    Progress p("generating the blurred sphere on a " + std::to_string(st.grid) + "³ grid", quiet);
+    grid = synth::sphere_grid(sphere, st.grid);
+    grid.source = "volsig synth sphere --grid " + std::to_string(st.grid);
+    io::write(grid, dir / "sphere.nrrd");
+  }
+  write_info(grid, dir / "sphere.nrrd", dir / "sphere.info.json");
+
+  Dataset mesh;
+  {
+    Progress p("tetrahedralising a boundary-refined sphere of " + std::to_string(st.points) +
+                   " points", quiet);
+    mesh = synth::sphere_mesh(sphere, synth::PointDistribution::boundary, st.points, 1);
+    mesh.source = "volsig synth sphere --points " + std::to_string(st.points) +
+                  " --distribution boundary --seed 1";
+    io::WriteOptions w;
+    w.extra_arrays = synth::sphere_analytic_arrays(sphere, mesh);
+    io::write(mesh, dir / "sphere_mesh.vtu", w);
+  }
+  write_info(mesh, dir / "sphere_mesh.vtu", dir / "sphere_mesh.info.json");
+
+  std::cout << "volsig demo: output in " << std::filesystem::absolute(dir).lexically_normal().string()
+            << "\n"
+            << "  sphere.nrrd        blurred sphere, " << st.grid << "³ grid (open in ParaView or 3D Slicer)\n"
+            << "  sphere.info.json   its volsig info\n"
+            << "  sphere_mesh.vtu    the same sphere on a Delaunay mesh of " << mesh.sample_count()
+            << " points, " << mesh.mesh().tets.size() << " tets, with analytic derivatives\n"
+            << "  sphere_mesh.info.json\n";
+}
+
+}  // namespace
+
+void register_demo(CLI::App& app, const GlobalOptions& global) {
+  auto st = std::make_shared<DemoState>();
+  CLI::App* cmd = app.add_subcommand("demo", "Run the built-in showcase on generated data");
+  cmd->add_option("-o,--output", st->output, "Output folder")->capture_default_str();
+  cmd->add_option("--grid", st->grid, "Sphere grid size")->capture_default_str();
+  cmd->add_option("--points", st->points, "Sphere mesh points")->capture_default_str();
+  cmd->callback([st, &global] {
+    if (st->grid < 2 || st->grid > 512) throw Error("", "--grid", "expected 2 ≤ N ≤ 512");
+    if (st->points < 100 || st->points > 5'000'000)
+      throw Error("", "--points", "expected 100 ≤ N ≤ 5000000");
+    run_demo(*st, global.quiet);
+  });
+}
+
+}  // namespace volsig::cli

@@ -1,1 +1,67 @@
-int main() { return 0; }
+// SPDX-License-Identifier: MIT
+// volsig: dispatches to one subcommand per file (cmd_*.cpp). Exit codes: 0 success,
+// 2 bad usage or bad input (one line "volsig: error: ..." on stderr), 1 internal error.
+#include <unistd.h>
+
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+
+#include "cli_common.hpp"
+#include "volsig/atomic_file.hpp"
+#include "volsig/error.hpp"
+
+namespace {
+
+extern "C" void on_signal(int sig) {
+  volsig::remove_pending_temporaries();  // no partial outputs after Ctrl-C
+  static const char msg[] = "\nvolsig: interrupted\n";
+  [[maybe_unused]] auto n = ::write(2, msg, sizeof msg - 1);
+  ::_exit(128 + sig);
+}
+
+int fail(int code, const std::string& message) {
+  // One line, whatever the message contained.
+  std::string line = message;
+  for (char& c : line)
+    if (c == '\n' || c == '\r') c = ' ';
+  std::cerr << "volsig: error: " << line << "\n";
+  return code;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+
+  CLI::App app{"volsig: transfer-function design from function statistics of volume data"};
+  app.set_version_flag("--version", std::string("volsig ") + VOLSIG_VERSION);
+  app.require_subcommand(1);
+  volsig::cli::GlobalOptions global;
+  app.add_flag("-q,--quiet", global.quiet, "No progress display on stderr");
+
+  volsig::cli::register_info(app, global);
+  volsig::cli::register_convert(app, global);
+  volsig::cli::register_synth(app, global);
+  volsig::cli::register_demo(app, global);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    return fail(2, e.what() + std::string(" (see volsig --help)"));
+  } catch (const volsig::Error& e) {
+    return fail(2, e.what());
+  } catch (const std::bad_alloc&) {
+    return fail(1, "out of memory");
+  } catch (const std::exception& e) {
+    return fail(1, std::string("internal error: ") + e.what());
+  }
+  return 0;
+}

@@ -62,6 +62,12 @@ struct WriteOptions {
 void write(const Dataset& data, const std::filesystem::path& path,
            const WriteOptions& options = {});
 
+// Writes every time step: `target` is either a printf-style pattern with one integer
+// conversion ("out/step_%03d.vti": one file per step, any writable extension) or a .pvd
+// file (steps written beside it as <stem>_<NNN>.vti/.vtu, listed with their times).
+void write_series(const Dataset& data, const std::string& target,
+                  const WriteOptions& options = {});
+
 // Formats by extension, for --help and error messages.
 std::vector<std::string> readable_extensions();
 std::vector<std::string> writable_extensions();

@@ -7,6 +7,7 @@ add_library(volsig_core STATIC
   grid_to_tets.cpp
   dataset.cpp
   atomic_file.cpp
+  summary.cpp
 )
 target_include_directories(volsig_core PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(volsig_core PUBLIC TBB::tbb PRIVATE volsig_warnings)

@@ -7,6 +7,7 @@ add_library(volsig_io STATIC
   off_io.cpp
   raw_reader.cpp
   series.cpp
+  series_writer.cpp
 )
 add_subdirectory(vtk)
 target_include_directories(volsig_io PRIVATE ${PROJECT_SOURCE_DIR}/src)

@@ -1,7 +1,90 @@
 // SPDX-License-Identifier: MIT
-// PENDING: placeholder until implemented
+// Headerless raw volumes (`--dims`, `--type`, `--endian`, `--spacing`, header bytes).
+// Nothing in the file confirms the layout, so the one check available is made strictly:
+// the file size must equal header_bytes + nx·ny·nz·sizeof(type). The data is streamed in
+// chunks into the pre-allocated float array (METHODS.md §1: computation in float), so
+// memory stays at the float array plus one chunk, whatever the native type.
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "io/convert.hpp"
 #include "io/formats.hpp"
 #include "volsig/error.hpp"
+
 namespace volsig::io::detail {
-Dataset read_raw(const fs::path&, const RawLayout&, const ReadOptions&) { throw Error("unimplemented"); }
+
+namespace {
+constexpr std::size_t kChunkBytes = std::size_t{4} << 20;  // 4 MiB, a multiple of 8
+}
+
+Dataset read_raw(const fs::path& path, const RawLayout& layout, const ReadOptions& options) {
+  const std::string file = path.string();
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw Error(file, "", "no such file");
+  if (!fs::is_regular_file(path, ec)) throw Error(file, "", "not a regular file");
+  for (int a = 0; a < 3; ++a)
+    if (!(std::isfinite(layout.spacing[a]) && layout.spacing[a] > 0))
+      throw Error(file, "spacing",
+                  "expected a positive spacing on every axis, got " +
+                      std::to_string(layout.spacing[a]) + " on axis " + std::to_string(a));
+  const std::uint64_t count = checked_product(layout.dims[0], layout.dims[1], layout.dims[2],
+                                              options.max_samples, file, "dims");
+  const std::uint64_t type_size = scalar_type_size(layout.type);
+  std::uint64_t payload = 0, expected = 0;
+  if (__builtin_mul_overflow(count, type_size, &payload) ||
+      __builtin_add_overflow(payload, layout.header_bytes, &expected))
+    throw Error(file, "dims", "the layout describes more bytes than a file can hold");
+  const std::uint64_t actual = fs::file_size(path, ec);
+  if (ec) throw Error(file, "", "cannot get the file size: " + ec.message());
+  if (actual != expected)
+    throw Error(file, "size",
+                "file has " + std::to_string(actual) + " bytes, but the layout needs " +
+                    std::to_string(expected) + " (" + std::to_string(layout.header_bytes) +
+                    " header + " + std::to_string(layout.dims[0]) + "×" +
+                    std::to_string(layout.dims[1]) + "×" + std::to_string(layout.dims[2]) +
+                    " × " + std::to_string(type_size) + "-byte " +
+                    std::string(scalar_type_name(layout.type)) + ")");
+
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(file, "", "cannot open for reading");
+  in.seekg(static_cast<std::streamoff>(layout.header_bytes));
+
+  ScalarField field;
+  field.name = "scalars";
+  field.original_type = layout.type;
+  field.values.resize(static_cast<std::size_t>(count));
+  const bool host_little = std::endian::native == std::endian::little;
+  const bool swap = (layout.endian == Endian::little) != host_little;
+  std::vector<char> buffer(static_cast<std::size_t>(
+      std::min<std::uint64_t>(kChunkBytes, payload)));
+  const std::size_t per_chunk = buffer.size() / type_size;
+  ScalarStats acc;
+  std::size_t done = 0;
+  while (done < count) {
+    const std::size_t n = std::min<std::size_t>(per_chunk, static_cast<std::size_t>(count) - done);
+    in.read(buffer.data(), static_cast<std::streamsize>(n * type_size));
+    if (static_cast<std::size_t>(in.gcount()) != n * type_size)
+      throw Error(file, "data",
+                  "file ended after " + std::to_string(layout.header_bytes + done * type_size +
+                                                       static_cast<std::size_t>(in.gcount())) +
+                      " bytes (it shrank while being read?)");
+    convert_chunk(buffer.data(), layout.type, n, swap, field.values.data() + done, acc);
+    done += n;
+  }
+  finish_field(field, acc);
+
+  GridGeometry g;
+  g.dims = layout.dims;
+  g.spacing = layout.spacing;
+  Dataset data;
+  data.geometry = g;
+  data.steps.push_back(std::move(field));
+  data.source = file;
+  return data;
+}
+
 }  // namespace volsig::io::detail

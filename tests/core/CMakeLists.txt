@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: MIT
-volsig_add_test(volsig_core_tests
+volsig_add_test(volsig_core_tests LIBS volsig_core SOURCES
   test_scalars.cpp
   test_geometry.cpp
   test_dataset.cpp

@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: MIT
-volsig_add_test(volsig_io_tests
+volsig_add_test(volsig_io_tests LIBS volsig_io SOURCES
   test_nrrd.cpp
   test_off.cpp
   test_raw.cpp
@@ -8,5 +8,4 @@ volsig_add_test(volsig_io_tests
   test_vtk_xml.cpp
   test_vtk_image_formats.cpp
   test_plot3d.cpp
-  test_shared_data.cpp
 )

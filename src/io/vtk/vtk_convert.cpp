@@ -1,6 +1,361 @@
 // SPDX-License-Identifier: MIT
-// PENDING: placeholder until implemented
-#include "io/formats.hpp"
+// VTK data objects → volsig's Dataset. Scalars go through convert_to_field so every
+// reader records the on-disk type and range the same way.
+#include "io/vtk/vtk_convert.hpp"
+
+#include <vtkCellData.h>
+#include <vtkCellTypes.h>
+#include <vtkDataArray.h>
+#include <vtkFieldData.h>
+#include <vtkIdList.h>
+#include <vtkImageData.h>
+#include <vtkMatrix3x3.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkSmartPointer.h>
+#include <vtkStructuredGrid.h>
+#include <vtkType.h>
+#include <vtkUnstructuredGrid.h>
+
+#include <cmath>
+#include <filesystem>
+#include <limits>
+
+#include "io/convert.hpp"
 #include "volsig/error.hpp"
+
 namespace volsig::io::detail {
+
+std::uintmax_t require_nonempty_file(const std::string& file) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(file, ec);
+  if (ec || !std::filesystem::exists(status)) throw Error(file, "", "no such file");
+  if (std::filesystem::is_directory(status)) throw Error(file, "", "is a directory, not a file");
+  const auto size = std::filesystem::file_size(file, ec);
+  if (ec) throw Error(file, "", "cannot read: " + ec.message());
+  if (size == 0) throw Error(file, "", "empty file");
+  return size;
+}
+
+std::optional<ScalarType> scalar_type_from_vtk(int vtk_type, int type_size) {
+  switch (vtk_type) {
+    case VTK_UNSIGNED_CHAR: return ScalarType::u8;
+    case VTK_CHAR:  // plain char is signed on the platforms VTK's readers produce it on
+    case VTK_SIGNED_CHAR: return ScalarType::i8;
+    case VTK_UNSIGNED_SHORT: return ScalarType::u16;
+    case VTK_SHORT: return ScalarType::i16;
+    case VTK_UNSIGNED_INT: return ScalarType::u32;
+    case VTK_INT: return ScalarType::i32;
+    case VTK_UNSIGNED_LONG:
+    case VTK_UNSIGNED_LONG_LONG: return type_size == 4 ? ScalarType::u32 : ScalarType::u64;
+    case VTK_LONG:
+    case VTK_LONG_LONG:
+    case VTK_ID_TYPE: return type_size == 4 ? ScalarType::i32 : ScalarType::i64;
+    case VTK_FLOAT: return ScalarType::f32;
+    case VTK_DOUBLE: return ScalarType::f64;
+    default: return std::nullopt;
+  }
+}
+
+int vtk_type_from_scalar(ScalarType type) {
+  switch (type) {
+    case ScalarType::u8: return VTK_UNSIGNED_CHAR;
+    case ScalarType::i8: return VTK_SIGNED_CHAR;
+    case ScalarType::u16: return VTK_UNSIGNED_SHORT;
+    case ScalarType::i16: return VTK_SHORT;
+    case ScalarType::u32: return VTK_UNSIGNED_INT;
+    case ScalarType::i32: return VTK_INT;
+    case ScalarType::u64: return VTK_UNSIGNED_LONG_LONG;
+    case ScalarType::i64: return VTK_LONG_LONG;
+    case ScalarType::f32: return VTK_FLOAT;
+    case ScalarType::f64: return VTK_DOUBLE;
+  }
+  return VTK_FLOAT;
+}
+
+ScalarField field_from_array(vtkDataArray* array, const std::string& file) {
+  const std::string name = array->GetName() != nullptr ? array->GetName() : "scalars";
+  if (array->GetNumberOfComponents() != 1)
+    throw Error(file, name,
+                "has " + std::to_string(array->GetNumberOfComponents()) +
+                    " components; only 1-component arrays are scalars");
+  const auto type = scalar_type_from_vtk(array->GetDataType(), array->GetDataTypeSize());
+  if (!type)
+    throw Error(file, name,
+                std::string("unsupported array type ") + array->GetDataTypeAsString());
+  ScalarField field;
+  field.name = name;
+  const auto n = static_cast<std::size_t>(array->GetNumberOfTuples());
+  // The readers build contiguous (array-of-structs) arrays, so this is no copy.
+  convert_to_field(array->GetVoidPointer(0), *type, n, false, field);
+  return field;
+}
+
+std::string describe_arrays(vtkDataSet* data) {
+  std::string out;
+  auto list = [&out](vtkFieldData* fd, const char* where) {
+    for (int i = 0; i < fd->GetNumberOfArrays(); ++i) {
+      vtkDataArray* a = fd->GetArray(i);
+      if (a == nullptr || a->GetName() == nullptr) continue;
+      out += out.empty() ? "" : ", ";
+      out += std::string(a->GetName()) + " (" + where;
+      if (a->GetNumberOfComponents() != 1)
+        out += ", " + std::to_string(a->GetNumberOfComponents()) + " components: not a scalar";
+      out += ")";
+    }
+  };
+  list(data->GetPointData(), "point");
+  list(data->GetCellData(), "cell");
+  return out.empty() ? "none" : out;
+}
+
+namespace {
+
+vtkDataArray* first_scalar(vtkFieldData* fd) {
+  for (int i = 0; i < fd->GetNumberOfArrays(); ++i) {
+    vtkDataArray* a = fd->GetArray(i);
+    if (a != nullptr && a->GetNumberOfComponents() == 1 &&
+        scalar_type_from_vtk(a->GetDataType(), a->GetDataTypeSize()))
+      return a;
+  }
+  return nullptr;
+}
+
+// Point value = mean of the values of the cells using the point (unweighted, as VTK's
+// vtkCellDataToPointData does). A point no cell uses gets NaN: it has no value, and the
+// statistics count it as non-finite instead of inventing one.
+ScalarField average_cells_to_points(vtkDataSet* data, vtkDataArray* array,
+                                    const std::string& file) {
+  ScalarField cells = field_from_array(array, file);
+  const auto np = static_cast<std::size_t>(data->GetNumberOfPoints());
+  const vtkIdType nc = data->GetNumberOfCells();
+  if (static_cast<vtkIdType>(cells.values.size()) != nc)
+    throw Error(file, cells.name,
+                "expected " + std::to_string(nc) + " cell values, got " +
+                    std::to_string(cells.values.size()));
+  std::vector<double> sum(np, 0.0);
+  std::vector<std::uint32_t> count(np, 0);
+  vtkSmartPointer<vtkIdList> ids = vtkSmartPointer<vtkIdList>::New();
+  for (vtkIdType c = 0; c < nc; ++c) {
+    data->GetCellPoints(c, ids);
+    for (vtkIdType k = 0; k < ids->GetNumberOfIds(); ++k) {
+      const vtkIdType p = ids->GetId(k);
+      if (p < 0 || static_cast<std::size_t>(p) >= np) continue;  // mesh check reports it
+      sum[static_cast<std::size_t>(p)] += cells.values[static_cast<std::size_t>(c)];
+      ++count[static_cast<std::size_t>(p)];
+    }
+  }
+  ScalarField field;
+  field.name = cells.name;
+  field.original_type = cells.original_type;
+  field.association = Association::cell_averaged;
+  field.values.resize(np);
+  for (std::size_t p = 0; p < np; ++p)
+    field.values[p] = count[p] ? static_cast<float>(sum[p] / count[p])
+                               : std::numeric_limits<float>::quiet_NaN();
+  field.original = cells.original;  // the file's own (cell) values
+  field.stats = compute_stats(field.values);
+  return field;
+}
+
+}  // namespace
+
+ScalarField select_scalars(vtkDataSet* data, const ReadOptions& options, const std::string& file) {
+  vtkPointData* pd = data->GetPointData();
+  vtkCellData* cd = data->GetCellData();
+  if (!options.array.empty()) {
+    if (vtkDataArray* a = pd->GetArray(options.array.c_str())) return field_from_array(a, file);
+    if (vtkDataArray* a = cd->GetArray(options.array.c_str()))
+      return average_cells_to_points(data, a, file);
+    throw Error(file, options.array, "no such array; available: " + describe_arrays(data));
+  }
+  if (vtkDataArray* a = first_scalar(pd)) return field_from_array(a, file);
+  if (vtkDataArray* a = first_scalar(cd)) return average_cells_to_points(data, a, file);
+  throw Error(file, "scalars",
+              "no 1-component point or cell array; available: " + describe_arrays(data));
+}
+
+GridGeometry grid_from_image(vtkImageData* image) {
+  GridGeometry g;
+  int dims[3];
+  image->GetDimensions(dims);
+  double spacing[3];
+  image->GetSpacing(spacing);
+  // A piece whose extent does not start at 0 has its first node at origin + ext0·spacing
+  // (along the direction axes); volsig's grids always start at index 0.
+  int ext[6];
+  image->GetExtent(ext);
+  double first[3];
+  image->TransformIndexToPhysicalPoint(ext[0], ext[2], ext[4], first);
+  const double* m = image->GetDirectionMatrix()->GetData();
+  for (int a = 0; a < 3; ++a) {
+    g.dims[a] = dims[a];
+    g.origin[a] = first[a];
+    g.spacing[a] = spacing[a];
+  }
+  for (int i = 0; i < 9; ++i) g.direction[static_cast<std::size_t>(i)] = m[i];
+  return g;
+}
+
+std::vector<Vec3> points_of(vtkPointSet* data) {
+  std::vector<Vec3> out;
+  vtkPoints* pts = data->GetPoints();
+  if (pts == nullptr) return out;
+  out.resize(static_cast<std::size_t>(pts->GetNumberOfPoints()));
+  for (vtkIdType i = 0; i < pts->GetNumberOfPoints(); ++i)
+    pts->GetPoint(i, out[static_cast<std::size_t>(i)].data());
+  return out;
+}
+
+namespace {
+
+// grid_to_tets' even split (corner bits: 1 = +i, 2 = +j, 4 = +k), so a hexahedron read
+// from a file is cut exactly as the same hexahedron of a structured grid would be.
+constexpr int kFive[5][4] = {{1, 2, 4, 7}, {0, 1, 2, 4}, {3, 1, 2, 7}, {5, 1, 4, 7}, {6, 2, 4, 7}};
+// VTK_HEXAHEDRON numbers its corners around the bottom face, then the top one.
+constexpr int kHexOfCorner[8] = {0, 1, 3, 2, 4, 5, 7, 6};
+// VTK_VOXEL numbers them by the same bits as grid_to_tets.
+constexpr int kVoxelOfCorner[8] = {0, 1, 2, 3, 4, 5, 6, 7};
+// Wedge 0,1,2 (bottom) – 3,4,5 (top): each quad face is cut by one diagonal, consistently.
+constexpr int kWedge[3][4] = {{0, 1, 2, 3}, {1, 2, 3, 4}, {2, 3, 4, 5}};
+// Pyramid: base 0,1,2,3 cut along 0–2, apex 4.
+constexpr int kPyramid[2][4] = {{0, 1, 2, 4}, {0, 2, 3, 4}};
+
+int expected_points(int type) {
+  switch (type) {
+    case VTK_TETRA: return 4;
+    case VTK_HEXAHEDRON:
+    case VTK_VOXEL: return 8;
+    case VTK_WEDGE: return 6;
+    case VTK_PYRAMID: return 5;
+    default: return -1;
+  }
+}
+
+}  // namespace
+
+TetMesh mesh_from_unstructured(vtkUnstructuredGrid* grid, const std::string& file) {
+  TetMesh mesh;
+  mesh.points = points_of(grid);
+  const std::size_t np = mesh.points.size();
+  if (np > 0xffffffffu) throw Error(file, "points", "more than 2^32 points");
+  const vtkIdType nc = grid->GetNumberOfCells();
+  mesh.tets.reserve(static_cast<std::size_t>(nc));
+  vtkSmartPointer<vtkIdList> ids = vtkSmartPointer<vtkIdList>::New();
+  for (vtkIdType c = 0; c < nc; ++c) {
+    const int type = grid->GetCellType(c);
+    const int want = expected_points(type);
+    if (want < 0) {
+      const char* name = vtkCellTypes::GetClassNameFromTypeId(type);
+      throw Error(file, "cells",
+                  std::string("unsupported cell type ") +
+                      (name != nullptr ? name : "unknown") + " (id " + std::to_string(type) +
+                      "): expected tetrahedra, hexahedra, wedges or pyramids");
+    }
+    grid->GetCellPoints(c, ids);
+    if (ids->GetNumberOfIds() != want)
+      throw Error(file, "cells",
+                  "cell " + std::to_string(c) + " of type " + std::to_string(type) + " has " +
+                      std::to_string(ids->GetNumberOfIds()) + " points, expected " +
+                      std::to_string(want));
+    std::uint32_t p[8];
+    for (int k = 0; k < want; ++k) {
+      const vtkIdType id = ids->GetId(k);
+      if (id < 0 || static_cast<std::size_t>(id) >= np)
+        throw Error(file, "cells",
+                    "cell " + std::to_string(c) + " indexes point " + std::to_string(id) +
+                        ", but there are only " + std::to_string(np) + " points");
+      p[k] = static_cast<std::uint32_t>(id);
+    }
+    auto emit = [&](const int (*split)[4], int count, const int* corner) {
+      for (int t = 0; t < count; ++t) {
+        Tet tet;
+        for (int v = 0; v < 4; ++v)
+          tet[static_cast<std::size_t>(v)] =
+              p[corner != nullptr ? corner[split[t][v]] : split[t][v]];
+        mesh.tets.push_back(tet);
+      }
+    };
+    switch (type) {
+      case VTK_TETRA: mesh.tets.push_back({p[0], p[1], p[2], p[3]}); break;
+      case VTK_HEXAHEDRON: emit(kFive, 5, kHexOfCorner); break;
+      case VTK_VOXEL: emit(kFive, 5, kVoxelOfCorner); break;
+      case VTK_WEDGE: emit(kWedge, 3, nullptr); break;
+      case VTK_PYRAMID: emit(kPyramid, 2, nullptr); break;
+      default: break;
+    }
+  }
+  return mesh;
+}
+
+TetMesh mesh_from_structured(vtkStructuredGrid* grid, const std::string& file) {
+  int d[3];
+  grid->GetDimensions(d);
+  const Index3 dims{d[0], d[1], d[2]};
+  std::vector<Vec3> points = points_of(grid);
+  if (static_cast<std::int64_t>(points.size()) != std::int64_t{d[0]} * d[1] * d[2])
+    throw Error(file, "points",
+                "expected " + std::to_string(std::int64_t{d[0]} * d[1] * d[2]) +
+                    " points for dimensions " + std::to_string(d[0]) + " " +
+                    std::to_string(d[1]) + " " + std::to_string(d[2]) + ", got " +
+                    std::to_string(points.size()));
+  if (points.size() > 0xffffffffu) throw Error(file, "points", "more than 2^32 points");
+  return grid_to_tets(dims, points);
+}
+
+std::optional<double> time_of(vtkDataSet* data) {
+  vtkFieldData* fd = data->GetFieldData();
+  if (fd == nullptr) return std::nullopt;
+  for (const char* name : {"TimeValue", "TIME", "TimeStep"}) {
+    vtkDataArray* a = fd->GetArray(name);
+    if (a != nullptr && a->GetNumberOfTuples() >= 1 && a->GetNumberOfComponents() == 1) {
+      const double t = a->GetComponent(0, 0);
+      if (std::isfinite(t)) return t;
+    }
+  }
+  return std::nullopt;
+}
+
+namespace {
+Dataset finish(Dataset d, vtkDataSet* data, const ReadOptions& options, const std::string& file) {
+  d.source = file;
+  ScalarField f = select_scalars(data, options, file);
+  if (auto t = time_of(data)) f.time = *t;
+  d.steps.push_back(std::move(f));
+  try {
+    d.validate();
+  } catch (const Error& e) {
+    throw e.with_file(file);
+  }
+  return d;
+}
+}  // namespace
+
+Dataset dataset_from_image(vtkImageData* image, const ReadOptions& options,
+                           const std::string& file) {
+  Dataset d;
+  GridGeometry g = grid_from_image(image);
+  checked_product(g.dims[0], g.dims[1], g.dims[2], options.max_samples, file, "dims");
+  d.geometry = g;
+  return finish(std::move(d), image, options, file);
+}
+
+Dataset dataset_from_unstructured(vtkUnstructuredGrid* grid, const ReadOptions& options,
+                                  const std::string& file) {
+  Dataset d;
+  check_sample_count(static_cast<std::uint64_t>(grid->GetNumberOfPoints()), options.max_samples,
+                     file, "points");
+  d.geometry = mesh_from_unstructured(grid, file);
+  return finish(std::move(d), grid, options, file);
+}
+
+Dataset dataset_from_structured(vtkStructuredGrid* grid, const ReadOptions& options,
+                                const std::string& file) {
+  Dataset d;
+  check_sample_count(static_cast<std::uint64_t>(grid->GetNumberOfPoints()), options.max_samples,
+                     file, "points");
+  d.geometry = mesh_from_structured(grid, file);
+  return finish(std::move(d), grid, options, file);
+}
+
 }  // namespace volsig::io::detail

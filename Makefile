@@ -1,0 +1,42 @@
+# SPDX-License-Identifier: MIT
+# The two set-up commands of README.md: `make run` and `make test`.
+BUILD      ?= build
+SAN_BUILD  ?= build-sanitize
+# Warnings are errors in CI (CI=true), warnings elsewhere.
+WERROR     ?= $(if $(CI),ON,OFF)
+CTEST_JOBS ?= 2
+
+.PHONY: all deps configure build run test test-sanitize bench clean
+
+all: build
+
+deps:
+	@scripts/install-deps
+
+configure: deps
+	@cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release -DVOLSIG_WERROR=$(WERROR) >/dev/null
+
+build: configure
+	@cmake --build $(BUILD)
+
+run: build
+	@$(BUILD)/apps/volsig/volsig demo -o out/demo
+
+test: build
+	@ctest --test-dir $(BUILD) --output-on-failure -j $(CTEST_JOBS)
+
+# The unit tests once more under AddressSanitizer + UndefinedBehaviorSanitizer.
+test-sanitize: deps
+	@cmake -S . -B $(SAN_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  -DVOLSIG_SANITIZE=ON -DVOLSIG_BUILD_BENCH=OFF -DVOLSIG_WERROR=$(WERROR) >/dev/null
+	@cmake --build $(SAN_BUILD)
+	@ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:halt_on_error=1 \
+	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	  LSAN_OPTIONS=suppressions=$(CURDIR)/scripts/lsan.supp \
+	  ctest --test-dir $(SAN_BUILD) --output-on-failure -j $(CTEST_JOBS)
+
+bench: build
+	@bench/run-benchmarks $(BUILD)
+
+clean:
+	@rm -rf $(BUILD) $(SAN_BUILD) out

@@ -1,0 +1,33 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// What `volsig info` reports about a dataset, as a plain value (the CLI prints it as text
+// or JSON; the server will send it as JSON).
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "volsig/dataset.hpp"
+
+namespace volsig {
+
+struct DatasetSummary {
+  DatasetKind kind = DatasetKind::structured;
+  std::optional<Index3> dims;           // grids only
+  std::optional<Vec3> spacing;          // grids only
+  std::size_t points = 0;               // grid nodes or mesh points
+  std::size_t cells = 0;                // grid cells or tetrahedra
+  std::array<double, 6> bounds{};
+  std::string array;                    // scalar name
+  ScalarType original_type = ScalarType::f32;
+  Association association = Association::point;
+  ScalarStats range;                    // of the float values, over all time steps
+  ScalarStats original_range;           // in the file's own values, over all time steps
+  std::size_t time_steps = 1;
+  std::vector<double> times;
+  EdgeStats edges;                      // grids: from the spacing; meshes: unique edges
+};
+
+DatasetSummary summarize(const Dataset& data);
+
+}  // namespace volsig

@@ -1,3 +1,0 @@
-// SPDX-License-Identifier: MIT
-// PENDING: placeholder until written
-#include "support/test_support.hpp"
