@@ -1,4 +1,67 @@
 // SPDX-License-Identifier: MIT
-// PENDING
+// Reading and mesh-topology benchmarks. run-benchmarks times VTK's own readers on the
+// same files in the same run and prints the ratios.
 #include <benchmark/benchmark.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+#include "volsig/geometry.hpp"
+#include "volsig/io.hpp"
+#include "volsig/synth.hpp"
+
+namespace {
+
+std::filesystem::path bench_dir() {
+  const char* d = std::getenv("VOLSIG_BENCH_DIR");
+  return d ? d : std::filesystem::temp_directory_path() / "volsig-bench";
+}
+
+// The sphere on n³ written once per format; reused across runs.
+std::filesystem::path sphere_file(int n, const char* ext, bool compress) {
+  const auto dir = bench_dir();
+  std::filesystem::create_directories(dir);
+  const auto path = dir / ("sphere" + std::to_string(n) + (compress ? "z" : "") + ext);
+  if (!std::filesystem::exists(path)) {
+    volsig::io::WriteOptions w;
+    w.compress = compress;
+    volsig::io::write(volsig::synth::sphere_grid({}, n), path, w);
+  }
+  return path;
+}
+
+void BM_ReadNrrdRaw(benchmark::State& state) {
+  const auto f = sphere_file(static_cast<int>(state.range(0)), ".nrrd", false);
+  for (auto _ : state) benchmark::DoNotOptimize(volsig::io::read(f));
+  state.SetBytesProcessed(state.iterations() * std::filesystem::file_size(f));
+}
+BENCHMARK(BM_ReadNrrdRaw)->Arg(128)->Arg(256)->Unit(benchmark::kMillisecond);
+
+void BM_ReadVtiZlib(benchmark::State& state) {
+  const auto f = sphere_file(static_cast<int>(state.range(0)), ".vti", true);
+  for (auto _ : state) benchmark::DoNotOptimize(volsig::io::read(f));
+}
+BENCHMARK(BM_ReadVtiZlib)->Arg(128)->Arg(256)->Unit(benchmark::kMillisecond);
+
+void BM_FaceAdjacency(benchmark::State& state) {
+  volsig::GridGeometry g;
+  const auto n = state.range(0);
+  g.dims = {n, n, n};
+  const volsig::TetMesh m = volsig::grid_to_tets(g);
+  for (auto _ : state) benchmark::DoNotOptimize(volsig::compute_face_adjacency(m));
+  state.counters["tets"] = static_cast<double>(m.tets.size());
+}
+BENCHMARK(BM_FaceAdjacency)->Arg(34)->Arg(60)->Unit(benchmark::kMillisecond);
+
+void BM_EdgeStats(benchmark::State& state) {
+  volsig::GridGeometry g;
+  const auto n = state.range(0);
+  g.dims = {n, n, n};
+  const volsig::TetMesh m = volsig::grid_to_tets(g);
+  for (auto _ : state) benchmark::DoNotOptimize(volsig::compute_edge_stats(m));
+}
+BENCHMARK(BM_EdgeStats)->Arg(60)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
 BENCHMARK_MAIN();

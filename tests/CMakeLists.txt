@@ -9,7 +9,8 @@ target_include_directories(volsig_test_support PUBLIC ${PROJECT_SOURCE_DIR}/test
 target_link_libraries(volsig_test_support PUBLIC volsig_core GTest::gtest PRIVATE volsig_warnings)
 target_compile_definitions(volsig_test_support PUBLIC
   VOLSIG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  VOLSIG_CLI_PATH="$<TARGET_FILE:volsig_cli>")
+  VOLSIG_CLI_PATH="$<TARGET_FILE:volsig_cli>"
+  $<$<BOOL:${VOLSIG_SANITIZE}>:VOLSIG_SANITIZED>)
 
 # volsig_add_test(NAME LIBS <libraries> SOURCES <files>)
 function(volsig_add_test name)

@@ -5,5 +5,6 @@ volsig_add_test(volsig_cli_tests LIBS volsig nlohmann_json::nlohmann_json SOURCE
   test_synth_cmd.cpp
   test_broken_inputs.cpp
   test_demo.cpp
+  test_memory.cpp
 )
 add_dependencies(volsig_cli_tests volsig_cli)

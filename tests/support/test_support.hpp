@@ -38,6 +38,7 @@ class TempDir {
 struct RunResult {
   int exit_code = -1;
   std::string out, err;
+  long max_rss_kb = 0;  // peak resident memory of the child (getrusage via wait4)
 };
 // Runs a program with arguments (no shell), capturing stdout and stderr.
 RunResult run(const std::vector<std::string>& argv, const std::string& stdin_text = {});
@@ -51,6 +52,14 @@ bool python_vtk_available();
     if (!::volsig::test::python_vtk_available())                                       \
       GTEST_SKIP() << "/usr/bin/python3 with python3-vtk9 is absent";                   \
   } while (0)
+
+// True in the ASan/UBSan build, where memory figures are not the program's own.
+constexpr bool kSanitized =
+#ifdef VOLSIG_SANITIZED
+    true;
+#else
+    false;
+#endif
 
 std::string read_text(const fs::path& p);
 void write_text(const fs::path& p, const std::string& text);

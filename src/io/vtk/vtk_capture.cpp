@@ -14,6 +14,7 @@
 #include <vtkOutputWindow.h>
 #include <vtkSmartPointer.h>
 
+#include <cctype>
 #include <mutex>
 
 #include "volsig/error.hpp"
@@ -126,6 +127,19 @@ void VtkCapture::watch(vtkObject* object) {
     observers_.emplace_back(object, object->AddObserver(event, cb));
   }
 }
+
+void VtkCapture::add_warning(const std::string& text) {
+  std::string lower = text;
+  for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  for (const char* word : {"error", "premature", "unable", "cannot", "can't", "failed", "corrupt"})
+    if (lower.find(word) != std::string::npos) {
+      errors_.push_back(text);
+      return;
+    }
+  warnings_.push_back(text);
+}
+
+bool VtkCapture::failed() const { return !errors_.empty(); }
 
 std::string VtkCapture::first_error() const {
   for (const std::string& e : errors_) {

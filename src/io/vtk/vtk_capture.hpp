@@ -24,7 +24,9 @@ class VtkCapture {
   void watch(vtkObject* object);
 
   // True when VTK reported an error (output window or observer) since construction.
-  bool failed() const { return !errors_.empty(); }
+  // Warnings that say an error happened count too: VTK's legacy reader reports a short
+  // read ("Error reading binary data!") only as a warning and keeps the half-filled array.
+  bool failed() const;
   // VTK's first error, reduced to one trimmed line without the "ERROR: In file, line"
   // preamble and the object address; empty when there was none.
   std::string first_error() const;
@@ -38,7 +40,7 @@ class VtkCapture {
   // Called by the output window and the observers (any thread: each capture only sees
   // the messages of the thread it was created on).
   void add_error(const std::string& text) { errors_.push_back(text); }
-  void add_warning(const std::string& text) { warnings_.push_back(text); }
+  void add_warning(const std::string& text);
 
  private:
   std::string file_, field_;
