@@ -1,9 +1,15 @@
 # SPDX-License-Identifier: MIT
-# Layers, lowest first (docs/ARCHITECTURE.md): core → io, synth → (later: analysis, tf,
-# render) → apps. Each layer is its own static library and links only the layers below.
+# Layers, lowest first (docs/ARCHITECTURE.md): core → io, synth → hist → deriv → picture
+# → (later: tf, render) → apps. Each layer is its own static library and links only the
+# layers below.
 add_subdirectory(core)
 add_subdirectory(io)
 add_subdirectory(synth)
+add_subdirectory(hist)
+add_subdirectory(deriv)
+add_subdirectory(picture)
+add_subdirectory(stats)
 
 add_library(volsig INTERFACE)
-target_link_libraries(volsig INTERFACE volsig_core volsig_io volsig_synth)
+target_link_libraries(volsig INTERFACE volsig_core volsig_io volsig_synth volsig_hist
+  volsig_deriv volsig_picture volsig_stats)

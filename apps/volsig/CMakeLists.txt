@@ -7,6 +7,9 @@ add_executable(volsig_cli
   cmd_convert.cpp
   cmd_synth.cpp
   cmd_demo.cpp
+  cmd_hist.cpp
+  cmd_derive.cpp
+  stats_options.cpp
 )
 set_target_properties(volsig_cli PROPERTIES OUTPUT_NAME volsig)
 target_compile_definitions(volsig_cli PRIVATE VOLSIG_VERSION="${PROJECT_VERSION}")

@@ -59,5 +59,8 @@ void register_info(CLI::App& app, const GlobalOptions& global);
 void register_convert(CLI::App& app, const GlobalOptions& global);
 void register_synth(CLI::App& app, const GlobalOptions& global);
 void register_demo(CLI::App& app, const GlobalOptions& global);
+void register_hist(CLI::App& app, const GlobalOptions& global);
+void register_derive(CLI::App& app, const GlobalOptions& global);
+void register_smooth(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace volsig::cli

@@ -9,3 +9,4 @@ volsig_add_test(volsig_io_tests LIBS volsig_io SOURCES
   test_vtk_image_formats.cpp
   test_plot3d.cpp
 )
+target_sources(volsig_io_tests PRIVATE test_vtk_writers.cpp)

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 
 #include "io/formats.hpp"
@@ -259,6 +260,78 @@ TEST(VtkXml, BrokenFilesAreErrorsNamingTheFile) {
   const std::string wrong = (dir / "wrongdims.vti").string();
   write_text(wrong, text);
   expect_error_naming([&] { read_vti(wrong, {}); }, wrong);
+}
+
+TEST(VtkXml, RealData) {
+  VOLSIG_REQUIRE_SHARED_DATA();
+  const fs::path data = shared_data();
+  const Dataset h = read_vti(data / "hydrogen/hydrogen.vti", {});
+  EXPECT_EQ(h.grid().dims, (Index3{64, 64, 64}));
+  EXPECT_EQ(h.steps[0].name, "probability_density");
+  EXPECT_NEAR(h.steps[0].stats.min, 0, 1e-6);
+  EXPECT_NEAR(h.steps[0].stats.max, 1, 1e-6);
+  struct Vti {
+    const char* file;
+    std::int64_t nz;
+  };
+  for (const Vti& v : {Vti{"aneurism/aneurism.vti", 256}, Vti{"bonsai/bonsai.vti", 256},
+                       Vti{"engine/engine.vti", 128}}) {
+    SCOPED_TRACE(v.file);
+    const Dataset d = read_vti(data / v.file, {});
+    EXPECT_EQ(d.grid().dims, (Index3{256, 256, v.nz}));
+    EXPECT_EQ(d.grid().spacing, (Vec3{1, 1, 1}));
+    EXPECT_EQ(d.steps[0].name, "ImageFile");
+    EXPECT_EQ(d.steps[0].original_type, ScalarType::u8);
+    EXPECT_EQ(d.steps[0].stats.min, 0);
+    EXPECT_EQ(d.steps[0].stats.max, 255);
+  }
+  const Dataset mra = read_vti(data / "aneurysm_mra/aneurysm_mra.vti", {});
+  EXPECT_EQ(mra.grid().dims, (Index3{64, 64, 64}));
+  EXPECT_NEAR(mra.grid().spacing[0], 12.1746, 5e-5);
+  EXPECT_NEAR(mra.grid().spacing[1], 10.6349, 5e-5);
+  EXPECT_NEAR(mra.grid().spacing[2], 3.80952, 5e-6);
+  EXPECT_EQ(mra.steps[0].name, "mra");
+  EXPECT_EQ(mra.steps[0].original_type, ScalarType::i16);
+  EXPECT_EQ(mra.steps[0].stats.min, 0);
+  EXPECT_EQ(mra.steps[0].stats.max, 181);
+
+  const Dataset torso = read_vtu(data / "utah_torso/utah_torso.vtu", {});
+  EXPECT_EQ(torso.mesh().points.size(), 8278u);
+  EXPECT_EQ(torso.mesh().tets.size(), 51419u);
+  EXPECT_EQ(torso.steps[0].name, "voltage");
+  EXPECT_NEAR(torso.steps[0].original.min, -5058.86, 5e-3);
+  EXPECT_NEAR(torso.steps[0].original.max, 1780.35, 5e-3);
+  EXPECT_NEAR(torso.steps[0].original.mean, -1.25, 5e-3);
+  io::ReadOptions tissue;
+  tissue.array = "tissue";
+  const Dataset t = read_vtu(data / "utah_torso/utah_torso.vtu", tissue);
+  EXPECT_EQ(t.steps[0].association, Association::cell_averaged);
+  EXPECT_EQ(t.steps[0].original.min, 1);
+  EXPECT_EQ(t.steps[0].original.max, 9);
+
+  const std::vector<std::pair<const char*, double>> isabel{
+      {"02", 68.25}, {"03", 70.76}, {"30", 78.66}, {"48", 56.14}};
+  for (const auto& [step, max] : isabel) {
+    SCOPED_TRACE(step);
+    const Dataset d = read_vti(data / ("isabel/data/isabel_" + std::string(step) + ".vti"), {});
+    EXPECT_EQ(d.grid().dims, (Index3{125, 125, 25}));
+    EXPECT_NEAR(d.grid().spacing[0], 4.0080321286, 1e-9);
+    EXPECT_NEAR(d.grid().spacing[2], 4.0408163266, 1e-9);
+    EXPECT_EQ(d.steps[0].name, "velocityMag");
+    EXPECT_EQ(d.steps[0].original_type, ScalarType::f64);
+    EXPECT_EQ(d.steps[0].original.min, 0);
+    EXPECT_NEAR(d.steps[0].original.max, max, 5e-3);
+  }
+  const std::vector<std::pair<int, double>> fingers{{1, 76.76}, {10, 90.46}, {20, 100.29}};
+  for (const auto& [step, max] : fingers) {
+    char name[64];
+    std::snprintf(name, sizeof name, "viscous_fingers/run01/%03d_density_%03d_064_2.0.vti", step, step);
+    SCOPED_TRACE(name);
+    const Dataset d = read_vti(data / name, {});
+    EXPECT_EQ(d.grid().dims, (Index3{64, 64, 64}));
+    EXPECT_EQ(d.steps[0].stats.min, 0);
+    EXPECT_NEAR(d.steps[0].stats.max, max, 5e-3);
+  }
 }
 
 }  // namespace

@@ -6,6 +6,7 @@ target_sources(volsig_io PRIVATE
   vtk_xml.cpp
   vtk_pvd.cpp
   vtk_image_formats.cpp
+  vtk_slc.cpp
   vtk_plot3d.cpp
   vtk_writers.cpp
 )

@@ -1,0 +1,126 @@
+// SPDX-License-Identifier: MIT
+// volsig derive FILE -o out.vti|out.vtu: the derivative arrays, for ParaView or numpy.
+#include <chrono>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "cli_common.hpp"
+#include "stats_options.hpp"
+#include "volsig/error.hpp"
+#include "volsig/statistics.hpp"
+
+namespace volsig::cli {
+
+namespace {
+
+ScalarField array(std::string name, std::vector<float> values) {
+  ScalarField f;
+  f.name = std::move(name);
+  f.values = std::move(values);
+  update_stats(f);
+  return f;
+}
+
+}  // namespace
+
+void register_derive(CLI::App& app, const GlobalOptions& global) {
+  struct State {
+    std::vector<std::string> inputs;
+    InputOptions in;
+    StatsOptions stats;
+    std::size_t time = 0;
+    std::string output;
+    bool json = false;
+  };
+  auto st = std::make_shared<State>();
+  CLI::App* cmd = app.add_subcommand(
+      "derive", "Write f, the gradient, |∇f| and f'' as arrays (.vti for grids, .vtu for meshes)");
+  cmd->add_option("FILE", st->inputs, "Input file")->required();
+  add_input_options(cmd, st->in);
+  add_stats_options(cmd, st->stats);
+  cmd->add_option("--time", st->time, "Time step index (default 0)");
+  cmd->add_option("-o,--output", st->output, "Output .vti or .vtu")->required();
+  cmd->add_flag("--json", st->json, "Print a JSON summary");
+  cmd->callback([st, &global] {
+    const auto ext = std::filesystem::path(st->output).extension();
+    if (ext != ".vti" && ext != ".vtu")
+      throw Error("", "--output", "expected a .vti or .vtu file, which hold several arrays");
+    stats::DeriveRequest r;
+    int smooth = 0;
+    apply_stats_options(st->stats, r.gradient, r.second, r.k, r.neighbourhood, smooth);
+    r.smooth_levels = smooth;
+    r.time_step = st->time;
+    auto t0 = std::chrono::steady_clock::now();
+    Dataset data = read_input(st->inputs, st->in, global.quiet);
+    const double read_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    stats::DeriveResult res;
+    {
+      Progress p("computing derivatives", global.quiet);
+      res = stats::derive(data, r);
+    }
+    t0 = std::chrono::steady_clock::now();
+    // The output's main array is f as used (after smoothing); the rest ride along.
+    ScalarField main = data.steps[st->time];
+    main.values = res.values;
+    update_stats(main);
+    Dataset out{.geometry = std::move(data.geometry), .steps = {std::move(main)}, .source = data.source};
+    io::WriteOptions w;
+    auto& d = res.derivatives;
+    w.extra_arrays.push_back(array("gradient_x", std::move(d.gx)));
+    w.extra_arrays.push_back(array("gradient_y", std::move(d.gy)));
+    w.extra_arrays.push_back(array("gradient_z", std::move(d.gz)));
+    w.extra_arrays.push_back(array("gradmag", std::move(d.gradmag)));
+    if (!d.d2.empty()) w.extra_arrays.push_back(array("d2", std::move(d.d2)));
+    io::write(out, st->output, w);
+    const double write_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (st->json) {
+      nlohmann::json j{{"gradient", res.gradient},
+                       {"degenerate", d.degenerate},
+                       {"samples", out.sample_count()},
+                       {"timings",
+                        {{"read", read_s},
+                         {"smooth", res.timings.smooth},
+                         {"derivatives", res.timings.derivatives},
+                         {"write", write_s},
+                         {"compute", res.timings.compute()}}}};
+      std::cout << j.dump(2) << "\n";
+    } else if (!global.quiet) {
+      std::cerr << "volsig: wrote " << st->output << " (" << res.gradient
+                << (d.degenerate ? ", " + std::to_string(d.degenerate) + " degenerate neighbourhoods" : "")
+                << ")\n";
+    }
+  });
+}
+
+void register_smooth(CLI::App& app, const GlobalOptions& global) {
+  struct State {
+    std::vector<std::string> inputs;
+    InputOptions in;
+    int levels = 1;
+    std::size_t k = 32;
+    std::size_t time = 0;
+    std::string output;
+  };
+  auto st = std::make_shared<State>();
+  CLI::App* cmd = app.add_subcommand("smooth", "Gaussian smoothing, N levels (METHODS.md §3)");
+  cmd->add_option("FILE", st->inputs, "Input file")->required();
+  add_input_options(cmd, st->in);
+  cmd->add_option("--levels", st->levels, "Times the filter is applied")->capture_default_str();
+  cmd->add_option("--k", st->k, "Mesh neighbourhood size")->capture_default_str();
+  cmd->add_option("--time", st->time, "Time step index (default 0)");
+  cmd->add_option("-o,--output", st->output, "Output file")->required();
+  cmd->callback([st, &global] {
+    Dataset data = read_input(st->inputs, st->in, global.quiet);
+    ScalarField f = data.steps.at(std::min(st->time, data.steps.size() - 1));
+    {
+      Progress p("smoothing", global.quiet);
+      f.values = stats::smooth(data, st->time, st->levels, st->k);
+    }
+    update_stats(f);
+    Dataset out{.geometry = std::move(data.geometry), .steps = {std::move(f)}, .source = data.source};
+    io::write(out, st->output);
+    if (!global.quiet) std::cerr << "volsig: wrote " << st->output << "\n";
+  });
+}
+
+}  // namespace volsig::cli

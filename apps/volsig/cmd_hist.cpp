@@ -1,0 +1,156 @@
+// SPDX-License-Identifier: MIT
+// volsig hist FILE: value × |∇f| (and friends) histograms as pictures and raw counts.
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "cli_common.hpp"
+#include "stats_options.hpp"
+#include "volsig/error.hpp"
+#include "volsig/picture.hpp"
+#include "volsig/statistics.hpp"
+
+namespace volsig::cli {
+
+namespace {
+
+struct HistState {
+  std::vector<std::string> inputs;
+  InputOptions in;
+  StatsOptions stats;
+  std::string x = "value", y = "gradmag", z = "none";
+  std::string bins = "512x512";
+  std::string range_x, range_y, range_z;
+  std::optional<double> outlier;
+  std::optional<std::size_t> time;
+  bool all_steps = false;
+  std::string output, counts;
+  bool json = false;
+  bool linear = false;
+};
+
+stats::Measure measure(const std::string& name, const std::string& option) {
+  const auto m = stats::parse_measure(name);
+  if (!m) throw Error("", option, "unknown measure '" + name + "'");
+  return *m;
+}
+
+stats::HistogramRequest make_request(const HistState& st) {
+  stats::HistogramRequest r;
+  r.x = measure(st.x, "--x");
+  r.y = measure(st.y, "--y");
+  r.z = measure(st.z, "--z");
+  std::string b = st.bins;
+  for (char& c : b)
+    if (c == 'x' || c == 'X' || c == ',') c = ' ';
+  std::istringstream ss(b);
+  std::vector<int> bins;
+  for (int v; ss >> v;) bins.push_back(v);
+  if (bins.empty() || bins.size() > 3 || !ss.eof())
+    throw Error("", "--bins", "expected NX, NXxNY or NXxNYxNZ, got '" + st.bins + "'");
+  r.bins_x = bins[0];
+  r.bins_y = bins.size() > 1 ? bins[1] : bins[0];
+  r.bins_z = bins.size() > 2 ? bins[2] : 128;
+  r.range_x = hist::parse_range(st.range_x, "--range-x");
+  r.range_y = hist::parse_range(st.range_y, "--range-y");
+  r.range_z = hist::parse_range(st.range_z, "--range-z");
+  apply_stats_options(st.stats, r.gradient, r.second, r.k, r.neighbourhood, r.smooth_levels);
+  r.outlier_sigmas = st.outlier;
+  r.time_step = st.time;
+  r.all_steps = st.all_steps;
+  return r;
+}
+
+std::string title_of(const stats::HistogramRequest& r, const stats::HistogramResult& res,
+                     const std::string& file) {
+  std::string t = std::filesystem::path(file).filename().string() + ": " +
+                  res.histogram.axes[0].name;
+  for (std::size_t a = 1; a < res.histogram.axes.size(); ++a) t += " x " + res.histogram.axes[a].name;
+  if (!res.gradient.empty()) t += " (" + res.gradient + ")";
+  if (r.smooth_levels > 0) t += ", smoothed " + std::to_string(r.smooth_levels) + "x";
+  if (res.outliers > 0) t += ", " + std::to_string(res.outliers) + " outliers dropped";
+  return t;
+}
+
+nlohmann::json summary(const stats::HistogramResult& res, double read_s, double write_s) {
+  nlohmann::json j;
+  const auto& h = res.histogram;
+  j["samples"] = h.samples;
+  j["outliers"] = res.outliers;
+  j["degenerate"] = res.degenerate;
+  j["out_of_range"] = h.out_of_range;
+  j["nonfinite"] = h.nonfinite;
+  j["undefined_cov"] = res.undefined_cov;
+  j["axes"] = nlohmann::json::array();
+  j["bins"] = nlohmann::json::array();
+  for (const auto& a : h.axes) {
+    j["axes"].push_back(a.name);
+    j["bins"].push_back(a.bins);
+  }
+  j["range_x"] = {h.axes[0].min, h.axes[0].max};
+  j["range_y"] = h.axes.size() > 1 ? nlohmann::json{h.axes[1].min, h.axes[1].max} : nlohmann::json(nullptr);
+  if (h.axes.size() > 2) j["range_z"] = {h.axes[2].min, h.axes[2].max};
+  j["gradient"] = res.gradient;
+  j["fused"] = res.fused;
+  j["timings"] = {{"read", read_s},
+                  {"smooth", res.timings.smooth},
+                  {"derivatives", res.timings.derivatives},
+                  {"histogram", res.timings.histogram},
+                  {"write", write_s},
+                  {"compute", res.timings.compute()}};
+  return j;
+}
+
+}  // namespace
+
+void register_hist(CLI::App& app, const GlobalOptions& global) {
+  auto st = std::make_shared<HistState>();
+  CLI::App* cmd = app.add_subcommand("hist", "Histograms of value, |∇f|, f'' or CoV as pictures and counts");
+  cmd->add_option("FILE", st->inputs, "Input file, pattern or list of files (a time series)")->required();
+  add_input_options(cmd, st->in);
+  cmd->add_option("--x", st->x, "x axis: value, gradmag, d2 or cov")->capture_default_str();
+  cmd->add_option("--y", st->y, "y axis: gradmag, d2, cov, time or none (1D)")->capture_default_str();
+  cmd->add_option("--z", st->z, "z axis: d2 with --y gradmag for the histogram volume")->capture_default_str();
+  cmd->add_option("--bins", st->bins, "Bins per axis, e.g. 512x512 (at most 1024)")->capture_default_str();
+  cmd->add_option("--range-x", st->range_x, "x range: a:b, pLO:pHI (percentiles) or auto");
+  cmd->add_option("--range-y", st->range_y, "y range: a:b, pLO:pHI (percentiles) or auto");
+  cmd->add_option("--range-z", st->range_z, "z range: a:b, pLO:pHI (percentiles) or auto");
+  add_stats_options(cmd, st->stats);
+  cmd->add_option("--outlier", st->outlier, "Drop samples with | |∇f| − mean | > N standard deviations (e.g. 10)");
+  auto* t = cmd->add_option("--time", st->time, "Time step index (default 0)");
+  cmd->add_flag("--all-steps", st->all_steps, "Pool the samples of every time step")->excludes(t);
+  cmd->add_flag("--linear", st->linear, "Linear counts in the picture (default log(1 + count))");
+  cmd->add_option("-o,--output", st->output, "Picture (.png)")->required();
+  cmd->add_option("--counts", st->counts, "Also write the raw counts (.nrrd or .csv)");
+  cmd->add_flag("--json", st->json, "Print a JSON summary (samples, outliers, ranges, timings)");
+  cmd->callback([st, &global] {
+    if (std::filesystem::path(st->output).extension() != ".png")
+      throw Error("", "--output", "expected a .png file, got '" + st->output + "'");
+    const stats::HistogramRequest request = make_request(*st);
+    auto t0 = std::chrono::steady_clock::now();
+    const Dataset data = read_input(st->inputs, st->in, global.quiet);
+    const double read_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    stats::HistogramResult res;
+    {
+      Progress p("computing the histogram", global.quiet);
+      res = stats::compute_histogram(data, request);
+    }
+    t0 = std::chrono::steady_clock::now();
+    const picture::Image img = picture::render_histogram(
+        res.histogram, {.log_counts = !st->linear, .title = title_of(request, res, st->inputs.front())});
+    picture::write_png(img, st->output);
+    if (!st->counts.empty()) picture::write_counts(res.histogram, st->counts);
+    const double write_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (st->json)
+      std::cout << summary(res, read_s, write_s).dump(2) << "\n";
+    else if (!global.quiet)
+      std::cerr << "volsig: wrote " << st->output << " (" << res.histogram.samples << " samples"
+                << (res.outliers ? ", " + std::to_string(res.outliers) + " outliers dropped" : "")
+                << (res.degenerate ? ", " + std::to_string(res.degenerate) + " degenerate neighbourhoods" : "")
+                << ")\n";
+  });
+}
+
+}  // namespace volsig::cli

@@ -1,0 +1,68 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// Derivative estimators (METHODS.md §2): per sample ∇f, |∇f| and f'' (the second
+// directional derivative along ∇f), on regular grids and on tetrahedral meshes.
+// All multi-threaded (oneTBB) and deterministic for any thread count.
+#include <cstddef>
+#include <optional>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include "volsig/geometry.hpp"
+#include "volsig/neighbours.hpp"
+
+namespace volsig::deriv {
+
+// Gradient estimators. Grids: central differences (one-sided at borders), 3D Prewitt and
+// Sobel (27 points), least squares over the 6 and the 26 neighbours, weighted LS over the
+// 26 with w = 1/d (wls) and w = d_c/d (wls_dc). Meshes: LS / WLS over a neighbourhood.
+enum class Gradient { central, prewitt, sobel, ls6, ls26, wls, wls_dc, knn_ls, knn_wls, knn_wls_dc };
+// f'' estimators: 27-point Laplacian (grids), the gradient estimator applied twice
+// (f'' = ∇|∇f| · ∇f/|∇f|), and the Hessian path (f'' = gᵀHg/|g|²; grids: second-difference
+// stencils; meshes: quadratic LS fit). f'' = 0 where |∇f| = 0.
+enum class SecondDerivative { none, laplacian, twice, hessian };
+
+// The one registry of names (CLI choices, docs, server API all list from it).
+struct GradientInfo {
+  Gradient id;
+  std::string_view name;  // "central", "prewitt", ..., "knn-wls-dc"
+  bool for_grids;         // false: meshes only
+  std::string_view summary;
+};
+std::span<const GradientInfo> gradient_registry();
+std::optional<Gradient> parse_gradient(std::string_view name);
+std::string_view gradient_name(Gradient g);
+struct SecondDerivativeInfo {
+  SecondDerivative id;
+  std::string_view name;  // "laplacian", "twice", "hessian"
+  bool for_grids, for_meshes;
+  std::string_view summary;
+};
+std::span<const SecondDerivativeInfo> second_derivative_registry();
+std::optional<SecondDerivative> parse_second_derivative(std::string_view name);
+
+struct Derivatives {
+  std::vector<float> gx, gy, gz;  // ∇f per sample
+  std::vector<float> gradmag;     // |∇f|
+  std::vector<float> d2;          // f'' (empty when SecondDerivative::none)
+  std::size_t degenerate = 0;     // mesh neighbourhoods solved by pseudo-inverse
+};
+
+struct GridDerivativeOptions {
+  Gradient gradient = Gradient::prewitt;
+  SecondDerivative second = SecondDerivative::hessian;
+};
+// Throws volsig::Error for a mesh-only estimator or a size mismatch.
+Derivatives grid_derivatives(const GridGeometry& grid, std::span<const float> values,
+                             const GridDerivativeOptions& options);
+
+struct MeshDerivativeOptions {
+  Gradient gradient = Gradient::knn_wls;
+  SecondDerivative second = SecondDerivative::hessian;
+};
+// `neighbours` come from knn_neighbours / ring_neighbours over mesh.points.
+Derivatives mesh_derivatives(const TetMesh& mesh, std::span<const float> values,
+                             const Neighbours& neighbours, const MeshDerivativeOptions& options);
+
+}  // namespace volsig::deriv

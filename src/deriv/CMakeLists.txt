@@ -1,0 +1,15 @@
+# SPDX-License-Identifier: MIT
+add_library(volsig_deriv STATIC
+  registry.cpp
+  grid_gradient.cpp
+  grid_second.cpp
+  grid_smoothing.cpp
+  fused_histogram.cpp
+  neighbours.cpp
+  mesh_gradient.cpp
+  mesh_second.cpp
+  mesh_smoothing.cpp
+)
+target_include_directories(volsig_deriv PRIVATE ${PROJECT_SOURCE_DIR}/src
+  ${NANOFLANN_INCLUDE_DIR})
+target_link_libraries(volsig_deriv PUBLIC volsig_hist PRIVATE Eigen3::Eigen volsig_warnings)

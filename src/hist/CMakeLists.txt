@@ -1,0 +1,8 @@
+# SPDX-License-Identifier: MIT
+add_library(volsig_hist STATIC
+  range.cpp
+  histogram.cpp
+  outlier.cpp
+  time_stats.cpp
+)
+target_link_libraries(volsig_hist PUBLIC volsig_core PRIVATE volsig_warnings)

@@ -1,0 +1,222 @@
+// SPDX-License-Identifier: MIT
+// smoothing → derivatives → outlier filter → histogram (METHODS.md §2–§6).
+#include <chrono>
+#include <tuple>
+
+#include "volsig/error.hpp"
+#include "volsig/fused_histogram.hpp"
+#include "volsig/smoothing.hpp"
+#include "volsig/statistics.hpp"
+#include "volsig/time_stats.hpp"
+
+namespace volsig::stats {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+deriv::Gradient gradient_for(const Dataset& d, const std::optional<deriv::Gradient>& g) {
+  if (g) return *g;
+  return d.structured() ? deriv::Gradient::prewitt : deriv::Gradient::knn_wls;
+}
+
+// Mesh neighbourhoods and the mean edge, built once and shared by smoothing and every
+// derivative pass (issue 3: "built once and shared by every step that needs neighbours").
+class MeshContext {
+ public:
+  MeshContext(const Dataset& d, std::size_t k, deriv::NeighbourhoodKind kind)
+      : data_(d), k_(k), kind_(kind) {}
+  const deriv::Neighbours& neighbours() {
+    if (!neighbours_) {
+      const TetMesh& m = data_.mesh();
+      neighbours_ = kind_ == deriv::NeighbourhoodKind::knn
+                        ? deriv::knn_neighbours(m.points, k_)
+                        : deriv::ring_neighbours(m, kind_ == deriv::NeighbourhoodKind::ring1 ? 1 : 2);
+    }
+    return *neighbours_;
+  }
+  // Smoothing always averages over the k nearest neighbours (METHODS.md §3).
+  const deriv::Neighbours& smoothing_neighbours() {
+    if (kind_ == deriv::NeighbourhoodKind::knn) return neighbours();
+    if (!smoothing_) smoothing_ = deriv::knn_neighbours(data_.mesh().points, k_);
+    return *smoothing_;
+  }
+  double mean_edge() {
+    if (!mean_edge_) mean_edge_ = compute_edge_stats(data_.mesh()).mean;
+    return *mean_edge_;
+  }
+
+ private:
+  const Dataset& data_;
+  std::size_t k_;
+  deriv::NeighbourhoodKind kind_;
+  std::optional<deriv::Neighbours> neighbours_, smoothing_;
+  std::optional<double> mean_edge_;
+};
+
+std::vector<float> smoothed(const Dataset& d, std::size_t step, int levels, MeshContext& mesh) {
+  const auto& values = d.steps.at(step).values;
+  if (levels <= 0) return values;
+  if (d.structured()) return deriv::smooth_grid(d.grid(), values, {.levels = levels});
+  return deriv::smooth_mesh(d.mesh(), values, mesh.smoothing_neighbours(), mesh.mean_edge(),
+                            {.levels = levels});
+}
+
+deriv::Derivatives derivatives_of(const Dataset& d, std::span<const float> values,
+                                  deriv::Gradient g, deriv::SecondDerivative second,
+                                  MeshContext& mesh) {
+  if (d.structured()) return deriv::grid_derivatives(d.grid(), values, {.gradient = g, .second = second});
+  return deriv::mesh_derivatives(d.mesh(), values, mesh.neighbours(), {.gradient = g, .second = second});
+}
+
+void append(std::vector<float>& to, const std::vector<float>& from) {
+  to.insert(to.end(), from.begin(), from.end());
+}
+
+std::vector<std::size_t> steps_of(const Dataset& d, const HistogramRequest& r) {
+  std::vector<std::size_t> s;
+  if (r.all_steps)
+    for (std::size_t i = 0; i < d.steps.size(); ++i) s.push_back(i);
+  else
+    s.push_back(r.time_step.value_or(0));
+  return s;
+}
+
+// value × cov, 1D cov, and the time histogram: statistics over the steps.
+HistogramResult time_histograms(const Dataset& d, const HistogramRequest& r, MeshContext& mesh) {
+  HistogramResult out;
+  auto t0 = Clock::now();
+  std::vector<ScalarField> steps = d.steps;
+  if (r.smooth_levels > 0)
+    for (std::size_t s = 0; s < steps.size(); ++s) steps[s].values = smoothed(d, s, r.smooth_levels, mesh);
+  out.timings.smooth = since(t0);
+  t0 = Clock::now();
+  if (r.y == Measure::time) {
+    out.histogram = hist::time_histogram(steps, r.bins_x, r.range_x);
+  } else {
+    const hist::TimeStatistics ts = hist::time_statistics(steps);
+    out.undefined_cov = ts.undefined;
+    if (r.x == Measure::cov) {
+      out.histogram = hist::histogram({hist::make_axis("cov", r.bins_x, r.range_x, ts.cov)}, {ts.cov});
+    } else {
+      const hist::Axis ax = hist::make_axis("mean value", r.bins_x, r.range_x, ts.mean);
+      const hist::Axis ay = hist::make_axis("cov", r.bins_y, r.range_y, ts.cov);
+      out.histogram = hist::histogram({ax, ay}, {ts.mean, ts.cov});
+    }
+  }
+  out.timings.histogram = since(t0);
+  return out;
+}
+
+bool percentile(const hist::RangeSpec& r) { return r.kind == hist::RangeSpec::Kind::percentile; }
+
+}  // namespace
+
+HistogramResult compute_histogram(const Dataset& data, const HistogramRequest& r) {
+  r.validate(data);
+  MeshContext mesh(data, r.k, r.neighbourhood);
+  if (r.x == Measure::cov || r.y == Measure::cov || r.y == Measure::time)
+    return time_histograms(data, r, mesh);
+
+  HistogramResult out;
+  const deriv::Gradient g = gradient_for(data, r.gradient);
+  const bool need_d2 = r.x == Measure::d2 || r.y == Measure::d2 || r.z == Measure::d2;
+  const bool need_derivatives = need_d2 || r.x == Measure::gradmag || r.y == Measure::gradmag ||
+                                r.outlier_sigmas.has_value();
+  const std::vector<std::size_t> steps = steps_of(data, r);
+
+  // The fused one-pass path: grids, value × |∇f|, one step, nothing that needs the arrays.
+  if (data.structured() && r.allow_fused && steps.size() == 1 && r.x == Measure::value &&
+      r.y == Measure::gradmag && r.z == Measure::none && !r.outlier_sigmas &&
+      !percentile(r.range_x) && !percentile(r.range_y)) {
+    auto t0 = Clock::now();
+    const std::vector<float> values = smoothed(data, steps[0], r.smooth_levels, mesh);
+    out.timings.smooth = since(t0);
+    t0 = Clock::now();
+    out.histogram = deriv::grid_value_gradient_histogram(
+        data.grid(), values,
+        {.gradient = g, .bins_value = r.bins_x, .bins_gradmag = r.bins_y, .value_range = r.range_x,
+         .gradmag_range = r.range_y});
+    out.timings.histogram = since(t0);
+    out.gradient = deriv::gradient_name(g);
+    out.fused = true;
+    return out;
+  }
+
+  std::vector<float> value, gradmag, d2;
+  for (std::size_t s : steps) {
+    auto t0 = Clock::now();
+    std::vector<float> v = smoothed(data, s, r.smooth_levels, mesh);
+    out.timings.smooth += since(t0);
+    if (need_derivatives) {
+      t0 = Clock::now();
+      deriv::Derivatives dv = derivatives_of(data, v, g, need_d2 ? r.second : deriv::SecondDerivative::none, mesh);
+      out.timings.derivatives += since(t0);
+      out.degenerate += dv.degenerate;
+      append(gradmag, dv.gradmag);
+      append(d2, dv.d2);
+    }
+    append(value, v);
+  }
+  if (need_derivatives) out.gradient = deriv::gradient_name(g);
+
+  auto t0 = Clock::now();
+  hist::OutlierMask mask;
+  if (r.outlier_sigmas) {
+    mask = hist::outlier_mask(gradmag, *r.outlier_sigmas);
+    out.outliers = mask.dropped;
+  }
+  const auto array_of = [&](Measure m) -> const std::vector<float>& {
+    return m == Measure::value ? value : m == Measure::gradmag ? gradmag : d2;
+  };
+  std::vector<hist::Axis> axes;
+  std::vector<std::span<const float>> columns;
+  const std::tuple<Measure, int, const hist::RangeSpec*> specs[3] = {
+      {r.x, r.bins_x, &r.range_x}, {r.y, r.bins_y, &r.range_y}, {r.z, r.bins_z, &r.range_z}};
+  for (const auto& [m, bins, range] : specs) {
+    if (m == Measure::none) continue;
+    axes.push_back(hist::make_axis(measure_name(m), bins, *range, array_of(m), mask.excluded));
+    columns.emplace_back(array_of(m));
+  }
+  out.histogram = hist::histogram(axes, columns, mask.excluded);
+  out.timings.histogram = since(t0);
+  return out;
+}
+
+DeriveResult derive(const Dataset& data, const DeriveRequest& r) {
+  if (r.time_step >= data.steps.size())
+    throw Error("", "--time", "expected a step below " + std::to_string(data.steps.size()));
+  HistogramRequest check;
+  check.y = Measure::none;
+  check.gradient = r.gradient;
+  check.second = r.second;
+  check.k = r.k;
+  check.smooth_levels = r.smooth_levels;
+  check.validate(data);
+  if (!data.structured() && r.second == deriv::SecondDerivative::laplacian)
+    throw Error("", "--d2", "laplacian needs a grid; use twice or hessian on meshes");
+  MeshContext mesh(data, r.k, r.neighbourhood);
+  DeriveResult out;
+  auto t0 = Clock::now();
+  out.values = smoothed(data, r.time_step, r.smooth_levels, mesh);
+  out.timings.smooth = since(t0);
+  const deriv::Gradient g = gradient_for(data, r.gradient);
+  t0 = Clock::now();
+  out.derivatives = derivatives_of(data, out.values, g, r.second, mesh);
+  out.timings.derivatives = since(t0);
+  out.gradient = deriv::gradient_name(g);
+  return out;
+}
+
+std::vector<float> smooth(const Dataset& data, std::size_t step, int levels, std::size_t k) {
+  if (step >= data.steps.size())
+    throw Error("", "--time", "expected a step below " + std::to_string(data.steps.size()));
+  if (levels < 0 || levels > 100) throw Error("", "--levels", "expected 0 to 100 levels");
+  MeshContext mesh(data, k, deriv::NeighbourhoodKind::knn);
+  return smoothed(data, step, levels, mesh);
+}
+
+}  // namespace volsig::stats

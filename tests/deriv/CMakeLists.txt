@@ -1,0 +1,11 @@
+# SPDX-License-Identifier: MIT
+volsig_add_test(volsig_deriv_tests LIBS volsig_deriv volsig_synth SOURCES
+  test_grid_gradient.cpp
+  test_grid_second.cpp
+  test_grid_smoothing.cpp
+  test_fused_histogram.cpp
+  test_neighbours.cpp
+  test_mesh_gradient.cpp
+  test_mesh_second.cpp
+  test_mesh_smoothing.cpp
+)

@@ -1,0 +1,3 @@
+// SPDX-License-Identifier: MIT
+// PENDING: placeholder until written
+#include "support/test_support.hpp"
