@@ -4,3 +4,5 @@
 find_package(benchmark REQUIRED)
 add_executable(volsig_bench_io bench_io.cpp)
 target_link_libraries(volsig_bench_io PRIVATE volsig benchmark::benchmark volsig_warnings)
+add_executable(volsig_bench_mesh bench_mesh.cpp)
+target_link_libraries(volsig_bench_mesh PRIVATE volsig_deriv benchmark::benchmark volsig_warnings)

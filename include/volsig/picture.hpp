@@ -18,24 +18,31 @@ struct Rgb8 {
 // Viridis, sampled at t ∈ [0, 1] (clamped).
 Rgb8 viridis(double t);
 
-// An RGB8 image, rows top to bottom.
+// An RGB8 image, rows top to bottom. set/get throw volsig::Error outside the image (or
+// when rgb does not hold width × height pixels).
 struct Image {
   int width = 0, height = 0;
   std::vector<std::uint8_t> rgb;  // 3 bytes per pixel
   void set(int x, int y, Rgb8 c);
   Rgb8 get(int x, int y) const;
 };
+// A width × height image filled with one colour (throws on sizes ≤ 0).
+Image make_image(int width, int height, Rgb8 fill);
 // Draws text with the built-in 5×7 font (ASCII 32–126), scale × pixels per font pixel.
 void draw_text(Image& img, int x, int y, const std::string& text, Rgb8 colour, int scale = 1);
 int text_width(const std::string& text, int scale = 1);
+int text_height(int scale = 1);  // 7 font pixels
 
 struct HistogramPictureOptions {
   bool log_counts = true;  // log(1 + count); false: linear
   std::string title;       // printed above the plot
   int scale = 1;           // histogram bins → pixels (2D), for small bin counts
 };
-// 2D histograms: the bins as an image (x to the right, y upwards), axes labelled with names
-// and ranges, a colour bar. 1D histograms: a bar plot (log or linear counts).
+// 2D histograms: one pixel (× scale) per bin, x to the right, y upwards, on white margins
+// with axis names and ranges and a colour bar. Empty bins are black; bins with counts go
+// through viridis, so even a single count is visibly different from none. 1D histograms:
+// a bar plot (log or linear counts) with a line through the bar tops. 3D histograms: the
+// projection onto the first two axes (summed over the third), said in the title.
 Image render_histogram(const hist::Histogram& h, const HistogramPictureOptions& options = {});
 
 // Writes atomically (PNG through libpng).

@@ -12,15 +12,20 @@
 namespace volsig::hist {
 
 // E = Σ s_t / n, Var = Σ s_t² / n − E², Cv = sqrt(Var) / E. Where E = 0 the CoV is
-// undefined: cov is NaN there and the sample is counted in `undefined`.
+// undefined: cov is NaN there and the sample is counted in `undefined`. A sample with a
+// NaN/Inf value at some step has NaN statistics and is counted in `nonfinite` instead.
+// Var is clamped at 0 (the formula can round slightly below it for constant series).
+// Throws volsig::Error when there are no steps or the steps differ in length.
 struct TimeStatistics {
   std::vector<float> mean, variance, cov;
   std::uint64_t undefined = 0;
+  std::uint64_t nonfinite = 0;
 };
 TimeStatistics time_statistics(const std::vector<ScalarField>& steps);
 
 // One 1D value histogram per step, stacked as rows (axes: value, time). All rows share
-// one value axis resolved over every step.
+// one value axis resolved over every step. The time axis has one bin per step, over
+// [-0.5, steps - 0.5], so that bin t is step t and centre(t) == t.
 Histogram time_histogram(const std::vector<ScalarField>& steps, int bins, const RangeSpec& range);
 
 // "Statistically static" when the time histogram's rows barely change: the measure is the

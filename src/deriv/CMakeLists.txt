@@ -13,3 +13,4 @@ add_library(volsig_deriv STATIC
 target_include_directories(volsig_deriv PRIVATE ${PROJECT_SOURCE_DIR}/src
   ${NANOFLANN_INCLUDE_DIR})
 target_link_libraries(volsig_deriv PUBLIC volsig_hist PRIVATE Eigen3::Eigen volsig_warnings)
+target_sources(volsig_deriv PRIVATE grid_stencil_tables.cpp)

@@ -3,6 +3,7 @@
 // Internal to the mesh derivative files: the per-sample least-squares fits on the
 // differences to a sample's neighbours (METHODS.md §2 "Unstructured grids"), shared by
 // mesh_gradient.cpp (linear fit, ∇f) and mesh_second.cpp (f'': twice and Hessian).
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -35,11 +36,56 @@ struct ClosestOverDistanceWeight {
   static double weight(double d, double dc) { return dc / d; }
 };
 
-// The inputs of every fit: the sample positions and their neighbourhoods.
+// The inputs of every fit: the sample positions, their neighbourhoods, and the order in
+// which samples are visited (a permutation from locality_order; each sample's result is
+// independent of it, only the memory traffic changes).
 struct FitInput {
   const std::vector<Vec3>& points;
   const Neighbours& neighbours;
+  std::span<const std::uint32_t> order;
 };
+
+// The samples sorted along a Morton (Z-order) curve over the bounding box, ties by index:
+// consecutive samples then share most of their neighbours in cache. On 10⁶ points in
+// random order this halves the cost of a fit (docs/PERFORMANCE.md).
+std::vector<std::uint32_t> locality_order(const std::vector<Vec3>& points);
+
+// One sample's usable neighbourhood: offsets u_j = (p_j − p_i)/s and differences
+// y_j = f_j − f_i, with s the mean distance of the non-duplicate neighbours (scaling keeps
+// the normal matrices near unit size whatever the mesh's units, METHODS.md §2), the
+// scaled distances and the scaled closest distance dc.
+struct Neighbourhood {
+  std::vector<double> ux, uy, uz, y, d;
+  double scale = 1.0;
+  double dc = 1.0;
+  std::size_t size() const { return y.size(); }
+};
+
+inline void gather(const FitInput& in, std::span<const float> values, std::size_t i,
+                   Neighbourhood& nb) {
+  nb.ux.clear(), nb.uy.clear(), nb.uz.clear(), nb.y.clear(), nb.d.clear();
+  const Vec3& p0 = in.points[i];
+  const double f0 = values[i];
+  double sum = 0.0, closest = 0.0;
+  for (std::uint32_t j : in.neighbours.of(i)) {
+    const double x = in.points[j][0] - p0[0], y = in.points[j][1] - p0[1],
+                 z = in.points[j][2] - p0[2];
+    const double dist = std::sqrt(x * x + y * y + z * z);
+    if (dist == 0.0) continue;  // a duplicate point: skipped (see the weights above)
+    nb.ux.push_back(x), nb.uy.push_back(y), nb.uz.push_back(z);
+    nb.y.push_back(static_cast<double>(values[j]) - f0);
+    nb.d.push_back(dist);
+    sum += dist;
+    closest = nb.d.size() == 1 ? dist : std::min(closest, dist);
+  }
+  if (nb.d.empty()) return;
+  nb.scale = sum / static_cast<double>(nb.d.size());
+  const double inv = 1.0 / nb.scale;
+  for (std::size_t a = 0; a < nb.d.size(); ++a) {
+    nb.ux[a] *= inv, nb.uy[a] *= inv, nb.uz[a] *= inv, nb.d[a] *= inv;
+  }
+  nb.dc = closest * inv;
+}
 
 // Per-sample linear LS / WLS gradient of `values` (METHODS.md §2) written to gx, gy, gz
 // (sized by the caller); flags[i] |= 1 where sample i was solved by pseudo-inverse.

@@ -53,6 +53,7 @@ class OrderedResultSet {
 
   bool addPoint(double d2, std::uint32_t i) {
     if (i == self_) return true;
+    if (capacity_ == 0) return true;
     if (full() && !less(d2, i, dist2_[count_ - 1], index_[count_ - 1])) return true;
     std::size_t pos = full() ? count_ - 1 : count_;
     while (pos > 0 && less(d2, i, dist2_[pos - 1], index_[pos - 1])) {
@@ -71,7 +72,7 @@ class OrderedResultSet {
   // worst, so that points tying with it reach addPoint (which decides by index) and
   // rounding in the branch bounds cannot prune a tying point.
   double worstDist() const {
-    if (!full()) return std::numeric_limits<double>::max();
+    if (!full() || count_ == 0) return std::numeric_limits<double>::max();
     const double worst = dist2_[count_ - 1];
     return worst > 0.0 ? worst * (1.0 + 1e-12) : std::numeric_limits<double>::denorm_min();
   }
@@ -174,9 +175,15 @@ Neighbours knn_neighbours(const std::vector<Vec3>& points, std::size_t k) {
 
   const PointCloud cloud{points};
   const KdTree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(kLeafSize));
+  // Queries run in the tree's leaf order (vAcc), so that consecutive queries walk the
+  // same nodes and points: on 10⁶ random points this is several times faster than the
+  // input order, whose neighbours are scattered over memory. Each row is still written
+  // at its own point's place, so the order does not show in the result.
+  const std::vector<std::uint32_t>& order = tree.vAcc;
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 256), [&](const auto& r) {
     std::vector<double> dist2(kk);
-    for (std::size_t i = r.begin(); i != r.end(); ++i) {
+    for (std::size_t pos = r.begin(); pos != r.end(); ++pos) {
+      const std::size_t i = order[pos];
       std::uint32_t* row = nb.index.data() + i * kk;
       OrderedResultSet result(static_cast<std::uint32_t>(i), kk, row, dist2.data());
       tree.findNeighbors(result, points[i].data(), nanoflann::SearchParams());

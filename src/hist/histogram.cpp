@@ -1,2 +1,196 @@
 // SPDX-License-Identifier: MIT
-// PENDING: placeholder until implemented
+// Histogram accumulation (METHODS.md §5). Samples are split into contiguous chunks; each
+// chunk counts into its own local array (uint32: a chunk is shorter than 2^31 samples) and
+// the arrays are added bin by bin in chunk order. Counts are integers, so the result is
+// exact and the same for any thread count. When local arrays would not fit the memory
+// budget (large 3D histograms, sparse anyway), the chunks add into the shared array with
+// relaxed atomic increments instead: also exact.
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <cmath>
+#include <numeric>
+#include <utility>
+
+#include "binning.hpp"
+#include "volsig/error.hpp"
+#include "volsig/histogram.hpp"
+
+namespace volsig::hist {
+
+namespace {
+
+constexpr std::size_t kMinChunk = 1 << 16;             // samples: below this, threads don't pay
+constexpr std::size_t kMaxChunk = std::size_t{1} << 31;  // keeps uint32 local counts safe
+constexpr std::size_t kLocalBudgetBytes = std::size_t{256} << 20;  // all local arrays together
+
+struct Tally {
+  std::uint64_t out_of_range = 0, nonfinite = 0, excluded = 0;
+};
+
+// The per-sample classification for D axes, resolved once per call (STYLE.md habit 2).
+template <int D>
+struct Classifier {
+  std::array<detail::Binning, D> axes;
+  std::array<const float*, D> cols;
+  std::array<std::size_t, D> stride;
+  const std::uint8_t* mask;  // may be null
+
+  // Flat bin index, or -1 after counting the sample's category in t.
+  std::ptrdiff_t operator()(std::size_t i, Tally& t) const {
+    if (mask != nullptr && mask[i] != 0) {
+      ++t.excluded;
+      return -1;
+    }
+    std::array<float, D> v;
+    bool finite = true;
+    for (int a = 0; a < D; ++a) {
+      v[a] = cols[a][i];
+      finite = finite && std::isfinite(v[a]);
+    }
+    if (!finite) {
+      ++t.nonfinite;
+      return -1;
+    }
+    std::ptrdiff_t flat = 0;
+    for (int a = 0; a < D; ++a) {
+      const int b = axes[a](v[a]);
+      if (b < 0) {
+        ++t.out_of_range;
+        return -1;
+      }
+      flat += static_cast<std::ptrdiff_t>(b) * static_cast<std::ptrdiff_t>(stride[a]);
+    }
+    return flat;
+  }
+};
+
+template <int D>
+Classifier<D> make_classifier(const std::vector<Axis>& axes,
+                              const std::vector<std::span<const float>>& data,
+                              std::span<const std::uint8_t> excluded) {
+  const auto binnings = [&]<std::size_t... I>(std::index_sequence<I...>) {
+    return std::array<detail::Binning, D>{detail::Binning(axes[I])...};
+  }(std::make_index_sequence<D>{});
+  Classifier<D> c{.axes = binnings, .cols = {}, .stride = {},
+                  .mask = excluded.empty() ? nullptr : excluded.data()};
+  std::size_t stride = 1;
+  for (int a = 0; a < D; ++a) {
+    c.cols[a] = data[a].data();
+    c.stride[a] = stride;
+    stride *= static_cast<std::size_t>(axes[a].bins);
+  }
+  return c;
+}
+
+template <int D>
+void accumulate(const Classifier<D>& classify, std::size_t n, Histogram& h) {
+  const std::size_t nbins = h.counts.size();
+  const auto threads = static_cast<std::size_t>(std::max(1, tbb::this_task_arena::max_concurrency()));
+  std::size_t chunks = std::clamp<std::size_t>(n / kMinChunk, 1, threads);
+  chunks = std::max(chunks, (n + kMaxChunk - 1) / kMaxChunk);
+  const std::size_t len = (n + chunks - 1) / std::max<std::size_t>(chunks, 1);
+  std::vector<Tally> tallies(chunks);
+  const auto range_of = [&](std::size_t k) {
+    return std::pair{std::min(n, k * len), std::min(n, (k + 1) * len)};
+  };
+
+  if (chunks == 1) {  // small input: one pass straight into the result
+    for (std::size_t i = 0; i < n; ++i)
+      if (const auto f = classify(i, tallies[0]); f >= 0) ++h.counts[static_cast<std::size_t>(f)];
+  } else if (chunks * nbins * sizeof(std::uint32_t) <= kLocalBudgetBytes) {
+    std::vector<std::vector<std::uint32_t>> local(chunks);
+    tbb::parallel_for(std::size_t{0}, chunks, [&](std::size_t k) {
+      local[k].assign(nbins, 0);
+      std::uint32_t* c = local[k].data();
+      const auto [begin, end] = range_of(k);
+      for (std::size_t i = begin; i < end; ++i)
+        if (const auto f = classify(i, tallies[k]); f >= 0) ++c[f];
+    });
+    // Merge bin blocks in parallel, chunks in fixed order within each bin.
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nbins, 4096), [&](const auto& r) {
+      for (std::size_t k = 0; k < chunks; ++k) {
+        const std::uint32_t* c = local[k].data();
+        for (std::size_t b = r.begin(); b != r.end(); ++b) h.counts[b] += c[b];
+      }
+    });
+  } else {
+    tbb::parallel_for(std::size_t{0}, chunks, [&](std::size_t k) {
+      const auto [begin, end] = range_of(k);
+      for (std::size_t i = begin; i < end; ++i)
+        if (const auto f = classify(i, tallies[k]); f >= 0)
+          std::atomic_ref<std::uint64_t>(h.counts[static_cast<std::size_t>(f)])
+              .fetch_add(1, std::memory_order_relaxed);
+    });
+  }
+  for (const auto& t : tallies) {
+    h.out_of_range += t.out_of_range;
+    h.nonfinite += t.nonfinite;
+    h.excluded += t.excluded;
+  }
+  h.samples = n - h.out_of_range - h.nonfinite - h.excluded;
+}
+
+void validate(const std::vector<Axis>& axes, const std::vector<std::span<const float>>& data,
+              std::span<const std::uint8_t> excluded) {
+  if (axes.empty() || axes.size() > 3)
+    throw Error("", "histogram", "needs 1 to 3 axes, got " + std::to_string(axes.size()));
+  if (data.size() != axes.size())
+    throw Error("", "histogram", "one data array per axis is needed");
+  for (std::size_t a = 0; a < axes.size(); ++a) {
+    const Axis& ax = axes[a];
+    if (ax.bins < 1 || ax.bins > kMaxBins)
+      throw Error("", ax.name, "bins must be in 1.." + std::to_string(kMaxBins));
+    if (!(std::isfinite(ax.min) && std::isfinite(ax.max) && ax.min < ax.max))
+      throw Error("", ax.name, "axis range needs finite min < max");
+    if (data[a].size() != data[0].size())
+      throw Error("", ax.name, "data arrays differ in length");
+  }
+  if (!excluded.empty() && excluded.size() != data[0].size())
+    throw Error("", "histogram", "exclusion mask length differs from the data's");
+}
+
+}  // namespace
+
+Histogram histogram(const std::vector<Axis>& axes, const std::vector<std::span<const float>>& data,
+                    std::span<const std::uint8_t> excluded) {
+  validate(axes, data, excluded);
+  Histogram h;
+  h.axes = axes;
+  std::size_t nbins = 1;
+  for (const auto& a : axes) nbins *= static_cast<std::size_t>(a.bins);
+  h.counts.assign(nbins, 0);
+  const std::size_t n = data[0].size();
+  switch (axes.size()) {
+    case 1: accumulate(make_classifier<1>(axes, data, excluded), n, h); break;
+    case 2: accumulate(make_classifier<2>(axes, data, excluded), n, h); break;
+    default: accumulate(make_classifier<3>(axes, data, excluded), n, h); break;
+  }
+  return h;
+}
+
+std::uint64_t Histogram::at(int x, int y, int z) const {
+  const int nx = axes.empty() ? 0 : axes[0].bins;
+  const int ny = axes.size() > 1 ? axes[1].bins : 1;
+  const int nz = axes.size() > 2 ? axes[2].bins : 1;
+  if (x < 0 || x >= nx || y < 0 || y >= ny || z < 0 || z >= nz)
+    throw Error("", "histogram", "bin (" + std::to_string(x) + ", " + std::to_string(y) + ", " +
+                                     std::to_string(z) + ") is outside the histogram");
+  return counts[static_cast<std::size_t>(x) +
+                static_cast<std::size_t>(nx) *
+                    (static_cast<std::size_t>(y) + static_cast<std::size_t>(ny) * static_cast<std::size_t>(z))];
+}
+
+std::uint64_t Histogram::max_count() const {
+  return counts.empty() ? 0 : *std::max_element(counts.begin(), counts.end());
+}
+
+std::uint64_t Histogram::total() const {
+  return std::accumulate(counts.begin(), counts.end(), std::uint64_t{0});
+}
+
+}  // namespace volsig::hist

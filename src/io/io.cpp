@@ -122,9 +122,10 @@ Reader sniff(const fs::path& path, const std::string& file) {
   // SLC's magic is a line holding only 11111 (a tet .off could start "11111 4000").
   if (starts_with(h, "11111") && h.find_first_not_of(" \t\r", 5) == h.find('\n'))
     return detail::read_slc;
-  if (starts_with(t, "OFF") || starts_with(t, "COFF") || starts_with(t, "NOFF"))
-    throw Error(file, "", "a Geomview surface OFF file; volsig reads volumes and "
-                          "tetrahedral meshes (the .off of volume renderers has no keyword)");
+  // read_off takes an optional OFF/TOFF keyword line and refuses Geomview's surface
+  // OFF with a message saying so.
+  if (starts_with(t, "OFF\n") || starts_with(t, "OFF\r") || starts_with(t, "TOFF"))
+    return detail::read_off;
   if (looks_like_tet_off(h)) return detail::read_off;
   return nullptr;
 }

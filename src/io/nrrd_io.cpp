@@ -12,6 +12,7 @@
 #include <teem/nrrd.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <memory>
@@ -19,6 +20,11 @@
 #include <optional>
 #include <string>
 #include <vector>
+
+#if defined(__SANITIZE_ADDRESS__) && __has_include(<sanitizer/lsan_interface.h>)
+#include <sanitizer/lsan_interface.h>
+#define VOLSIG_LSAN 1
+#endif
 
 #include "io/convert.hpp"
 #include "io/formats.hpp"
@@ -29,9 +35,30 @@ namespace volsig::io::detail {
 
 namespace {
 
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  return buf;
+}
+
 // Teem keeps process-wide state (biff's message stacks, nrrdStateVerboseIO), so calls
 // into it are serialised; the float conversion is cheap next to the file I/O.
 std::mutex g_teem_mutex;
+
+// Teem 1.12's gzip decoder returns from its error paths without closing its zlib state
+// (_nrrdGzOpen's buffers, ~24-56 KB per corrupt stream). That cannot be fixed from here,
+// so under LeakSanitizer the allocations made inside nrrdLoad are not leak-checked;
+// everything volsig allocates still is.
+int load(Nrrd* n, const std::string& file, NrrdIoState* nio) {
+#ifdef VOLSIG_LSAN
+  __lsan_disable();
+#endif
+  const int rc = nrrdLoad(n, file.c_str(), nio);
+#ifdef VOLSIG_LSAN
+  __lsan_enable();
+#endif
+  return rc;
+}
 
 struct NrrdNuker {
   void operator()(Nrrd* n) const { nrrdNuke(n); }
@@ -86,7 +113,13 @@ BiffText take_biff() {
     out.message = msg;
     break;
   }
-  if (out.message.empty()) out.message = text.empty() ? "Teem could not read it" : text;
+  if (out.message.empty()) out.message = "Teem could not read it";
+  for (char& c : out.message)  // Teem echoes header text, which may hold any byte
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+  // Checks made after parsing (e.g. "type (float) and encoding (raw) require endian
+  // info") name their field only in the text.
+  for (const char* key : {"endian", "encoding", "dimension", "sizes", "type"})
+    if (out.field.empty() && out.message.find(key) != std::string::npos) out.field = key;
   if (out.field.empty()) {
     const bool data = text.find("_nrrdEncoding") != std::string::npos ||
                       out.message.find("data") != std::string::npos;
@@ -166,7 +199,7 @@ GridGeometry header_geometry(const Nrrd* n, const std::string& file) {
     if (std::isnan(s)) continue;  // not given: unit spacing
     if (!(std::isfinite(s) && s > 0))
       throw Error(file, "spacings",
-                  "expected a positive spacing on every axis, got " + std::to_string(s) +
+                  "expected a positive spacing on every axis, got " + num(s) +
                       " on axis " + std::to_string(a));
     g.spacing[a] = s;
   }
@@ -206,7 +239,7 @@ Dataset read_nrrd(const fs::path& path, const ReadOptions& options) {
     NrrdPtr header(nrrdNew());
     IoPtr nio(nrrdIoStateNew());
     nio->skipData = AIR_TRUE;
-    if (nrrdLoad(header.get(), file.c_str(), nio.get()) != 0)
+    if (load(header.get(), file, nio.get()) != 0)
       throw_biff(file, "cannot read the NRRD header");
     check_header(header.get(), file, options);
     header_geometry(header.get(), file);
@@ -214,7 +247,7 @@ Dataset read_nrrd(const fs::path& path, const ReadOptions& options) {
 
   // Phase 2: the data.
   NrrdPtr n(nrrdNew());
-  if (nrrdLoad(n.get(), file.c_str(), nullptr) != 0) throw_biff(file, "cannot read the NRRD data");
+  if (load(n.get(), file, nullptr) != 0) throw_biff(file, "cannot read the NRRD data");
   const ScalarType type = check_header(n.get(), file, options);  // same file, re-checked
   Dataset data;
   GridGeometry g = header_geometry(n.get(), file);

@@ -11,7 +11,9 @@
 //   i j k l                 (ntets lines, 0-based point indices)
 //
 // Those readers accept any whitespace; volsig parses line by line so that an error can
-// name its line, and allows only blank lines besides (CR-LF line ends are fine). Sizes
+// name its line, and allows only blank lines besides (CR-LF line ends are fine) and, as
+// a leniency of its own, a first line holding just the keyword "OFF" or "TOFF" (some
+// converters add one). Geomview's "nv nf ne" count line is recognised and refused. Sizes
 // are checked against options.max_samples and against the file size before any vector
 // is sized: every point or tet line needs at least 8 bytes ("0 0 0 0\n").
 #include <array>
@@ -73,8 +75,12 @@ bool parse(std::string_view s, T& out) {
   return ec == std::errc() && p == end;
 }
 
+// A token echoed into a one-line message: at most 40 bytes, non-ASCII/control as '?'.
 std::string quoted(std::string_view s) {
-  return "\"" + std::string(s.substr(0, 40)) + (s.size() > 40 ? "…" : "") + "\"";
+  std::string out = "\"";
+  for (const char c : s.substr(0, 40))
+    out += (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f) ? '?' : c;
+  return out + (s.size() > 40 ? "…\"" : "\"");
 }
 
 }  // namespace
@@ -91,7 +97,14 @@ Dataset read_off(const fs::path& path, const ReadOptions& options) {
   LineReader lines(path, file);
   std::vector<std::string_view> tok;
   if (!lines.next(tok)) throw Error(file, "", "no content, expected \"npoints ntets\"");
+  const bool keyword = tok.size() == 1 && (tok[0] == "OFF" || tok[0] == "TOFF");
+  if (keyword && !lines.next(tok))
+    throw Error(file, "", "nothing after the keyword, expected \"npoints ntets\"");
   std::uint64_t np = 0, nt = 0;
+  if (keyword && tok.size() == 3)
+    throw Error(file, lines.where(),
+                "three counts \"nv nf ne\": a Geomview surface OFF file; volsig reads "
+                "tetrahedral meshes (\"npoints ntets\")");
   if (tok.size() != 2 || !parse(tok[0], np) || !parse(tok[1], nt))
     throw Error(file, lines.where(),
                 "expected \"npoints ntets\" (two non-negative integers; volsig reads the "

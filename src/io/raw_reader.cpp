@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -18,8 +19,16 @@
 namespace volsig::io::detail {
 
 namespace {
-constexpr std::size_t kChunkBytes = std::size_t{4} << 20;  // 4 MiB, a multiple of 8
+
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  return buf;
 }
+
+constexpr std::size_t kChunkBytes = std::size_t{4} << 20;  // 4 MiB, a multiple of 8
+
+}  // namespace
 
 Dataset read_raw(const fs::path& path, const RawLayout& layout, const ReadOptions& options) {
   const std::string file = path.string();
@@ -30,7 +39,7 @@ Dataset read_raw(const fs::path& path, const RawLayout& layout, const ReadOption
     if (!(std::isfinite(layout.spacing[a]) && layout.spacing[a] > 0))
       throw Error(file, "spacing",
                   "expected a positive spacing on every axis, got " +
-                      std::to_string(layout.spacing[a]) + " on axis " + std::to_string(a));
+                      num(layout.spacing[a]) + " on axis " + std::to_string(a));
   const std::uint64_t count = checked_product(layout.dims[0], layout.dims[1], layout.dims[2],
                                               options.max_samples, file, "dims");
   const std::uint64_t type_size = scalar_type_size(layout.type);

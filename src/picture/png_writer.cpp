@@ -1,2 +1,85 @@
 // SPDX-License-Identifier: MIT
-// PENDING: placeholder until implemented
+// PNG output through libpng, RGB8, written to a temporary beside the target and renamed
+// into place only when complete (volsig::AtomicFile): a failed write leaves no file.
+//
+// libpng reports errors by calling our error function, which must not return: it records
+// the message and longjmps back to the setjmp in encode(). C++ objects with destructors
+// must not live between setjmp and longjmp, so encode() is a plain C-style function with
+// only trivial locals; the C++ side (paths, errors, AtomicFile) stays in write_png().
+#include <png.h>
+
+#include <cerrno>
+#include <csetjmp>
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+#include "volsig/atomic_file.hpp"
+#include "volsig/error.hpp"
+#include "volsig/picture.hpp"
+
+namespace volsig::picture {
+
+namespace {
+
+struct PngErrors {
+  char message[256];
+};
+
+void on_error(png_structp png, png_const_charp msg) {
+  auto* errors = static_cast<PngErrors*>(png_get_error_ptr(png));
+  std::snprintf(errors->message, sizeof errors->message, "%s", msg != nullptr ? msg : "libpng error");
+  png_longjmp(png, 1);
+}
+
+void on_warning(png_structp, png_const_charp) {}  // library code never prints (STYLE.md 7)
+
+// Encodes img into an open file; false with errors->message set on failure.
+bool encode(std::FILE* file, const Image* img, PngErrors* errors) {
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, errors, on_error, on_warning);
+  if (png == nullptr) {
+    std::snprintf(errors->message, sizeof errors->message, "cannot create the libpng writer");
+    return false;
+  }
+  png_infop info = png_create_info_struct(png);
+  if (info == nullptr) {
+    png_destroy_write_struct(&png, nullptr);
+    std::snprintf(errors->message, sizeof errors->message, "cannot create the libpng info");
+    return false;
+  }
+  if (setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, &info);
+    return false;
+  }
+  png_init_io(png, file);
+  png_set_IHDR(png, info, static_cast<png_uint_32>(img->width), static_cast<png_uint_32>(img->height),
+               8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
+               PNG_FILTER_TYPE_DEFAULT);
+  png_write_info(png, info);
+  const std::size_t stride = 3 * static_cast<std::size_t>(img->width);
+  for (int y = 0; y < img->height; ++y)
+    png_write_row(png, img->rgb.data() + static_cast<std::size_t>(y) * stride);
+  png_write_end(png, info);
+  png_destroy_write_struct(&png, &info);
+  return true;
+}
+
+}  // namespace
+
+void write_png(const Image& img, const std::filesystem::path& path) {
+  const std::string name = path.string();
+  if (img.width <= 0 || img.height <= 0 ||
+      img.rgb.size() != 3 * static_cast<std::size_t>(img.width) * static_cast<std::size_t>(img.height))
+    throw Error(name, "", "image is empty or its pixel buffer does not match its size");
+  AtomicFile out(path);
+  std::FILE* file = std::fopen(out.temporary().c_str(), "wb");
+  if (file == nullptr) throw Error(name, "", std::string("cannot open for writing: ") + std::strerror(errno));
+  PngErrors errors{};
+  const bool ok = encode(file, &img, &errors);
+  const bool closed = std::fclose(file) == 0;
+  if (!ok) throw Error(name, "", std::string("PNG write failed: ") + errors.message);
+  if (!closed) throw Error(name, "", std::string("cannot finish writing: ") + std::strerror(errno));
+  out.commit();
+}
+
+}  // namespace volsig::picture

@@ -50,6 +50,10 @@ std::vector<Broken> corpus() {
       {"zero_spacing.nrrd", nrrd_header(ok_fields + "spacings: 1 0 1") + std::string(64, 'x'), "spacing"},
       {"absurd.nrrd", nrrd_header("type: float\ndimension: 3\nsizes: 100000 100000 100000\nencoding: raw") + "xx",
        ""},
+      {"absurd.vtu",
+       "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\">\n<UnstructuredGrid>\n"
+       "<Piece NumberOfPoints=\"100000000000\" NumberOfCells=\"1\">\n</Piece></UnstructuredGrid></VTKFile>\n",
+       "NumberOfPoints"},
       {"absurd.off", "1000000000 2000000000\n0 0 0 1\n", ""},
       {"garbage.nrrd", garbage(4096, 1), ""},
       {"garbage.vtk", garbage(4096, 2), ""},

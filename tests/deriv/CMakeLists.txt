@@ -9,3 +9,4 @@ volsig_add_test(volsig_deriv_tests LIBS volsig_deriv volsig_synth SOURCES
   test_mesh_second.cpp
   test_mesh_smoothing.cpp
 )
+target_link_libraries(volsig_deriv_tests PRIVATE volsig_io)

@@ -1,3 +1,136 @@
 // SPDX-License-Identifier: MIT
-// PENDING: placeholder until written
+// The fused value × |∇f| histogram: bin for bin the counts of grid_derivatives +
+// hist::histogram (two implementations cross-checked, STYLE.md habit 8), its automatic
+// [0, max |∇f|] range, the blurred sphere's arc (METHODS.md §9), determinism.
+#include <tbb/global_control.h>
+
+#include <cmath>
+#include <limits>
+
+#include "deriv/grid_fields.hpp"
 #include "support/test_support.hpp"
+#include "volsig/error.hpp"
+#include "volsig/fused_histogram.hpp"
+#include "volsig/synth.hpp"
+
+namespace volsig::test {
+namespace {
+
+using deriv::Gradient;
+
+// The non-fused path over the fused result's own axes.
+hist::Histogram reference(const GridGeometry& g, const std::vector<float>& v, Gradient e,
+                          const std::vector<hist::Axis>& axes, std::span<const std::uint8_t> mask = {}) {
+  const auto d = deriv::grid_derivatives(g, v, {.gradient = e, .second = deriv::SecondDerivative::none});
+  return hist::histogram(axes, {v, d.gradmag}, mask);
+}
+
+void expect_same(const hist::Histogram& a, const hist::Histogram& b, const std::string& what) {
+  EXPECT_EQ(a.counts, b.counts) << what;
+  EXPECT_EQ(a.samples, b.samples) << what;
+  EXPECT_EQ(a.out_of_range, b.out_of_range) << what;
+  EXPECT_EQ(a.nonfinite, b.nonfinite) << what;
+  EXPECT_EQ(a.excluded, b.excluded) << what;
+}
+
+TEST(FusedHistogram, MatchesNonFusedPathOnTheSphere) {
+  const Dataset ds = synth::sphere_grid({}, 80);
+  const auto& v = ds.steps[0].values;
+  for (const Gradient e : {Gradient::prewitt, Gradient::central, Gradient::wls}) {
+    const auto h = deriv::grid_value_gradient_histogram(ds.grid(), v, {.gradient = e});
+    expect_same(h, reference(ds.grid(), v, e, h.axes), std::string(deriv::gradient_name(e)));
+    EXPECT_EQ(h.total(), v.size());
+  }
+}
+
+// A random field on an anisotropic grid with NaNs, a mask and given ranges that cut both
+// axes: every estimator, every tally.
+TEST(FusedHistogram, MatchesNonFusedPathOnARandomField) {
+  const auto g = make_grid({37, 29, 23}, {0.5, 1, 2});
+  auto v = white_noise(g.node_count(), 41);
+  for (std::size_t n = 0; n < v.size(); n += 997) v[n] = std::numeric_limits<float>::quiet_NaN();
+  std::vector<std::uint8_t> mask(v.size(), 0);
+  for (std::size_t n = 0; n < v.size(); n += 13) mask[n] = 1;
+  for (const Gradient e : grid_gradients()) {
+    const std::string name(deriv::gradient_name(e));
+    const auto a = deriv::grid_value_gradient_histogram(g, v, {.gradient = e, .bins_value = 64, .bins_gradmag = 50});
+    expect_same(a, reference(g, v, e, a.axes), name);
+    EXPECT_EQ(a.total() + a.nonfinite, v.size()) << name;
+    const deriv::FusedHistogramOptions cut{
+        .gradient = e, .bins_value = 17, .bins_gradmag = 33,
+        .value_range = {.kind = hist::RangeSpec::Kind::given, .a = -0.5, .b = 0.75},
+        .gradmag_range = {.kind = hist::RangeSpec::Kind::given, .a = 0.1, .b = 1.2}, .excluded = mask};
+    const auto b = deriv::grid_value_gradient_histogram(g, v, cut);
+    expect_same(b, reference(g, v, e, b.axes, mask), name + " given ranges + mask");
+    EXPECT_GT(b.out_of_range, 0u);
+    EXPECT_GT(b.excluded, 0u);
+  }
+}
+
+TEST(FusedHistogram, AutomaticGradmagRangeIsZeroToMax) {
+  const auto g = make_grid({20, 21, 22}, {1, 0.5, 1});
+  const auto v = white_noise(g.node_count(), 42);
+  const auto h = deriv::grid_value_gradient_histogram(g, v, {});
+  const auto d = deriv::grid_derivatives(g, v, {.second = deriv::SecondDerivative::none});
+  EXPECT_EQ(h.axes[1].min, 0.0);
+  EXPECT_EQ(h.axes[1].max, double(*std::max_element(d.gradmag.begin(), d.gradmag.end())));
+  EXPECT_EQ(h.axes[0].name, "value");
+  EXPECT_EQ(h.axes[1].name, "gradmag");
+  // A constant field: |∇f| = 0 everywhere, the range is widened like make_axis does.
+  const auto c = deriv::grid_value_gradient_histogram(g, std::vector<float>(v.size(), 2.0f), {});
+  EXPECT_EQ(c.axes[1].min, -0.5);
+  EXPECT_EQ(c.total(), v.size());
+}
+
+// The sphere's value × |∇f| histogram is the arc of METHODS.md §9: its apex (the highest
+// |∇f| bin with samples) at values near 0.5, its feet at |∇f| ≈ 0 near values 0 and 1.
+TEST(FusedHistogram, SphereShowsTheArc) {
+  const Dataset ds = synth::sphere_grid({}, 128);
+  const auto h = deriv::grid_value_gradient_histogram(ds.grid(), ds.steps[0].values, {});
+  const int bx = h.axes[0].bins, by = h.axes[1].bins;
+  int apex_y = -1;
+  double apex_value = 0, weight = 0;
+  for (int y = by - 1; y >= 0 && apex_y < 0; --y)
+    for (int x = 0; x < bx; ++x)
+      if (h.at(x, y) > 0) {
+        apex_y = y;
+        apex_value += h.axes[0].centre(x) * double(h.at(x, y));
+        weight += double(h.at(x, y));
+      }
+  ASSERT_GT(apex_y, by / 2);
+  EXPECT_NEAR(apex_value / weight, 0.5, 0.1);
+  // Feet: in the lowest |∇f| bin the two fullest value bins are the first and the last.
+  std::uint64_t first = h.at(0, 0), last = h.at(bx - 1, 0), middle = 0;
+  for (int x = 1; x < bx - 1; ++x) middle = std::max(middle, h.at(x, 0));
+  EXPECT_GT(first, 100 * std::max<std::uint64_t>(middle, 1));
+  EXPECT_GT(last, 100 * std::max<std::uint64_t>(middle, 1));
+}
+
+TEST(FusedHistogram, ThreadCountIndependent) {
+  const Dataset ds = synth::sphere_grid({}, 64);
+  hist::Histogram one;
+  {
+    tbb::global_control c(tbb::global_control::max_allowed_parallelism, 1);
+    one = deriv::grid_value_gradient_histogram(ds.grid(), ds.steps[0].values, {});
+  }
+  const auto many = deriv::grid_value_gradient_histogram(ds.grid(), ds.steps[0].values, {});
+  expect_same(one, many, "1 thread vs default");
+  EXPECT_EQ(one.axes[1].max, many.axes[1].max);
+}
+
+TEST(FusedHistogram, PercentileGradmagRangeAsksForTheNonFusedPath) {
+  const auto g = make_grid({4, 4, 4}, {1, 1, 1});
+  const std::vector<float> v(g.node_count(), 1.0f);
+  try {
+    deriv::grid_value_gradient_histogram(g, v, {.gradmag_range = hist::parse_range("p1:p99", "gradmag-range")});
+    FAIL() << "expected volsig::Error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.field(), "gradmag_range");
+    EXPECT_NE(std::string(e.what()).find("use the non-fused path"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(deriv::grid_value_gradient_histogram(g, std::vector<float>(3), {}), Error);
+  EXPECT_THROW(deriv::grid_value_gradient_histogram(g, v, {.gradient = Gradient::knn_ls}), Error);
+}
+
+}  // namespace
+}  // namespace volsig::test

@@ -267,6 +267,10 @@ TEST(NrrdBroken, EveryBadHeaderNamesFileAndField) {
       {"garbage.nrrd", "\x89PNG\r\n garbage bytes", "magic"},
       {"zerosize.nrrd", ok_head + "sizes: 4 0 4\nencoding: raw\n\n", "sizes"},
       {"encoding.nrrd", ok_head + "sizes: 2 2 2\nencoding: bogus\n\n12345678", "encoding"},
+      {"dirs.nrrd", ok_head + "sizes: 2 2 2\nspace: RAS\nspace directions: (1,0,0) (0,1)\n"
+                    "encoding: raw\n\n12345678", "space directions"},
+      {"noendian.nrrd", "NRRD0004\ntype: float\ndimension: 3\nsizes: 2 2 2\nencoding: raw\n\n",
+       "endian"},
       {"nodata.nhdr", ok_head + "sizes: 2 2 2\nencoding: raw\ndata file: missing.raw\n", "data"},
   };
   for (const Broken& b : cases) {
@@ -301,6 +305,33 @@ TEST(NrrdBroken, HugeHeaderRefusedBeforeTeemAllocates) {
   io::ReadOptions small;
   small.max_samples = 7;
   EXPECT_THROW(io::read(p, small), Error);
+}
+
+TEST(NrrdBroken, TruncatedOrOneByteDroppedAtEveryOffset) {
+  // Every prefix, and every copy with one byte dropped, of a small gzip and a raw file: either
+  // it still reads or it is a volsig::Error; nothing else escapes (and ASan stays quiet).
+  TempDir dir;
+  Dataset d;
+  d.geometry = GridGeometry{{3, 2, 2}};
+  d.steps.push_back(ScalarField{"v", {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12}});
+  for (const bool compress : {true, false}) {
+    io::WriteOptions wo;
+    wo.compress = compress;
+    io::write(d, dir / "ok.nrrd", wo);
+    const std::string bytes = read_text(dir / "ok.nrrd");
+    for (std::size_t len = 0; len <= bytes.size(); ++len) {
+      std::string variant = bytes.substr(0, len);
+      if (len < bytes.size()) variant += bytes.substr(len + 1);  // also: one byte dropped
+      for (const std::string& v : {bytes.substr(0, len), variant}) {
+        write_text(dir / "t.nrrd", v);
+        try {
+          io::read(dir / "t.nrrd");
+        } catch (const Error& e) {
+          EXPECT_EQ(e.file(), (dir / "t.nrrd").string());
+        }
+      }
+    }
+  }
 }
 
 TEST(NrrdSharedData, ToothMatchesManifest) {

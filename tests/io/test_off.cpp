@@ -49,6 +49,16 @@ TEST(OffRead, AcceptsBlankLinesCrLfAndUpperCaseExtension) {
   EXPECT_EQ(d.mesh().tets.size(), 2u);
 }
 
+TEST(OffRead, AcceptsAnOffOrToffKeywordLine) {
+  TempDir dir;
+  for (const std::string kw : {"OFF", "TOFF"}) {
+    write_text(dir / "k", kw + "\n" + kTwoTets);  // no extension: sniffed by the keyword
+    const Dataset d = io::read(dir / "k");
+    EXPECT_EQ(d.mesh().tets.size(), 2u);
+    EXPECT_EQ(d.steps[0].values[2], -3.25f);
+  }
+}
+
 TEST(OffRoundTrip, MeshKeepsEveryBit) {
   TempDir dir;
   Dataset d;
@@ -99,12 +109,15 @@ TEST(OffBroken, ErrorsNameTheLine) {
        "tetrahedron 1 indexes point 99, only 5 points"},
       {"4 1\n0 0 0 1\n1 0 0\n0 1 0 3\n0 0 1 4\n0 1 2 3\n", "line 3", "expected 4 numbers"},
       {"4 1\n0 0 0 1\n1 0 zero 2\n0 1 0 3\n0 0 1 4\n0 1 2 3\n", "line 3", "expected a number"},
+      {"4 1\n0 0 \x1b[31m 1\n1 0 0 2\n0 1 0 3\n0 0 1 4\n0 1 2 3\n", "line 2",
+       "expected a number, got \"?[31m\""},
       {"4 1\n0 0 0 1\n1 0 nan 2\n0 1 0 3\n0 0 1 4\n0 1 2 3\n", "line 3", "non-finite"},
       {"4 1\n0 0 0 1\n1 0 0 2\n0 1 0 3\n0 0 1 4\n0 1 -2 3\n", "line 6", "non-negative integer"},
       {"4 1\n0 0 0 1\n1 0 0 2\n0 1 0 3\n0 0 1 4\n0 1 2 3\n7\n", "line 7", "after the last"},
       {"4 2\n0 0 0 1\n1 0 0 2\n0 1 0 3\n0 0 1 4\n0 1 2 3\n", "tetrahedra", "ended after 1 of 2"},
       {"4 1\n0.0000 0 0 1.0000\n1.0000 0 0 2.0000\n", "points", "ended after 2 of 4"},
-      {"OFF\n4 4 6\n0 0 0\n", "line 1", "Geomview"},
+      {"OFF\n4 4 6\n0 0 0\n", "line 2", "Geomview"},
+      {"TOFF\n", "", "nothing after the keyword"},
       {"-4 1\n", "line 1", "npoints ntets"},
       {"4\n", "line 1", "npoints ntets"},
       {"0 0\n", "npoints", "at least one sample"},
@@ -122,6 +135,19 @@ TEST(OffBroken, ErrorsNameTheLine) {
       EXPECT_EQ(e.file(), p.string());
       EXPECT_EQ(e.field(), cases[i].field) << e.what();
       EXPECT_NE(std::string(e.what()).find(cases[i].message), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(OffBroken, TruncatedAtEveryByte) {
+  TempDir dir;
+  for (std::size_t len = 0; len < kTwoTets.size(); ++len) {
+    write_text(dir / "t.off", kTwoTets.substr(0, len));
+    try {
+      const Dataset d = io::read(dir / "t.off");
+      EXPECT_EQ(d.mesh().tets.size(), 2u);  // only a cut inside the last number can pass
+    } catch (const Error& e) {
+      EXPECT_EQ(e.file(), (dir / "t.off").string());
     }
   }
 }

@@ -1,3 +1,163 @@
 // SPDX-License-Identifier: MIT
-// PENDING: placeholder until written
+// Histogram pictures: size, orientation (y up), bins brighter with more counts, empty bins
+// black, text where text goes, 1D bars, 3D projection.
+#include <cmath>
+#include <numeric>
+
 #include "support/test_support.hpp"
+#include "volsig/error.hpp"
+#include "volsig/picture.hpp"
+
+namespace volsig::picture {
+namespace {
+
+bool same(Rgb8 a, Rgb8 b) { return a.r == b.r && a.g == b.g && a.b == b.b; }
+
+double luminance(Rgb8 c) {
+  const auto lin = [](std::uint8_t v) {
+    const double s = v / 255.0;
+    return s <= 0.04045 ? s / 12.92 : std::pow((s + 0.055) / 1.055, 2.4);
+  };
+  return 0.2126 * lin(c.r) + 0.7152 * lin(c.g) + 0.0722 * lin(c.b);
+}
+
+hist::Histogram make2d(int nx, int ny) {
+  hist::Histogram h;
+  h.axes = {hist::Axis{.name = "value", .bins = nx, .min = 0, .max = 1},
+            hist::Axis{.name = "gradmag", .bins = ny, .min = -2, .max = 5}};
+  h.counts.resize(static_cast<std::size_t>(nx * ny));
+  for (int y = 0; y < ny; ++y)
+    for (int x = 0; x < nx; ++x) h.counts[static_cast<std::size_t>(x + nx * y)] = (x * 7 + y * 3) % 50 * (x % 5);
+  h.samples = h.total();
+  return h;
+}
+
+// The plot's top-left pixel: just inside the first frame-grey pixel in reading order (the
+// title and labels are black, and the colour bar's frame lies right of the plot's).
+std::pair<int, int> plot_origin(const Image& img) {
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x)
+      if (same(img.get(x, y), Rgb8{128, 128, 128})) return {x + 1, y + 1};
+  return {-1, -1};
+}
+
+TEST(RenderHistogram, TwoDBinsFollowLogCounts) {
+  const int nx = 40, ny = 24, s = 3;
+  const hist::Histogram h = make2d(nx, ny);
+  const Image img = render_histogram(h, {.title = "value x gradmag", .scale = s});
+  const auto [ox, oy] = plot_origin(img);
+  ASSERT_GE(ox, 1);
+  EXPECT_GT(img.width, ox + nx * s);  // margins around the plot and the colour bar
+  EXPECT_GT(img.height, oy + ny * s);
+  EXPECT_TRUE(same(img.get(ox + nx * s, oy), Rgb8{128, 128, 128}));  // right frame
+  EXPECT_TRUE(same(img.get(ox, oy + ny * s), Rgb8{128, 128, 128}));  // bottom frame
+  std::vector<std::pair<std::uint64_t, double>> seen;
+  for (int y = 0; y < ny; ++y)
+    for (int x = 0; x < nx; ++x) {
+      // Bin (x, y) covers s × s pixels, y counted upwards from the bottom row.
+      const Rgb8 c = img.get(ox + x * s + s / 2, oy + (ny - 1 - y) * s + s / 2);
+      EXPECT_TRUE(same(c, img.get(ox + x * s, oy + (ny - 1 - y) * s + s - 1)));
+      const std::uint64_t n = h.at(x, y);
+      if (n == 0) {
+        EXPECT_TRUE(same(c, Rgb8{0, 0, 0})) << x << "," << y;
+      } else {
+        EXPECT_TRUE(same(c, viridis(std::log1p(double(n)) / std::log1p(double(h.max_count())))));
+        seen.emplace_back(n, luminance(c));
+      }
+    }
+  std::sort(seen.begin(), seen.end());
+  for (std::size_t i = 1; i < seen.size(); ++i)
+    if (seen[i].first > seen[i - 1].first + 2) EXPECT_GT(seen[i].second, seen[i - 1].second - 5e-4);
+  EXPECT_GT(seen.back().second, seen.front().second + 0.3);  // more counts: clearly brighter
+}
+
+TEST(RenderHistogram, TextIsDrawnWhereItGoes) {
+  Image img = make_image(80, 20, Rgb8{255, 255, 255});
+  draw_text(img, 3, 4, "Hi 0.5", Rgb8{0, 0, 0}, 2);
+  int inked = 0, outside = 0;
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) {
+      if (same(img.get(x, y), Rgb8{255, 255, 255})) continue;
+      const bool in_box = x >= 3 && x < 3 + text_width("Hi 0.5", 2) && y >= 4 && y < 4 + text_height(2);
+      (in_box ? inked : outside) += 1;
+    }
+  EXPECT_GT(inked, 40);
+  EXPECT_EQ(outside, 0);
+  EXPECT_EQ(text_width("Hi 0.5", 2), (6 * 6 - 1) * 2);
+  EXPECT_EQ(text_width(""), 0);
+  draw_text(img, 75, 15, "clipped", Rgb8{0, 0, 0});  // off the edge: clipped, no throw
+  // Different letters, different pixels; every printable glyph has ink except the space.
+  Image a = make_image(8, 8, Rgb8{255, 255, 255}), b = a;
+  draw_text(a, 1, 0, "A", Rgb8{0, 0, 0});
+  draw_text(b, 1, 0, "B", Rgb8{0, 0, 0});
+  EXPECT_NE(a.rgb, b.rgb);
+  for (char c = '!'; c <= '~'; ++c) {
+    Image g = make_image(8, 8, Rgb8{255, 255, 255});
+    draw_text(g, 1, 0, std::string(1, c), Rgb8{0, 0, 0});
+    EXPECT_NE(g.rgb, make_image(8, 8, Rgb8{255, 255, 255}).rgb) << c;
+  }
+  // The title of a histogram picture shows up in its top rows.
+  const hist::Histogram h = make2d(30, 20);
+  const Image with = render_histogram(h, {.title = "TITLE"}), without = render_histogram(h);
+  EXPECT_NE(with.rgb, without.rgb);
+}
+
+TEST(RenderHistogram, OneDBarsGrowWithCounts) {
+  hist::Histogram h;
+  h.axes = {hist::Axis{.name = "value", .bins = 8, .min = 0, .max = 1}};
+  h.counts = {0, 1, 10, 100, 1000, 100, 10, 1};
+  for (const bool log_counts : {true, false}) {
+    const Image img = render_histogram(h, {.log_counts = log_counts});
+    const auto [ox, oy] = plot_origin(img);
+    ASSERT_GE(ox, 1);
+    const int bw = 256 / 8;  // narrow histograms are widened to 256 pixels
+    // Height of bar b: the run of non-white pixels up from the plot's bottom row, a quarter
+    // into the bar (where the curve, passing through bar centres, is inside the bar or
+    // separated from it by white).
+    const auto bar = [&](int b) {
+      int n = 0;
+      for (int y = oy + 199; y >= oy && !same(img.get(ox + b * bw + bw / 4, y), Rgb8{255, 255, 255}); --y)
+        ++n;
+      return n;
+    };
+    EXPECT_EQ(bar(0), 0);
+    EXPECT_GT(bar(2), bar(1));
+    EXPECT_GT(bar(3), bar(2));
+    EXPECT_GT(bar(4), bar(3));
+    EXPECT_EQ(bar(3), bar(5));
+    EXPECT_EQ(bar(4), 200);  // the max fills the plot height
+    if (log_counts) EXPECT_NEAR(bar(3), 200 * std::log1p(100.0) / std::log1p(1000.0), 1);
+    else EXPECT_NEAR(bar(3), 20, 1);
+  }
+}
+
+TEST(RenderHistogram, ThreeDShowsProjectionAndSaysSo) {
+  hist::Histogram h;
+  h.axes = {hist::Axis{.name = "value", .bins = 6}, hist::Axis{.name = "gradmag", .bins = 5},
+            hist::Axis{.name = "d2", .bins = 3}};
+  h.counts.resize(90);
+  std::iota(h.counts.begin(), h.counts.end(), 0);
+  hist::Histogram p;
+  p.axes = {h.axes[0], h.axes[1]};
+  p.counts.assign(30, 0);
+  for (std::size_t i = 0; i < 90; ++i) p.counts[i % 30] += h.counts[i];
+  const Image a = render_histogram(h, {.title = "vol"});
+  const Image b = render_histogram(p, {.title = "vol (sum over d2)"});
+  EXPECT_EQ(a.width, b.width);
+  EXPECT_EQ(a.rgb, b.rgb);
+}
+
+TEST(RenderHistogram, BoundsAndBadInput) {
+  Image img = make_image(4, 3, Rgb8{1, 2, 3});
+  EXPECT_TRUE(same(img.get(3, 2), Rgb8{1, 2, 3}));
+  EXPECT_THROW(img.set(4, 0, Rgb8{}), Error);
+  EXPECT_THROW(img.get(0, -1), Error);
+  EXPECT_THROW(make_image(0, 3, Rgb8{}), Error);
+  hist::Histogram bad;
+  bad.axes = {hist::Axis{.name = "x", .bins = 4}};
+  bad.counts = {1, 2};
+  EXPECT_THROW(render_histogram(bad), Error);
+}
+
+}  // namespace
+}  // namespace volsig::picture

@@ -1,3 +1,149 @@
 // SPDX-License-Identifier: MIT
-// PENDING: placeholder until written
+// Writers: PNG decodes (libpng) to the exact pixels; CSV and NRRD counts read back (NRRD by
+// Teem's own `unu`) equal the counts; failures throw volsig::Error and leave no file.
+#include <png.h>
+
+#include <random>
+#include <sstream>
+
 #include "support/test_support.hpp"
+#include "volsig/error.hpp"
+#include "volsig/picture.hpp"
+
+namespace volsig::picture {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::vector<std::uint8_t> read_png_rgb(const fs::path& p, int& w, int& h) {
+  png_image img{};
+  img.version = PNG_IMAGE_VERSION;
+  if (png_image_begin_read_from_file(&img, p.c_str()) == 0) return {};
+  img.format = PNG_FORMAT_RGB;
+  std::vector<std::uint8_t> px(PNG_IMAGE_SIZE(img));
+  if (png_image_finish_read(&img, nullptr, px.data(), 0, nullptr) == 0) return {};
+  w = static_cast<int>(img.width);
+  h = static_cast<int>(img.height);
+  return px;
+}
+
+std::size_t files_in(const fs::path& dir) {
+  return static_cast<std::size_t>(std::distance(fs::directory_iterator(dir), fs::directory_iterator()));
+}
+
+hist::Histogram sample2d() {
+  hist::Histogram h;
+  h.axes = {hist::Axis{.name = "value", .bins = 5, .min = -1, .max = 0.1},
+            hist::Axis{.name = "gradmag", .bins = 3, .min = 0, .max = 2.5}};
+  h.counts = {0, 1, 2, 3, 4, 10, 11, 12, 13, 14, 5'000'000'007ULL, 21, 22, 23, 24};
+  h.samples = h.total();
+  return h;
+}
+
+TEST(Writers, PngDecodesToExactPixels) {
+  volsig::test::TempDir dir;
+  Image img = make_image(37, 23, Rgb8{0, 0, 0});
+  std::mt19937 rng(3);
+  for (auto& b : img.rgb) b = static_cast<std::uint8_t>(rng());
+  write_png(img, dir / "a.png");
+  int w = 0, h = 0;
+  EXPECT_EQ(read_png_rgb(dir / "a.png", w, h), img.rgb);
+  EXPECT_EQ(w, 37);
+  EXPECT_EQ(h, 23);
+  EXPECT_EQ(files_in(dir.path()), 1u);  // no temporary left beside it
+  // A rendered histogram too.
+  const Image pic = render_histogram(sample2d(), {.title = "counts", .scale = 8});
+  write_png(pic, dir / "h.png");
+  EXPECT_EQ(read_png_rgb(dir / "h.png", w, h), pic.rgb);
+}
+
+TEST(Writers, PngFailuresThrowAndLeaveNoFile) {
+  volsig::test::TempDir dir;
+  const Image img = make_image(4, 4, Rgb8{9, 9, 9});
+  EXPECT_THROW(write_png(img, dir / "missing" / "a.png"), Error);
+  fs::create_directory(dir / "taken.png");  // the target is a folder: the rename fails
+  try {
+    write_png(img, dir / "taken.png");
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.file(), (dir / "taken.png").string());
+  }
+  EXPECT_EQ(files_in(dir.path()), 1u);  // only the folder: no temporary, no partial file
+  EXPECT_TRUE(fs::is_directory(dir / "taken.png"));
+  EXPECT_THROW(write_png(Image{.width = 3, .height = 3, .rgb = {1, 2, 3}}, dir / "b.png"), Error);
+  EXPECT_FALSE(fs::exists(dir / "b.png"));
+  if (fs::exists("/dev/full")) {  // a write error inside libpng (disk full)
+    EXPECT_THROW(write_png(make_image(600, 600, Rgb8{1, 2, 3}), "/dev/full"), Error);
+  }
+}
+
+TEST(Writers, CsvReadsBackWithHeader) {
+  volsig::test::TempDir dir;
+  const hist::Histogram h = sample2d();
+  write_counts(h, dir / "h.csv");
+  std::istringstream in(volsig::test::read_text(dir / "h.csv"));
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "# x=value[-1,0.10000000000000001] bins=5; y=gradmag[0,2.5] bins=3");
+  std::vector<std::uint64_t> back;
+  int rows = 0;
+  while (std::getline(in, line)) {
+    ++rows;
+    std::istringstream row(line);
+    for (std::string cell; std::getline(row, cell, ',');) back.push_back(std::stoull(cell));
+  }
+  EXPECT_EQ(rows, 3);
+  EXPECT_EQ(back, h.counts);
+  // 3D: one block per z.
+  hist::Histogram v;
+  v.axes = {hist::Axis{.name = "a", .bins = 2}, hist::Axis{.name = "b", .bins = 2},
+            hist::Axis{.name = "c", .bins = 2}};
+  v.counts = {1, 2, 3, 4, 5, 6, 7, 8};
+  write_counts(v, dir / "v.csv");
+  EXPECT_EQ(volsig::test::read_text(dir / "v.csv"),
+            "# x=a[0,1] bins=2; y=b[0,1] bins=2; z=c[0,1] bins=2\n# z=0\n1,2\n3,4\n# z=1\n5,6\n7,8\n");
+}
+
+TEST(Writers, NrrdReadsBackThroughUnu) {
+  volsig::test::TempDir dir;
+  const hist::Histogram h = sample2d();
+  write_counts(h, dir / "h.nrrd");
+  const auto head = volsig::test::run({"teem-unu", "head", (dir / "h.nrrd").string()});
+  ASSERT_EQ(head.exit_code, 0) << head.err;
+  EXPECT_NE(head.out.find("type: unsigned long long"), std::string::npos) << head.out;
+  EXPECT_NE(head.out.find("dimension: 2"), std::string::npos);
+  EXPECT_NE(head.out.find("sizes: 5 3"), std::string::npos);
+  EXPECT_NE(head.out.find("axis mins: -1 0"), std::string::npos) << head.out;
+  EXPECT_NE(head.out.find("axis maxs: 0.10000000000000001 2.5"), std::string::npos) << head.out;
+  EXPECT_NE(head.out.find("labels: \"value\" \"gradmag\""), std::string::npos);
+  EXPECT_NE(head.out.find("centers: cell cell"), std::string::npos);
+  const auto text = dir / "h.txt";
+  const auto conv = volsig::test::run(
+      {"teem-unu", "save", "-f", "text", "-i", (dir / "h.nrrd").string(), "-o", text.string()});
+  ASSERT_EQ(conv.exit_code, 0) << conv.err;
+  std::istringstream in(volsig::test::read_text(text));
+  std::vector<std::uint64_t> back;
+  for (std::string tok; in >> tok;)
+    if (tok[0] != '#') back.push_back(std::stoull(tok));
+  EXPECT_EQ(back, h.counts);
+}
+
+TEST(Writers, CountsFailuresThrowAndLeaveNoFile) {
+  volsig::test::TempDir dir;
+  const hist::Histogram h = sample2d();
+  EXPECT_THROW(write_counts(h, dir / "h.txt"), Error);
+  EXPECT_THROW(write_counts(h, dir / "missing" / "h.csv"), Error);
+  EXPECT_THROW(write_counts(h, dir / "missing" / "h.nrrd"), Error);
+  fs::create_directory(dir / "h.nrrd");
+  EXPECT_THROW(write_counts(h, dir / "h.nrrd"), Error);
+  fs::create_directory(dir / "h.csv");
+  EXPECT_THROW(write_counts(h, dir / "h.csv"), Error);
+  EXPECT_EQ(files_in(dir.path()), 2u);  // just the two folders
+  hist::Histogram bad = h;
+  bad.counts.pop_back();
+  EXPECT_THROW(write_counts(bad, dir / "x.csv"), Error);
+  EXPECT_FALSE(fs::exists(dir / "x.csv"));
+}
+
+}  // namespace
+}  // namespace volsig::picture

@@ -6,6 +6,8 @@
 // file's size": the chosen array is read in z-slabs (UpdateExtent) and each slab is
 // converted into the pre-allocated float array, so the native array is never whole in
 // memory beside the float one.
+#include <cstring>
+#include <fstream>
 #include <vtkDataArray.h>
 #include <vtkDataArraySelection.h>
 #include <vtkImageData.h>
@@ -142,9 +144,33 @@ Dataset read_vti(const fs::path& path, const ReadOptions& options) {
   return d;
 }
 
+// VTK 9.1 allocates the NumberOfPoints a <Piece> claims before reading anything, and
+// GetNumberOfPoints() is 0 after UpdateInformation: check the claims in the header text.
+void check_piece_sizes(const std::string& file, const ReadOptions& options) {
+  std::ifstream in(file, std::ios::binary);
+  std::string head(1 << 16, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  for (const char* key : {"NumberOfPoints=\"", "NumberOfCells=\""}) {
+    std::uint64_t total = 0;
+    for (std::size_t at = head.find(key); at != std::string::npos; at = head.find(key, at + 1)) {
+      const char* p = head.c_str() + at + std::strlen(key);
+      char* end = nullptr;
+      const unsigned long long n = std::strtoull(p, &end, 10);
+      if (end == p || *end != '"' || *p == '-')
+        throw Error(file, key[8] == 'P' ? "NumberOfPoints" : "NumberOfCells", "expected a count");
+      total += n;
+      if (total > options.max_samples)
+        check_sample_count(total, options.max_samples, file,
+                           key[8] == 'P' ? "NumberOfPoints" : "NumberOfCells");
+    }
+  }
+}
+
 Dataset read_vtu(const fs::path& path, const ReadOptions& options) {
   const std::string file = path.string();
   require_nonempty_file(file);
+  check_piece_sizes(file, options);
   VtkCapture capture(file, "");
   auto reader = vtkSmartPointer<vtkXMLUnstructuredGridReader>::New();
   capture.watch(reader);
