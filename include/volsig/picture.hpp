@@ -36,7 +36,8 @@ int text_height(int scale = 1);  // 7 font pixels
 struct HistogramPictureOptions {
   bool log_counts = true;  // log(1 + count); false: linear
   std::string title;       // printed above the plot
-  int scale = 1;           // histogram bins → pixels (2D), for small bin counts
+  int scale = 1;           // histogram bins → pixels (2D), for small bin counts; raised
+                           // where needed so the plot's longer side is ≥ 128 pixels
 };
 // 2D histograms: one pixel (× scale) per bin, x to the right, y upwards, on white margins
 // with axis names and ranges and a colour bar. Empty bins are black; bins with counts go

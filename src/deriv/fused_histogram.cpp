@@ -6,9 +6,15 @@
 // max |∇f| first: a pass that runs the same kernel and keeps only the maximum.
 #include <tbb/enumerable_thread_specific.h>
 
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
+#include <utility>
 
 #include "grid_stencils.hpp"
 #include "hist/binning.hpp"
@@ -21,6 +27,126 @@ namespace {
 
 using detail::GridView;
 
+// [lo, hi] of the finite, non-excluded entries seen. GCC does not vectorise a float min
+// reduction without -ffast-math, so the unmasked loop is written with SSE2 (every x86-64).
+struct Range {
+  float lo = std::numeric_limits<float>::infinity(), hi = -std::numeric_limits<float>::infinity();
+
+  void add(const float* x, const std::uint8_t* m, std::int64_t n) {
+    constexpr float kBig = std::numeric_limits<float>::max(), kInf = std::numeric_limits<float>::infinity();
+    std::int64_t i = 0;
+#ifdef __SSE2__
+    if (m == nullptr && n >= 4) {
+      const __m128 big = _mm_set1_ps(kBig), inf = _mm_set1_ps(kInf), ninf = _mm_set1_ps(-kInf);
+      const __m128 abs_mask = _mm_castsi128_ps(_mm_set1_epi32(0x7fffffff));
+      __m128 a = inf, b = ninf;
+      for (; i + 4 <= n; i += 4) {
+        const __m128 v = _mm_loadu_ps(x + i);
+        const __m128 ok = _mm_cmple_ps(_mm_and_ps(v, abs_mask), big);  // finite (false for NaN)
+        a = _mm_min_ps(a, _mm_or_ps(_mm_and_ps(ok, v), _mm_andnot_ps(ok, inf)));
+        b = _mm_max_ps(b, _mm_or_ps(_mm_and_ps(ok, v), _mm_andnot_ps(ok, ninf)));
+      }
+      alignas(16) float la[4], lb[4];
+      _mm_store_ps(la, a);
+      _mm_store_ps(lb, b);
+      for (int l = 0; l < 4; ++l) lo = std::min(lo, la[l]), hi = std::max(hi, lb[l]);
+    }
+#endif
+    for (; i < n; ++i)
+      if (std::abs(x[i]) <= kBig && (m == nullptr || m[i] == 0)) lo = std::min(lo, x[i]), hi = std::max(hi, x[i]);
+  }
+  void merge(const Range& o) { lo = std::min(lo, o.lo), hi = std::max(hi, o.hi); }
+  // make_axis's automatic rule applied to this range (no finite value: a range around 0).
+  hist::Axis axis(std::string name, int bins) const {
+    const float ends[2] = {lo <= hi ? lo : 0.0f, lo <= hi ? hi : 0.0f};
+    return hist::make_axis(std::move(name), bins, {}, ends);
+  }
+};
+
+// Constant background (air, padding, the sphere's inside and outside) costs no stencil: a
+// node whose 3×3×3 neighbourhood holds one finite value c has ∇f = 0 exactly under every
+// estimator (all differences are 0), so it is counted at (c, 0) directly. Per row we keep
+// the value at each end and how far it extends.
+struct RowEnds {
+  float left, right;   // f[0], f[nx−1]
+  std::int32_t a, b;   // first index with f ≠ left (nx if none), last with f ≠ right (−1)
+};
+
+// Length of the prefix of f[0..n) equal to c, four at a time where SSE2 is there.
+std::int64_t equal_prefix(const float* f, std::int64_t n, float c) {
+  std::int64_t a = 0;
+#ifdef __SSE2__
+  const __m128 cv = _mm_set1_ps(c);
+  while (a + 4 <= n && _mm_movemask_ps(_mm_cmpeq_ps(_mm_loadu_ps(f + a), cv)) == 0xF) a += 4;
+#endif
+  while (a < n && f[a] == c) ++a;  // NaN never equals: never constant
+  return a;
+}
+
+std::int64_t equal_suffix(const float* f, std::int64_t n, float c) {
+  std::int64_t b = n;
+#ifdef __SSE2__
+  const __m128 cv = _mm_set1_ps(c);
+  while (b >= 4 && _mm_movemask_ps(_mm_cmpeq_ps(_mm_loadu_ps(f + b - 4), cv)) == 0xF) b -= 4;
+#endif
+  while (b > 0 && f[b - 1] == c) --b;
+  return n - b;
+}
+
+RowEnds row_ends(const float* f, std::int64_t nx) {
+  return {f[0], f[nx - 1], static_cast<std::int32_t>(equal_prefix(f, nx, f[0])),
+          static_cast<std::int32_t>(nx - 1 - equal_suffix(f, nx, f[nx - 1]))};
+}
+
+// The nodes [0, lo) of a row have the constant neighbourhood `left`, the nodes [hi, nx)
+// the constant `right`; the stencil runs on [lo, hi).
+struct Split {
+  std::int64_t lo, hi;
+  float left, right;
+};
+
+class Background {
+ public:
+  Background(const GridView& v, const std::uint8_t* mask, bool want_range) : v_(v) {
+    ends_.resize(static_cast<std::size_t>(v.ny * v.nz));
+    tbb::enumerable_thread_specific<Range> part;
+    detail::for_each_slice(v.nz, [&](std::int64_t k) {
+      for (std::int64_t j = 0; j < v.ny; ++j) {
+        const std::size_t r = static_cast<std::size_t>(j + v.ny * k);
+        ends_[r] = row_ends(v.row(j, k), v.nx);
+        if (want_range) part.local().add(v.row(j, k), mask == nullptr ? nullptr : mask + r * v.nx, v.nx);
+      }
+    });
+    for (const auto& p : part) values_.merge(p);
+  }
+  const Range& values() const { return values_; }
+
+  Split split(std::int64_t j, std::int64_t k) const {
+    const RowEnds& c = at(j, k);
+    std::int64_t min_a = v_.nx, max_b = -1;
+    bool same_left = std::isfinite(c.left), same_right = std::isfinite(c.right);
+    for (int dk = -1; dk <= 1; ++dk)
+      for (int dj = -1; dj <= 1; ++dj) {
+        const RowEnds& e = at(std::clamp<std::int64_t>(j + dj, 0, v_.ny - 1), std::clamp<std::int64_t>(k + dk, 0, v_.nz - 1));
+        same_left = same_left && e.left == c.left;
+        same_right = same_right && e.right == c.right;
+        min_a = std::min<std::int64_t>(min_a, e.a);
+        max_b = std::max<std::int64_t>(max_b, e.b);
+      }
+    // Node i's x-neighbourhood is [i−1, i+1]: constant on the left while i + 1 < min_a.
+    const std::int64_t lo = same_left ? std::clamp<std::int64_t>(min_a - 1, 0, v_.nx) : 0;
+    const std::int64_t hi = same_right ? std::clamp<std::int64_t>(max_b + 2, 0, v_.nx) : v_.nx;
+    return {lo, std::max(lo, hi), c.left, c.right};
+  }
+
+ private:
+  const RowEnds& at(std::int64_t j, std::int64_t k) const { return ends_[static_cast<std::size_t>(j + v_.ny * k)]; }
+
+  GridView v_;
+  std::vector<RowEnds> ends_;
+  Range values_;
+};
+
 // Per-thread row buffers.
 struct Rows {
   detail::RowScratch scratch;
@@ -29,35 +155,90 @@ struct Rows {
       : scratch(nx), gx(static_cast<std::size_t>(nx)), gy(gx.size()), gz(gx.size()) {}
 };
 
-// Calls body(values_row, gradmag_row, mask_row) for every row (j, k), rows of one slice on
-// one thread; mask_row is null without a mask.
+// For every row: body(split, values_row, gradmag_row, mask_row) with |∇f| filled in on
+// [split.lo, split.hi) only; mask_row is null without a mask.
 template <class Body>
-void for_each_gradmag_row(const GridView& v, const detail::GradientStencil& st,
-                          const std::uint8_t* mask, Body&& body) {
+void for_each_row(const GridView& v, const detail::GradientStencil& st, const Background& bg,
+                  const std::uint8_t* mask, Body&& body) {
   tbb::enumerable_thread_specific<Rows> rows([&] { return Rows(v.nx); });
   detail::for_each_slice(v.nz, [&](std::int64_t k) {
     Rows& r = rows.local();
     for (std::int64_t j = 0; j < v.ny; ++j) {
-      detail::gradient_row(v, st, j, k, r.scratch, r.gx.data(), r.gy.data(), r.gz.data());
-      for (std::size_t i = 0; i < r.gx.size(); ++i) r.gx[i] = detail::magnitude(r.gx[i], r.gy[i], r.gz[i]);
+      const Split sp = bg.split(j, k);
+      detail::gradient_row_part(v, st, j, k, sp.lo, sp.hi, r.scratch, r.gx.data(), r.gy.data(), r.gz.data());
+      const auto lo = static_cast<std::size_t>(sp.lo), n = static_cast<std::size_t>(sp.hi - sp.lo);
+      detail::magnitudes(n, r.gx.data() + lo, r.gy.data() + lo, r.gz.data() + lo, r.gx.data() + lo);
       const std::size_t o = static_cast<std::size_t>(v.nx * (j + v.ny * k));
-      body(v.row(j, k), r.gx.data(), mask == nullptr ? nullptr : mask + o);
+      body(sp, v.row(j, k), r.gx.data(), mask == nullptr ? nullptr : mask + o);
     }
   });
 }
 
-// max |∇f| over the finite, non-excluded samples (−inf when there are none). Max is
-// exact in any order, so the result does not depend on the thread count.
-float max_gradmag(const GridView& v, const detail::GradientStencil& st, const std::uint8_t* mask) {
-  tbb::enumerable_thread_specific<float> best(-std::numeric_limits<float>::infinity());
-  for_each_gradmag_row(v, st, mask, [&](const float*, const float* gm, const std::uint8_t* m) {
-    float b = best.local();
-    for (std::int64_t i = 0; i < v.nx; ++i)
-      if ((m == nullptr || m[i] == 0) && std::isfinite(gm[i])) b = std::max(b, gm[i]);
-    best.local() = b;
+// max |∇f| over the finite, non-excluded samples: the background contributes 0 where it
+// has any non-excluded node. Exact in any order, so independent of the thread count.
+Range gradmag_range(const GridView& v, const detail::GradientStencil& st, const Background& bg,
+                    const std::uint8_t* mask) {
+  tbb::enumerable_thread_specific<Range> part;
+  for_each_row(v, st, bg, mask, [&](const Split& sp, const float*, const float* gm, const std::uint8_t* m) {
+    Range& p = part.local();
+    p.add(gm + sp.lo, m == nullptr ? nullptr : m + sp.lo, sp.hi - sp.lo);
+    const auto any_kept = [&](std::int64_t a, std::int64_t b) {
+      for (std::int64_t i = a; i < b; ++i)
+        if (m == nullptr || m[i] == 0) return true;
+      return false;
+    };
+    if (any_kept(0, sp.lo) || any_kept(sp.hi, v.nx)) p.merge({0.0f, 0.0f});
   });
-  return best.combine([](float a, float b) { return std::max(a, b); });
+  Range all;
+  for (const auto& p : part) all.merge(p);
+  return all;
 }
+
+// hist::detail::Binning's rule on float input, without double arithmetic in the loop.
+// Binning puts v in bin b iff edge(b) ≤ v < edge(b+1) (the last bin closed at max), edges
+// in double. For a float v, "v ≥ edge(b)" is "v ≥ T[b]" with T[b] the smallest float not
+// below edge(b); likewise for the range ends. A float guess of the bin is then settled
+// against T, so the result is Binning's exactly, however far off the guess is.
+class FastBin {
+ public:
+  explicit FastBin(const hist::Axis& a) : bins_(a.bins), norm_(static_cast<float>(a.bins / (a.max - a.min))) {
+    const hist::detail::Binning b(a);
+    lo_ = float_at_or_above(a.min);
+    hi_ = float_at_or_below(a.max);
+    base_ = lo_;
+    t_.resize(static_cast<std::size_t>(bins_ + 1));
+    for (int i = 0; i <= bins_; ++i) t_[static_cast<std::size_t>(i)] = float_at_or_above(b.edge(i));
+    t_[static_cast<std::size_t>(bins_)] = std::numeric_limits<float>::infinity();  // last bin closed
+  }
+
+  // Bin of a finite v, or -1 outside [min, max].
+  int operator()(float v) const {
+    if (!(v >= lo_ && v <= hi_)) return -1;
+    float x = (v - base_) * norm_;
+    x = x <= static_cast<float>(bins_ - 1) ? x : static_cast<float>(bins_ - 1);
+    int b = static_cast<int>(x >= 0.0f ? x : 0.0f);
+    const float* t = t_.data();
+    while (b > 0 && v < t[b]) --b;
+    while (v >= t[b + 1]) ++b;
+    return b;
+  }
+
+ private:
+  static float float_at_or_above(double e) {
+    float f = static_cast<float>(e);
+    if (static_cast<double>(f) < e) f = std::nextafter(f, std::numeric_limits<float>::infinity());
+    return f;
+  }
+  static float float_at_or_below(double e) {
+    float f = static_cast<float>(e);
+    if (static_cast<double>(f) > e) f = std::nextafter(f, -std::numeric_limits<float>::infinity());
+    return f;
+  }
+
+  int bins_;
+  float norm_, lo_ = 0, hi_ = 0, base_ = 0;
+  std::vector<float> t_;  // t_[b]: smallest float in bin ≥ b; t_[bins] = +inf
+};
 
 // Per-thread counts: uint32 (half the cache footprint of uint64), folded into uint64
 // before they could overflow.
@@ -89,44 +270,77 @@ hist::Histogram grid_value_gradient_histogram(const GridGeometry& grid, std::spa
   const GridView v{values.data(), grid.dims[0], grid.dims[1], grid.dims[2]};
   const std::uint8_t* mask = options.excluded.empty() ? nullptr : options.excluded.data();
 
+  // Axes: automatic ranges from the passes above, through make_axis so that a degenerate
+  // range is widened exactly as the non-fused path does; |∇f| from [0, max].
+  using Kind = hist::RangeSpec::Kind;
+  const bool auto_value = options.value_range.kind == Kind::automatic;
+  const Background bg(v, mask, auto_value);
   hist::Histogram h;
-  h.axes.push_back(hist::make_axis("value", options.bins_value, options.value_range, values, options.excluded));
-  if (options.gradmag_range.kind == hist::RangeSpec::Kind::automatic) {
-    // [0, max |∇f|], through make_axis so that a degenerate range is widened the same way.
-    const float top = max_gradmag(v, st, mask);
-    const float ends[2] = {0.0f, std::isfinite(top) ? top : 0.0f};
-    h.axes.push_back(hist::make_axis("gradmag", options.bins_gradmag, {}, ends));
+  h.axes.resize(2);
+  h.axes[0] = auto_value ? bg.values().axis("value", options.bins_value)
+                         : hist::make_axis("value", options.bins_value, options.value_range, values, options.excluded);
+  if (options.gradmag_range.kind == Kind::automatic) {
+    const Range g = gradmag_range(v, st, bg, mask);
+    h.axes[1] = Range{.lo = 0.0f, .hi = g.lo <= g.hi ? g.hi : 0.0f}.axis("gradmag", options.bins_gradmag);
   } else {
-    h.axes.push_back(hist::make_axis("gradmag", options.bins_gradmag, options.gradmag_range, {}));
+    h.axes[1] = hist::make_axis("gradmag", options.bins_gradmag, options.gradmag_range, {});
   }
-  const hist::detail::Binning bin_value(h.axes[0]), bin_grad(h.axes[1]);
+  const FastBin bin_value(h.axes[0]), bin_grad(h.axes[1]);
   const std::size_t bins_x = static_cast<std::size_t>(h.axes[0].bins);
   const std::size_t nbins = bins_x * static_cast<std::size_t>(h.axes[1].bins);
+  const int zero_bin = bin_grad(0.0f);  // the background's |∇f|
   const auto row = static_cast<std::uint64_t>(v.nx);
 
   tbb::enumerable_thread_specific<Counts> counts([&] { return Counts{.small = std::vector<std::uint32_t>(nbins)}; });
-  for_each_gradmag_row(v, st, mask, [&](const float* f, const float* gm, const std::uint8_t* m) {
+  for_each_row(v, st, bg, mask, [&](const Split& sp, const float* f, const float* gm, const std::uint8_t* m) {
     Counts& c = counts.local();
     if (c.pending + row > std::numeric_limits<std::uint32_t>::max()) c.fold();
     c.pending += row;
     std::uint32_t* cnt = c.small.data();
+    // A background stretch: every kept node lands in (bin(c), bin(0)).
+    const auto background = [&](std::int64_t a, std::int64_t b, float value) {
+      std::uint64_t kept = static_cast<std::uint64_t>(b - a);
+      if (m != nullptr)
+        for (std::int64_t i = a; i < b; ++i) kept -= m[i] != 0;
+      c.excluded += static_cast<std::uint64_t>(b - a) - kept;
+      const int bx = bin_value(value);
+      if (bx < 0 || zero_bin < 0)
+        c.out_of_range += kept;
+      else
+        cnt[static_cast<std::size_t>(bx) + bins_x * static_cast<std::size_t>(zero_bin)] += static_cast<std::uint32_t>(kept);
+    };
+    background(0, sp.lo, sp.left);
+    background(sp.hi, v.nx, sp.right);
+    // Runs of equal (value, |∇f|) pairs share their bin; counted in a register, added once.
+    float run_f = std::numeric_limits<float>::quiet_NaN(), run_g = run_f;
+    std::ptrdiff_t run_bin = -1;
+    std::uint32_t run = 0;
+    const auto flush = [&] {
+      if (run_bin >= 0) cnt[run_bin] += run; else c.out_of_range += run;
+      run = 0;
+    };
     // The classification order of hist::histogram: mask, then non-finite, then range.
-    for (std::int64_t i = 0; i < v.nx; ++i) {
+    for (std::int64_t i = sp.lo; i < sp.hi; ++i) {
       if (m != nullptr && m[i] != 0) {
         ++c.excluded;
         continue;
       }
-      if (!std::isfinite(f[i]) || !std::isfinite(gm[i])) {
+      const float fi = f[i], gi = gm[i];
+      if (fi == run_f && gi == run_g) {  // false for NaN: never a run of non-finite
+        ++run;
+        continue;
+      }
+      flush();
+      if (!std::isfinite(fi) || !std::isfinite(gi)) {
         ++c.nonfinite;
+        run_f = run_g = std::numeric_limits<float>::quiet_NaN();
         continue;
       }
-      const int bx = bin_value(f[i]), by = bin_grad(gm[i]);
-      if (bx < 0 || by < 0) {
-        ++c.out_of_range;
-        continue;
-      }
-      ++cnt[static_cast<std::size_t>(bx) + bins_x * static_cast<std::size_t>(by)];
+      const int bx = bin_value(fi), by = bin_grad(gi);
+      run_f = fi, run_g = gi, run = 1;
+      run_bin = bx < 0 || by < 0 ? -1 : static_cast<std::ptrdiff_t>(static_cast<std::size_t>(bx) + bins_x * static_cast<std::size_t>(by));
     }
+    flush();
   });
   h.counts.assign(nbins, 0);
   for (Counts& c : counts) {

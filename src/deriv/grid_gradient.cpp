@@ -32,53 +32,83 @@ void pad(std::vector<float>& b, std::int64_t nx) {  // clamp to edge in x
   b[static_cast<std::size_t>(nx + 1)] = b[static_cast<std::size_t>(nx)];
 }
 
-// Pass 1 over the row: per column i, the 3×3 sums the three components need.
-//   s  = x mask over (dj, dk)         → gx(i) = sx · (s(i+1) − s(i−1))
-//   p0 = f(j+1) − f(j−1) at dk = 0,  p1 = the same summed over dk = ±1      (for gy)
-//   q0 = f(k+1) − f(k−1) at dj = 0,  q1 = the same summed over dj = ±1      (for gz)
-// Pass 2 combines neighbouring columns with the y and z masks. Buffers are indexed i + 1.
+// GCC vectorises the two passes only once it knows that the row buffers, the outputs and
+// the input rows do not overlap: restrict-qualified parameters (a GNU extension that every
+// compiler volsig supports; on locals GCC ignores it).
+#define VOLSIG_RESTRICT __restrict__
+
+// The 9 input rows: first index dk, second dj (m = −1, z = 0, p = +1).
 template <bool kFull>
-void kernel(const Rows& r, std::int64_t nx, const GradientStencil& st, const std::array<float, 3>& sc,
-            RowScratch& b, float* gx, float* gy, float* gz) {
-  const float *mm = r[0], *m0 = r[1], *mp = r[2], *zm = r[3], *c = r[4], *zp = r[5], *pm = r[6],
-              *p0r = r[7], *pp = r[8];  // first letter: dk, second: dj (m = −1, z/0 = 0, p = +1)
-  float *s = b.s.data() + 1, *p0 = b.p0.data() + 1, *p1 = b.p1.data() + 1, *q0 = b.q0.data() + 1,
-        *q1 = b.q1.data() + 1;
-  const CrossMask mx = st.mask[0], my = st.mask[1], mz = st.mask[2];
+void columns(std::int64_t nx, const CrossMask mx, const float* VOLSIG_RESTRICT mm,
+             const float* VOLSIG_RESTRICT mz, const float* VOLSIG_RESTRICT mp,
+             const float* VOLSIG_RESTRICT zm, const float* VOLSIG_RESTRICT zz,
+             const float* VOLSIG_RESTRICT zp, const float* VOLSIG_RESTRICT pm,
+             const float* VOLSIG_RESTRICT pz, const float* VOLSIG_RESTRICT pp, float* VOLSIG_RESTRICT s,
+             float* VOLSIG_RESTRICT p0, float* VOLSIG_RESTRICT p1, float* VOLSIG_RESTRICT q0,
+             float* VOLSIG_RESTRICT q1) {
   for (std::int64_t i = 0; i < nx; ++i) {
     p0[i] = zp[i] - zm[i];
-    q0[i] = p0r[i] - m0[i];
+    q0[i] = pz[i] - mz[i];
     if constexpr (kFull) {
-      s[i] = mx.centre * c[i] + mx.first * (zm[i] + zp[i]) + mx.second * (m0[i] + p0r[i]) +
+      s[i] = mx.centre * zz[i] + mx.first * (zm[i] + zp[i]) + mx.second * (mz[i] + pz[i]) +
              mx.corner * ((mm[i] + mp[i]) + (pm[i] + pp[i]));
       p1[i] = (mp[i] - mm[i]) + (pp[i] - pm[i]);
       q1[i] = (pm[i] - mm[i]) + (pp[i] - mp[i]);
     } else {
-      s[i] = c[i];
+      s[i] = zz[i];
     }
   }
-  pad(b.s, nx);
+}
+
+// Buffers indexed from −1 (clamped copies at −1 and nx).
+template <bool kFull>
+void combine(std::int64_t nx, const CrossMask my, const CrossMask mz, float sx, float sy, float sz,
+             const float* VOLSIG_RESTRICT s, const float* VOLSIG_RESTRICT p0,
+             const float* VOLSIG_RESTRICT p1, const float* VOLSIG_RESTRICT q0,
+             const float* VOLSIG_RESTRICT q1, float* VOLSIG_RESTRICT gx, float* VOLSIG_RESTRICT gy,
+             float* VOLSIG_RESTRICT gz) {
+  for (std::int64_t i = 0; i < nx; ++i) {
+    gx[i] = sx * (s[i + 1] - s[i - 1]);
+    if constexpr (kFull) {
+      gy[i] = sy * (my.centre * p0[i] + my.second * p1[i] + my.first * (p0[i - 1] + p0[i + 1]) +
+                    my.corner * (p1[i - 1] + p1[i + 1]));
+      gz[i] = sz * (mz.centre * q0[i] + mz.second * q1[i] + mz.first * (q0[i - 1] + q0[i + 1]) +
+                    mz.corner * (q1[i - 1] + q1[i + 1]));
+    } else {
+      gy[i] = sy * p0[i];
+      gz[i] = sz * q0[i];
+    }
+  }
+}
+#undef VOLSIG_RESTRICT
+
+// Pass 1 over the row: per column i, the 3×3 sums the three components need.
+//   s  = x mask over (dj, dk)         → gx(i) = sx · (s(i+1) − s(i−1))
+//   p0 = f(j+1) − f(j−1) at dk = 0,  p1 = the same summed over dk = ±1      (for gy)
+//   q0 = f(k+1) − f(k−1) at dj = 0,  q1 = the same summed over dj = ±1      (for gz)
+// Pass 2 combines neighbouring columns with the y and z masks. Outputs for [i0, i1) need
+// the columns of [i0 − 1, i1 + 1) (clamped copies beyond the row's ends); every value
+// depends only on its own column(s), so a sub-range gives the same bits as the full row.
+template <bool kFull>
+void kernel(const Rows& r, std::int64_t nx, std::int64_t i0, std::int64_t i1, const GradientStencil& st,
+            const std::array<float, 3>& sc, RowScratch& b, float* gx, float* gy, float* gz) {
+  float *s = b.s.data() + 1, *p0 = b.p0.data() + 1, *p1 = b.p1.data() + 1, *q0 = b.q0.data() + 1,
+        *q1 = b.q1.data() + 1;
+  const std::int64_t c0 = std::max<std::int64_t>(i0 - 1, 0), c1 = std::min(i1 + 1, nx);
+  columns<kFull>(c1 - c0, st.mask[0], r[0] + c0, r[1] + c0, r[2] + c0, r[3] + c0, r[4] + c0, r[5] + c0,
+                 r[6] + c0, r[7] + c0, r[8] + c0, s + c0, p0 + c0, p1 + c0, q0 + c0, q1 + c0);
+  pad(b.s, nx);  // only the ends that were computed matter; the others are never read
   pad(b.p0, nx);
   pad(b.q0, nx);
   if constexpr (kFull) {
     pad(b.p1, nx);
     pad(b.q1, nx);
   }
-  for (std::int64_t i = 0; i < nx; ++i) {
-    gx[i] = sc[0] * (s[i + 1] - s[i - 1]);
-    if constexpr (kFull) {
-      gy[i] = sc[1] * (my.centre * p0[i] + my.second * p1[i] + my.first * (p0[i - 1] + p0[i + 1]) +
-                       my.corner * (p1[i - 1] + p1[i + 1]));
-      gz[i] = sc[2] * (mz.centre * q0[i] + mz.second * q1[i] + mz.first * (q0[i - 1] + q0[i + 1]) +
-                       mz.corner * (q1[i - 1] + q1[i + 1]));
-    } else {
-      gy[i] = sc[1] * p0[i];
-      gz[i] = sc[2] * q0[i];
-    }
-  }
+  combine<kFull>(i1 - i0, st.mask[1], st.mask[2], sc[0], sc[1], sc[2], s + i0, p0 + i0, p1 + i0, q0 + i0,
+                 q1 + i0, gx + i0, gy + i0, gz + i0);
   // x borders: central's one-sided difference has its own normalisation (see make_).
-  gx[0] = st.border_scale[0] * (s[1] - s[-1]);
-  gx[nx - 1] = st.border_scale[0] * (s[nx] - s[nx - 2]);
+  if (i0 == 0) gx[0] = st.border_scale[0] * (s[1] - s[-1]);
+  if (i1 == nx) gx[nx - 1] = st.border_scale[0] * (s[nx] - s[nx - 2]);
 }
 
 // LS at a border node: only the neighbours that exist, ∇f = Σ c_n (f_n − f_c).
@@ -100,11 +130,21 @@ void least_squares_node(const GridView& v, const GradientStencil& st, std::int64
 
 }  // namespace
 
+void magnitudes(std::size_t n, const float* gx, const float* gy, const float* gz, float* out) {
+  for (std::size_t i = 0; i < n; ++i) out[i] = std::sqrt(gx[i] * gx[i] + gy[i] * gy[i] + gz[i] * gz[i]);
+}
+
 void gradient_row(const GridView& v, const GradientStencil& st, std::int64_t j, std::int64_t k,
                   RowScratch& scratch, float* gx, float* gy, float* gz) {
+  gradient_row_part(v, st, j, k, 0, v.nx, scratch, gx, gy, gz);
+}
+
+void gradient_row_part(const GridView& v, const GradientStencil& st, std::int64_t j, std::int64_t k,
+                       std::int64_t i0, std::int64_t i1, RowScratch& scratch, float* gx, float* gy, float* gz) {
+  if (i0 >= i1) return;
   const bool interior_row = j > 0 && j + 1 < v.ny && k > 0 && k + 1 < v.nz;
   if (!st.clamped && !interior_row) {
-    for (std::int64_t i = 0; i < v.nx; ++i) least_squares_node(v, st, i, j, k, gx[i], gy[i], gz[i]);
+    for (std::int64_t i = i0; i < i1; ++i) least_squares_node(v, st, i, j, k, gx[i], gy[i], gz[i]);
     return;
   }
   std::array<float, 3> sc = st.scale;
@@ -112,12 +152,12 @@ void gradient_row(const GridView& v, const GradientStencil& st, std::int64_t j, 
   if (k == 0 || k + 1 == v.nz) sc[2] = st.border_scale[2];
   const Rows r = neighbourhood(v, j, k);
   if (st.full)
-    kernel<true>(r, v.nx, st, sc, scratch, gx, gy, gz);
+    kernel<true>(r, v.nx, i0, i1, st, sc, scratch, gx, gy, gz);
   else
-    kernel<false>(r, v.nx, st, sc, scratch, gx, gy, gz);
+    kernel<false>(r, v.nx, i0, i1, st, sc, scratch, gx, gy, gz);
   if (!st.clamped) {  // LS: the x-border nodes of an interior row use the existing neighbours
-    least_squares_node(v, st, 0, j, k, gx[0], gy[0], gz[0]);
-    least_squares_node(v, st, v.nx - 1, j, k, gx[v.nx - 1], gy[v.nx - 1], gz[v.nx - 1]);
+    if (i0 == 0) least_squares_node(v, st, 0, j, k, gx[0], gy[0], gz[0]);
+    if (i1 == v.nx) least_squares_node(v, st, v.nx - 1, j, k, gx[v.nx - 1], gy[v.nx - 1], gz[v.nx - 1]);
   }
 }
 
@@ -176,8 +216,7 @@ Derivatives grid_derivatives(const GridGeometry& grid, std::span<const float> va
     for (std::int64_t j = 0; j < v.ny; ++j) {
       const std::size_t o = grid.index(0, j, k);
       detail::gradient_row(v, st, j, k, scratch, &d.gx[o], &d.gy[o], &d.gz[o]);
-      for (std::size_t i = o; i < o + static_cast<std::size_t>(v.nx); ++i)
-        d.gradmag[i] = detail::magnitude(d.gx[i], d.gy[i], d.gz[i]);
+      detail::magnitudes(static_cast<std::size_t>(v.nx), &d.gx[o], &d.gy[o], &d.gz[o], &d.gradmag[o]);
     }
   });
   if (options.second != SecondDerivative::none)

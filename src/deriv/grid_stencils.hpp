@@ -71,10 +71,15 @@ struct RowScratch {
 // ∇f (axis frame) at the nx nodes of row (j, k).
 void gradient_row(const GridView& v, const GradientStencil& st, std::int64_t j, std::int64_t k,
                   RowScratch& scratch, float* gx, float* gy, float* gz);
+// The same for the nodes i0 ≤ i < i1 only (written at gx[i]...): bit-identical to the
+// full row there.
+void gradient_row_part(const GridView& v, const GradientStencil& st, std::int64_t j, std::int64_t k,
+                       std::int64_t i0, std::int64_t i1, RowScratch& scratch, float* gx, float* gy, float* gz);
 
-// |∇f| as every grid path computes it (one definition: the fused histogram must agree
-// bit for bit with grid_derivatives).
-inline float magnitude(float x, float y, float z) { return std::sqrt(x * x + y * y + z * z); }
+// |∇f| = sqrt(gx² + gy² + gz²) for n nodes, as every grid path computes it: one
+// definition, so the fused histogram agrees bit for bit with grid_derivatives (sqrt is
+// correctly rounded, vectorised or not). out may alias gx.
+void magnitudes(std::size_t n, const float* gx, const float* gy, const float* gz, float* out);
 
 // Runs body(k) for every z-slice k in parallel. Each node's result depends only on its own
 // stencil, never on the split, so outputs are identical for any thread count.

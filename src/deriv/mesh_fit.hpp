@@ -36,19 +36,11 @@ struct ClosestOverDistanceWeight {
   static double weight(double d, double dc) { return dc / d; }
 };
 
-// The inputs of every fit: the sample positions, their neighbourhoods, and the order in
-// which samples are visited (a permutation from locality_order; each sample's result is
-// independent of it, only the memory traffic changes).
+// The inputs of every fit: the sample positions and their neighbourhoods.
 struct FitInput {
   const std::vector<Vec3>& points;
   const Neighbours& neighbours;
-  std::span<const std::uint32_t> order;
 };
-
-// The samples sorted along a Morton (Z-order) curve over the bounding box, ties by index:
-// consecutive samples then share most of their neighbours in cache. On 10⁶ points in
-// random order this halves the cost of a fit (docs/PERFORMANCE.md).
-std::vector<std::uint32_t> locality_order(const std::vector<Vec3>& points);
 
 // One sample's usable neighbourhood: offsets u_j = (p_j − p_i)/s and differences
 // y_j = f_j − f_i, with s the mean distance of the non-duplicate neighbours (scaling keeps
@@ -64,6 +56,7 @@ struct Neighbourhood {
 inline void gather(const FitInput& in, std::span<const float> values, std::size_t i,
                    Neighbourhood& nb) {
   nb.ux.clear(), nb.uy.clear(), nb.uz.clear(), nb.y.clear(), nb.d.clear();
+  nb.scale = 1.0, nb.dc = 1.0;
   const Vec3& p0 = in.points[i];
   const double f0 = values[i];
   double sum = 0.0, closest = 0.0;

@@ -4,13 +4,10 @@
 // mesh_derivatives that adds f'' (mesh_second.cpp).
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
-#include <tbb/parallel_sort.h>
 
 #include <Eigen/Dense>
 #include <algorithm>
-#include <numeric>
 #include <string>
-#include <utility>
 
 #include "deriv/mesh_fit.hpp"
 #include "volsig/error.hpp"
@@ -52,8 +49,7 @@ void linear_fit_with(const FitInput& in, std::span<const float> values, std::spa
   const std::size_t n = in.points.size();
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 512), [&](const auto& r) {
     Neighbourhood nb;
-    for (std::size_t pos = r.begin(); pos != r.end(); ++pos) {
-      const std::size_t i = in.order[pos];
+    for (std::size_t i = r.begin(); i != r.end(); ++i) {
       gather(in, values, i, nb);
       Eigen::Matrix3d a = Eigen::Matrix3d::Zero();
       Eigen::Vector3d b = Eigen::Vector3d::Zero();
@@ -75,47 +71,11 @@ void linear_fit_with(const FitInput& in, std::span<const float> values, std::spa
   });
 }
 
-// Spreads the low 21 bits of v to every third bit (Morton interleave).
-std::uint64_t spread3(std::uint64_t v) {
-  v &= 0x1fffff;
-  v = (v | v << 32) & 0x1f00000000ffffULL;
-  v = (v | v << 16) & 0x1f0000ff0000ffULL;
-  v = (v | v << 8) & 0x100f00f00f00f00fULL;
-  v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
-  v = (v | v << 2) & 0x1249249249249249ULL;
-  return v;
-}
-
 std::string grid_only_message() {
   return "this gradient estimator needs a grid; use knn-ls, knn-wls or knn-wls-dc on meshes";
 }
 
 }  // namespace
-
-std::vector<std::uint32_t> locality_order(const std::vector<Vec3>& points) {
-  const std::size_t n = points.size();
-  Vec3 lo{0, 0, 0}, hi{0, 0, 0};
-  if (n > 0) lo = hi = points[0];
-  for (const Vec3& p : points)
-    for (int c = 0; c < 3; ++c) lo[c] = std::min(lo[c], p[c]), hi[c] = std::max(hi[c], p[c]);
-  std::vector<std::pair<std::uint64_t, std::uint32_t>> keys(n);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n), [&](const auto& r) {
-    for (std::size_t i = r.begin(); i != r.end(); ++i) {
-      std::uint64_t code = 0;
-      for (int c = 0; c < 3; ++c) {
-        const double ext = hi[c] - lo[c];
-        const double t = ext > 0 ? (points[i][c] - lo[c]) / ext : 0.0;
-        const auto q = static_cast<std::uint64_t>(std::clamp(t, 0.0, 1.0) * 2097151.0);
-        code |= spread3(q) << c;
-      }
-      keys[i] = {code, static_cast<std::uint32_t>(i)};
-    }
-  });
-  tbb::parallel_sort(keys.begin(), keys.end());  // keys are unique: deterministic
-  std::vector<std::uint32_t> order(n);
-  for (std::size_t i = 0; i < n; ++i) order[i] = keys[i].second;
-  return order;
-}
 
 void linear_fit(Gradient gradient, const FitInput& in, std::span<const float> values,
                 std::span<float> gx, std::span<float> gy, std::span<float> gz,
@@ -151,8 +111,7 @@ Derivatives derivatives(const TetMesh& mesh, std::span<const float> values,
   Derivatives d;
   d.gx.resize(n), d.gy.resize(n), d.gz.resize(n), d.gradmag.resize(n);
   std::vector<std::uint8_t> flags(n, 0);
-  const std::vector<std::uint32_t> order = locality_order(mesh.points);
-  const FitInput in{mesh.points, neighbours, order};
+  const FitInput in{mesh.points, neighbours};
   linear_fit(options.gradient, in, values, d.gx, d.gy, d.gz, flags);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n), [&](const auto& r) {
     for (std::size_t i = r.begin(); i != r.end(); ++i)

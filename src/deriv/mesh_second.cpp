@@ -63,8 +63,7 @@ void hessian_fit_with(const FitInput& in, std::span<const float> values, Derivat
   const std::size_t n = in.points.size();
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 256), [&](const auto& r) {
     Neighbourhood nb;
-    for (std::size_t pos = r.begin(); pos != r.end(); ++pos) {
-      const std::size_t i = in.order[pos];
+    for (std::size_t i = r.begin(); i != r.end(); ++i) {
       gather(in, values, i, nb);
       Matrix9 a = Matrix9::Zero();
       Vector9 b = Vector9::Zero();

@@ -87,45 +87,64 @@ Classifier<D> make_classifier(const std::vector<Axis>& axes,
   return c;
 }
 
+// Contiguous chunks of the samples, fixed by n and the arena's concurrency (never by the
+// scheduling), each short enough for uint32 counts.
+struct Chunks {
+  std::size_t n, count, len;
+  explicit Chunks(std::size_t samples) : n(samples) {
+    const auto threads = static_cast<std::size_t>(std::max(1, tbb::this_task_arena::max_concurrency()));
+    count = std::max(std::clamp<std::size_t>(n / kMinChunk, 1, threads), (n + kMaxChunk - 1) / kMaxChunk);
+    len = (n + count - 1) / count;
+  }
+  std::size_t begin(std::size_t k) const { return std::min(n, k * len); }
+  std::size_t end(std::size_t k) const { return std::min(n, (k + 1) * len); }
+};
+
+// Each chunk into its own uint32 array, then the arrays added bin block by bin block, in
+// chunk order within each bin.
+template <int D>
+void count_local(const Classifier<D>& classify, const Chunks& ch, std::vector<Tally>& tallies,
+                 std::vector<std::uint64_t>& counts) {
+  const std::size_t nbins = counts.size();
+  std::vector<std::vector<std::uint32_t>> local(ch.count);
+  tbb::parallel_for(std::size_t{0}, ch.count, [&](std::size_t k) {
+    local[k].assign(nbins, 0);
+    std::uint32_t* c = local[k].data();
+    for (std::size_t i = ch.begin(k); i < ch.end(k); ++i)
+      if (const auto f = classify(i, tallies[k]); f >= 0) ++c[f];
+  });
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nbins, 4096), [&](const auto& r) {
+    for (std::size_t k = 0; k < ch.count; ++k) {
+      const std::uint32_t* c = local[k].data();
+      for (std::size_t b = r.begin(); b != r.end(); ++b) counts[b] += c[b];
+    }
+  });
+}
+
+// All chunks into the one result array with relaxed atomic increments (large, sparse 3D
+// histograms, where per-chunk copies would not fit the memory budget).
+template <int D>
+void count_shared(const Classifier<D>& classify, const Chunks& ch, std::vector<Tally>& tallies,
+                  std::vector<std::uint64_t>& counts) {
+  tbb::parallel_for(std::size_t{0}, ch.count, [&](std::size_t k) {
+    for (std::size_t i = ch.begin(k); i < ch.end(k); ++i)
+      if (const auto f = classify(i, tallies[k]); f >= 0)
+        std::atomic_ref<std::uint64_t>(counts[static_cast<std::size_t>(f)])
+            .fetch_add(1, std::memory_order_relaxed);
+  });
+}
+
 template <int D>
 void accumulate(const Classifier<D>& classify, std::size_t n, Histogram& h) {
-  const std::size_t nbins = h.counts.size();
-  const auto threads = static_cast<std::size_t>(std::max(1, tbb::this_task_arena::max_concurrency()));
-  std::size_t chunks = std::clamp<std::size_t>(n / kMinChunk, 1, threads);
-  chunks = std::max(chunks, (n + kMaxChunk - 1) / kMaxChunk);
-  const std::size_t len = (n + chunks - 1) / std::max<std::size_t>(chunks, 1);
-  std::vector<Tally> tallies(chunks);
-  const auto range_of = [&](std::size_t k) {
-    return std::pair{std::min(n, k * len), std::min(n, (k + 1) * len)};
-  };
-
-  if (chunks == 1) {  // small input: one pass straight into the result
+  const Chunks ch(n);
+  std::vector<Tally> tallies(ch.count);
+  if (ch.count == 1) {  // small input: one pass straight into the result
     for (std::size_t i = 0; i < n; ++i)
       if (const auto f = classify(i, tallies[0]); f >= 0) ++h.counts[static_cast<std::size_t>(f)];
-  } else if (chunks * nbins * sizeof(std::uint32_t) <= kLocalBudgetBytes) {
-    std::vector<std::vector<std::uint32_t>> local(chunks);
-    tbb::parallel_for(std::size_t{0}, chunks, [&](std::size_t k) {
-      local[k].assign(nbins, 0);
-      std::uint32_t* c = local[k].data();
-      const auto [begin, end] = range_of(k);
-      for (std::size_t i = begin; i < end; ++i)
-        if (const auto f = classify(i, tallies[k]); f >= 0) ++c[f];
-    });
-    // Merge bin blocks in parallel, chunks in fixed order within each bin.
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nbins, 4096), [&](const auto& r) {
-      for (std::size_t k = 0; k < chunks; ++k) {
-        const std::uint32_t* c = local[k].data();
-        for (std::size_t b = r.begin(); b != r.end(); ++b) h.counts[b] += c[b];
-      }
-    });
+  } else if (ch.count * h.counts.size() * sizeof(std::uint32_t) <= kLocalBudgetBytes) {
+    count_local(classify, ch, tallies, h.counts);
   } else {
-    tbb::parallel_for(std::size_t{0}, chunks, [&](std::size_t k) {
-      const auto [begin, end] = range_of(k);
-      for (std::size_t i = begin; i < end; ++i)
-        if (const auto f = classify(i, tallies[k]); f >= 0)
-          std::atomic_ref<std::uint64_t>(h.counts[static_cast<std::size_t>(f)])
-              .fetch_add(1, std::memory_order_relaxed);
-    });
+    count_shared(classify, ch, tallies, h.counts);
   }
   for (const auto& t : tallies) {
     h.out_of_range += t.out_of_range;

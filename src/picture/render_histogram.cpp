@@ -20,6 +20,7 @@ constexpr Rgb8 kFrame{128, 128, 128};
 constexpr Rgb8 kEmptyBin{0, 0, 0};  // distinct from viridis(0) = (68, 1, 84)
 constexpr Rgb8 kCurve{200, 30, 30};
 constexpr int kLargePlot = 384;     // plots at least this big get 2× text
+constexpr int kMinPlotSide = 128;  // 2D: the longer side of the plot, at least
 constexpr int kMinBarPlotWidth = 256;
 constexpr int kBarPlotHeight = 200;
 
@@ -120,7 +121,9 @@ std::string count_label(bool log_counts) { return log_counts ? "count (log)" : "
 Image render_2d(const hist::Histogram& h, const HistogramPictureOptions& o) {
   const auto& ax = h.axes[0];
   const auto& ay = h.axes[1];
-  const int s = std::max(1, o.scale), nx = ax.bins, ny = ay.bins;
+  const int nx = ax.bins, ny = ay.bins;
+  // Small histograms are enlarged so the labels around them have room.
+  const int s = std::max({1, o.scale, (kMinPlotSide + std::max(nx, ny) - 1) / std::max(nx, ny)});
   const std::uint64_t max = h.max_count();
   const auto [x_lo, x_hi] = axis_labels(ax);
   const auto [y_lo, y_hi] = axis_labels(ay);
@@ -151,7 +154,8 @@ Image render_2d(const hist::Histogram& h, const HistogramPictureOptions& o) {
   const int lab_x = bar_x + bar_w + g;
   draw_text(img, bar_x, L.top - g - L.th, count_label(o.log_counts), kInk, ts);
   draw_text(img, lab_x, L.top, max_s, kInk, ts);
-  draw_text(img, lab_x, L.top + (L.h - L.th) / 2, mid_s, kInk, ts);
+  if (L.h >= 3 * L.th + 2 * g)  // room for a middle label between the ends
+    draw_text(img, lab_x, L.top + (L.h - L.th) / 2, mid_s, kInk, ts);
   draw_text(img, lab_x, L.top + L.h - L.th, "0", kInk, ts);
   return img;
 }

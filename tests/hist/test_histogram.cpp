@@ -79,11 +79,14 @@ TEST(Histogram, OneDMatchesNumpyBinForBin) {
   std::normal_distribution<float> gauss(0.3f, 2.0f);
   std::vector<float> v(200001);
   for (auto& x : v) x = gauss(rng);
-  // Quantised data puts many samples exactly on (or within an ulp of) bin edges.
+  // 8-bit data over [0, 255] puts samples exactly on bin edges; with 155, 201 or 215 bins
+  // the scaled first guess (v − min)·bins/(max − min) lands one bin off for some of them,
+  // which only the correction against numpy's linspace edges settles.
   std::vector<float> q(100000);
   for (std::size_t i = 0; i < q.size(); ++i) q[i] = static_cast<float>(i % 256);
   for (const auto& [data, bins] : std::vector<std::pair<std::vector<float>*, int>>{
-           {&v, 256}, {&v, 1}, {&v, 1000}, {&q, 100}, {&q, 255}, {&q, 7}}) {
+           {&v, 256}, {&v, 1}, {&v, 1000}, {&q, 100}, {&q, 255}, {&q, 7}, {&q, 155}, {&q, 201},
+           {&q, 215}}) {
     const Axis a = make_axis("value", bins, {}, *data);
     const Histogram h = histogram({a}, {*data});
     EXPECT_EQ(h.counts, numpy_counts({a}, {*data})) << bins << " bins";
@@ -99,9 +102,10 @@ TEST(Histogram, TwoDMatchesNumpyBinForBin) {
   for (std::size_t i = 0; i < cols[0].size(); ++i) {
     cols[0][i] = u(rng);
     cols[1][i] = std::round(u(rng) * 64.0f) / 64.0f;  // on edges of a 256-bin axis over [-1, 3]
+    if (i % 2 == 0) cols[0][i] = static_cast<float>(i % 256);  // 8-bit values, as above
   }
-  for (const auto& [nx, ny] : std::vector<std::pair<int, int>>{{256, 256}, {512, 512}, {37, 256}}) {
-    const std::vector<Axis> axes{make_axis("value", nx, {}, cols[0]),
+  for (const auto& [nx, ny] : std::vector<std::pair<int, int>>{{256, 256}, {512, 512}, {215, 256}}) {
+    const std::vector<Axis> axes{make_axis("value", nx, parse_range("0:255", "r"), cols[0]),
                                  make_axis("gradmag", ny, parse_range("-0.5:2.5", "r"), cols[1])};
     const Histogram h = histogram(axes, spans(cols));
     EXPECT_EQ(h.counts, numpy_counts(axes, cols)) << nx << "x" << ny;

@@ -119,25 +119,29 @@ TEST(Range, PercentilesMatchNumpy) {
     const auto file = dir / "p.f32";
     std::ofstream(file, std::ios::binary)
         .write(reinterpret_cast<const char*>(v.data()), static_cast<std::streamsize>(n * 4));
-    for (const auto& [lo, hi] : std::vector<std::pair<double, double>>{
-             {1, 99}, {0, 100}, {12.5, 87.3}, {50, 50.001}, {2.7, 3.1}}) {
-      const auto r = volsig::test::run_python(
-          "import numpy as np, sys\n"
-          "d = np.fromfile(sys.argv[1], dtype=np.float32).astype(np.float64)\n"
-          "print(*[repr(float(x)) for x in np.percentile(d, [float(sys.argv[2]), float(sys.argv[3])])])\n",
-          {file.string(), std::to_string(lo), std::to_string(hi)});
-      ASSERT_EQ(r.exit_code, 0) << r.err;
-      std::istringstream in(r.out);
+    // Pairs with numbers that print exactly, so both sides see the same percentiles.
+    const std::vector<std::pair<double, double>> pairs{
+        {1, 99}, {0, 100}, {12.5, 87.25}, {50, 50.125}, {2.75, 3.0625}};
+    std::string qs;
+    for (const auto& [lo, hi] : pairs) qs += std::to_string(lo) + " " + std::to_string(hi) + " ";
+    const auto r = volsig::test::run_python(
+        "import numpy as np, sys\n"
+        "d = np.fromfile(sys.argv[1], dtype=np.float32).astype(np.float64)\n"
+        "q = [float(x) for x in sys.argv[2].split()]\n"
+        "print(*[repr(float(x)) for x in np.percentile(d, q)])\n",
+        {file.string(), qs});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    std::istringstream in(r.out);
+    for (const auto& [lo, hi] : pairs) {
       double want_lo = 0, want_hi = 0;
       in >> want_lo >> want_hi;
-      const Axis a = make_axis("v", 16, {.kind = Kind::percentile, .a = std::stod(std::to_string(lo)),
-                                         .b = std::stod(std::to_string(hi))}, v);
+      const Axis a = make_axis("v", 16, {.kind = Kind::percentile, .a = lo, .b = hi}, v);
       if (want_lo == want_hi) {  // widened: a band of equal values
         EXPECT_DOUBLE_EQ(a.min, want_lo - 0.5);
         EXPECT_DOUBLE_EQ(a.max, want_hi + 0.5);
       } else {
-        EXPECT_DOUBLE_EQ(a.min, want_lo) << "n=" << n << " p" << lo;
-        EXPECT_DOUBLE_EQ(a.max, want_hi) << "n=" << n << " p" << hi;
+        EXPECT_EQ(a.min, want_lo) << "n=" << n << " p" << lo;
+        EXPECT_EQ(a.max, want_hi) << "n=" << n << " p" << hi;
       }
     }
   }

@@ -42,7 +42,7 @@ std::pair<int, int> plot_origin(const Image& img) {
 }
 
 TEST(RenderHistogram, TwoDBinsFollowLogCounts) {
-  const int nx = 40, ny = 24, s = 3;
+  const int nx = 40, ny = 24, s = 4;
   const hist::Histogram h = make2d(nx, ny);
   const Image img = render_histogram(h, {.title = "value x gradmag", .scale = s});
   const auto [ox, oy] = plot_origin(img);
@@ -67,7 +67,9 @@ TEST(RenderHistogram, TwoDBinsFollowLogCounts) {
     }
   std::sort(seen.begin(), seen.end());
   for (std::size_t i = 1; i < seen.size(); ++i)
-    if (seen[i].first > seen[i - 1].first + 2) EXPECT_GT(seen[i].second, seen[i - 1].second - 5e-4);
+    if (seen[i].first > seen[i - 1].first + 2) {
+      EXPECT_GT(seen[i].second, seen[i - 1].second - 5e-4);
+    }
   EXPECT_GT(seen.back().second, seen.front().second + 0.3);  // more counts: clearly brighter
 }
 
@@ -126,8 +128,7 @@ TEST(RenderHistogram, OneDBarsGrowWithCounts) {
     EXPECT_GT(bar(4), bar(3));
     EXPECT_EQ(bar(3), bar(5));
     EXPECT_EQ(bar(4), 200);  // the max fills the plot height
-    if (log_counts) EXPECT_NEAR(bar(3), 200 * std::log1p(100.0) / std::log1p(1000.0), 1);
-    else EXPECT_NEAR(bar(3), 20, 1);
+    EXPECT_NEAR(bar(3), log_counts ? 200 * std::log1p(100.0) / std::log1p(1000.0) : 20.0, 1);
   }
 }
 
@@ -145,6 +146,10 @@ TEST(RenderHistogram, ThreeDShowsProjectionAndSaysSo) {
   const Image b = render_histogram(p, {.title = "vol (sum over d2)"});
   EXPECT_EQ(a.width, b.width);
   EXPECT_EQ(a.rgb, b.rgb);
+  // 6 × 5 bins are enlarged: 22 pixels a bin makes the longer side 132 ≥ 128 pixels.
+  const auto [ox, oy] = plot_origin(a);
+  EXPECT_TRUE(same(a.get(ox + 6 * 22, oy), Rgb8{128, 128, 128}));
+  EXPECT_FALSE(same(a.get(ox + 6 * 22 - 1, oy), Rgb8{128, 128, 128}));
 }
 
 TEST(RenderHistogram, BoundsAndBadInput) {

@@ -72,9 +72,15 @@ TEST(Writers, PngFailuresThrowAndLeaveNoFile) {
   EXPECT_TRUE(fs::is_directory(dir / "taken.png"));
   EXPECT_THROW(write_png(Image{.width = 3, .height = 3, .rgb = {1, 2, 3}}, dir / "b.png"), Error);
   EXPECT_FALSE(fs::exists(dir / "b.png"));
-  if (fs::exists("/dev/full")) {  // a write error inside libpng (disk full)
-    EXPECT_THROW(write_png(make_image(600, 600, Rgb8{1, 2, 3}), "/dev/full"), Error);
+  // An error raised inside libpng (its default width limit is 10^6 pixels) comes back as
+  // volsig::Error through the longjmp, with libpng's message and no file left behind.
+  try {
+    write_png(make_image(1'000'001, 1, Rgb8{1, 2, 3}), dir / "wide.png");
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("PNG write failed: "), std::string::npos) << e.what();
   }
+  EXPECT_EQ(files_in(dir.path()), 1u);
 }
 
 TEST(Writers, CsvReadsBackWithHeader) {
@@ -110,21 +116,23 @@ TEST(Writers, NrrdReadsBackThroughUnu) {
   write_counts(h, dir / "h.nrrd");
   const auto head = volsig::test::run({"teem-unu", "head", (dir / "h.nrrd").string()});
   ASSERT_EQ(head.exit_code, 0) << head.err;
-  EXPECT_NE(head.out.find("type: unsigned long long"), std::string::npos) << head.out;
+  EXPECT_NE(head.out.find("type: unsigned long long int"), std::string::npos) << head.out;
   EXPECT_NE(head.out.find("dimension: 2"), std::string::npos);
   EXPECT_NE(head.out.find("sizes: 5 3"), std::string::npos);
   EXPECT_NE(head.out.find("axis mins: -1 0"), std::string::npos) << head.out;
   EXPECT_NE(head.out.find("axis maxs: 0.10000000000000001 2.5"), std::string::npos) << head.out;
   EXPECT_NE(head.out.find("labels: \"value\" \"gradmag\""), std::string::npos);
-  EXPECT_NE(head.out.find("centers: cell cell"), std::string::npos);
-  const auto text = dir / "h.txt";
-  const auto conv = volsig::test::run(
-      {"teem-unu", "save", "-f", "text", "-i", (dir / "h.nrrd").string(), "-o", text.string()});
+  EXPECT_NE(head.out.find("centerings: cell cell"), std::string::npos);
+  // Re-encoded as ASCII by unu (its "-f text" prints through %g, which would round the
+  // 5000000007 that checks the 64-bit type), then the numbers after the blank line read.
+  const auto text = dir / "h.ascii.nrrd";
+  const auto conv = volsig::test::run({"teem-unu", "save", "-f", "nrrd", "-e", "ascii", "-i",
+                                       (dir / "h.nrrd").string(), "-o", text.string()});
   ASSERT_EQ(conv.exit_code, 0) << conv.err;
-  std::istringstream in(volsig::test::read_text(text));
+  const std::string all = volsig::test::read_text(text);
+  std::istringstream in(all.substr(all.find("\n\n") + 2));
   std::vector<std::uint64_t> back;
-  for (std::string tok; in >> tok;)
-    if (tok[0] != '#') back.push_back(std::stoull(tok));
+  for (std::uint64_t c; in >> c;) back.push_back(c);
   EXPECT_EQ(back, h.counts);
 }
 

@@ -1,0 +1,84 @@
+#!/usr/bin/python3
+# SPDX-License-Identifier: MIT
+"""Times VTK's vtkImageGradientMagnitude and Teem's vprobe (gm) + unu jhisto on the 256^3
+sphere that volsig_bench_grid_hist wrote, and prints the ratios against volsig's fused
+value x |grad f| histogram and against one streaming read (docs/PERFORMANCE.md)."""
+import json, os, subprocess, sys, time
+
+import numpy as np
+import vtk
+from vtk.util import numpy_support
+
+results, folder, threads = sys.argv[1], sys.argv[2], int(sys.argv[3])
+N = 256
+ours = {b["run_name"]: b["real_time"] for b in json.load(open(results))["benchmarks"]
+        if b.get("aggregate_name", "median") == "median"}
+raw = os.path.join(folder, "sphere%d.f32" % N)
+if not os.path.exists(raw):
+    sys.exit("peer_gradient.py: %s is missing (run volsig_bench_grid_hist first)" % raw)
+
+
+def best_of(fn, n=3):
+    t = []
+    for _ in range(n):
+        s = time.perf_counter(); fn(); t.append(time.perf_counter() - s)
+    return min(t) * 1000
+
+
+# VTK, same thread count as volsig (TBB's default: all cores).
+vtk.vtkMultiThreader.SetGlobalMaximumNumberOfThreads(threads)
+vtk.vtkSMPTools.Initialize(threads)
+img = vtk.vtkImageData()
+img.SetDimensions(N, N, N)
+img.SetSpacing(1.0 / (N - 1), 1.0 / (N - 1), 1.0 / (N - 1))
+arr = numpy_support.numpy_to_vtk(np.fromfile(raw, dtype=np.float32), deep=1)
+arr.SetName("f")
+img.GetPointData().SetScalars(arr)
+gm = vtk.vtkImageGradientMagnitude()
+gm.SetDimensionality(3)
+gm.SetInputData(img)
+gm.SetNumberOfThreads(threads)
+
+
+def vtk_gm():
+    gm.Modified(); gm.Update()
+
+
+vtk_ms = best_of(vtk_gm)
+
+# Teem: a detached NRRD header over the same raw file, gage's gradient magnitude with the
+# central-difference kernel (closest to volsig's stencils), then the joint histogram.
+nhdr = os.path.join(folder, "sphere%d.nhdr" % N)
+with open(nhdr, "w") as f:
+    f.write("NRRD0004\ntype: float\ndimension: 3\nsizes: %d %d %d\nspacings: %r %r %r\n"
+            "endian: little\nencoding: raw\ndata file: %s\n" % (N, N, N, 1 / (N - 1), 1 / (N - 1),
+                                                              1 / (N - 1), os.path.basename(raw)))
+gm_nrrd, jh = os.path.join(folder, "gm%d.nrrd" % N), os.path.join(folder, "jhisto%d.nrrd" % N)
+teem = {}
+for name, cmd in (("vprobe", ["teem-vprobe", "-i", nhdr, "-k", "scalar", "-q", "gm", "-s", "1", "1", "1",
+                              "-k00", "tent", "-k11", "cendif", "-o", gm_nrrd]),
+                  ("jhisto", ["teem-unu", "jhisto", "-i", nhdr, gm_nrrd, "-b", "256", "256", "-o", jh])):
+    s = time.perf_counter()
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    teem[name] = (time.perf_counter() - s) * 1000
+    if r.returncode != 0:
+        print("teem %s failed: %s" % (name, r.stderr.strip()))
+
+fused = ours.get("BM_FusedPrewittHistogram/%d/real_time" % N)
+given = ours.get("BM_FusedPrewittHistogramGivenRange/%d/real_time" % N)
+read = ours.get("BM_StreamingRead/%d/real_time" % N)
+print("\n%-44s %10s" % ("grid gradient, %d^3 float, %d threads" % (N, threads), "ms"))
+for label, ms in (("volsig fused histogram (auto ranges)", fused),
+                  ("volsig fused histogram (given |grad f| range)", given),
+                  ("one streaming read of the volume", read),
+                  ("VTK vtkImageGradientMagnitude", vtk_ms),
+                  ("Teem vprobe -q gm (1 thread)", teem.get("vprobe")),
+                  ("Teem unu jhisto", teem.get("jhisto"))):
+    if ms is not None:
+        print("%-44s %10.1f" % (label, ms))
+if fused and read:
+    print("fused / read          %6.2f   (target <= 3)" % (fused / read))
+if fused:
+    print("VTK gm / fused        %6.2f   (target >= 5)" % (vtk_ms / fused))
+    if "vprobe" in teem:
+        print("Teem (vprobe+jhisto) / fused %6.2f" % ((teem["vprobe"] + teem["jhisto"]) / fused))
