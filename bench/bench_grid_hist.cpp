@@ -3,6 +3,7 @@
 // streaming read of the same volume; run-benchmarks times VTK's vtkImageGradientMagnitude
 // and Teem's vprobe + unu jhisto on that volume and prints the ratios (docs/PERFORMANCE.md).
 #include <benchmark/benchmark.h>
+#include <tbb/global_control.h>
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -57,6 +58,28 @@ void fused(benchmark::State& state, bool automatic) {
 void BM_FusedPrewittHistogram(benchmark::State& state) { fused(state, true); }
 BENCHMARK(BM_FusedPrewittHistogram)->Arg(128)->Arg(256)->Arg(512)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// One thread, timed in CPU time: the figure to compare on a shared, loaded machine.
+void BM_FusedPrewittHistogram1Thread(benchmark::State& state) {
+  const tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+  fused(state, true);
+}
+BENCHMARK(BM_FusedPrewittHistogram1Thread)->Arg(256)->Unit(benchmark::kMillisecond);
+
+// White noise on 256³: no constant background to skip, every node takes the stencil.
+void BM_FusedPrewittHistogramNoise(benchmark::State& state) {
+  const std::int64_t n = state.range(0);
+  volsig::GridGeometry g;
+  g.dims = {n, n, n};
+  std::vector<float> v(g.node_count());
+  std::uint32_t x = 12345;  // xorshift: deterministic, no <random> distribution cost
+  for (float& f : v) {
+    x ^= x << 13, x ^= x >> 17, x ^= x << 5;
+    f = static_cast<float>(x >> 8) * (1.0f / 16777216.0f);
+  }
+  for (auto _ : state) benchmark::DoNotOptimize(volsig::deriv::grid_value_gradient_histogram(g, v, {}));
+}
+BENCHMARK(BM_FusedPrewittHistogramNoise)->Arg(256)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 // A given |∇f| range: the histogram pass alone.
 void BM_FusedPrewittHistogramGivenRange(benchmark::State& state) { fused(state, false); }
 BENCHMARK(BM_FusedPrewittHistogramGivenRange)->Arg(256)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -85,7 +108,7 @@ void BM_StreamingRead(benchmark::State& state) {
   }
   state.SetBytesProcessed(state.iterations() * static_cast<std::int64_t>(std::filesystem::file_size(path)));
 }
-BENCHMARK(BM_StreamingRead)->Arg(256)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_StreamingRead)->Arg(256)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 BENCHMARK_MAIN();

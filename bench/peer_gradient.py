@@ -45,6 +45,12 @@ def vtk_gm():
 
 
 vtk_ms = best_of(vtk_gm)
+# One thread, in CPU time: comparable with BM_FusedPrewittHistogram1Thread on a loaded box.
+gm.SetNumberOfThreads(1)
+vtk_cpu_ms = []
+for _ in range(3):
+    s = time.process_time(); vtk_gm(); vtk_cpu_ms.append((time.process_time() - s) * 1000)
+vtk_cpu_ms = min(vtk_cpu_ms)
 
 # Teem: a detached NRRD header over the same raw file, gage's gradient magnitude with the
 # central-difference kernel (closest to volsig's stencils), then the joint histogram.
@@ -65,13 +71,20 @@ for name, cmd in (("vprobe", ["teem-vprobe", "-i", nhdr, "-k", "scalar", "-q", "
         print("teem %s failed: %s" % (name, r.stderr.strip()))
 
 fused = ours.get("BM_FusedPrewittHistogram/%d/real_time" % N)
+fused1 = ours.get("BM_FusedPrewittHistogram1Thread/%d" % N)
+cpu = {b["run_name"]: b["cpu_time"] for b in json.load(open(results))["benchmarks"]
+       if b.get("aggregate_name", "median") == "median"}
+fused1_cpu, read_cpu = cpu.get("BM_FusedPrewittHistogram1Thread/%d" % N), cpu.get("BM_StreamingRead/%d" % N)
 given = ours.get("BM_FusedPrewittHistogramGivenRange/%d/real_time" % N)
-read = ours.get("BM_StreamingRead/%d/real_time" % N)
+read = ours.get("BM_StreamingRead/%d" % N)
 print("\n%-44s %10s" % ("grid gradient, %d^3 float, %d threads" % (N, threads), "ms"))
 for label, ms in (("volsig fused histogram (auto ranges)", fused),
                   ("volsig fused histogram (given |grad f| range)", given),
                   ("one streaming read of the volume", read),
                   ("VTK vtkImageGradientMagnitude", vtk_ms),
+                  ("volsig fused, 1 thread, CPU time", fused1_cpu),
+                  ("one streaming read, CPU time", read_cpu),
+                  ("VTK gradient magnitude, 1 thread, CPU time", vtk_cpu_ms),
                   ("Teem vprobe -q gm (1 thread)", teem.get("vprobe")),
                   ("Teem unu jhisto", teem.get("jhisto"))):
     if ms is not None:
@@ -80,5 +93,7 @@ if fused and read:
     print("fused / read          %6.2f   (target <= 3)" % (fused / read))
 if fused:
     print("VTK gm / fused        %6.2f   (target >= 5)" % (vtk_ms / fused))
+if fused1_cpu:
+    print("1 thread, CPU time: fused / read %5.2f, VTK gm / fused %5.2f" % (fused1_cpu / read_cpu, vtk_cpu_ms / fused1_cpu))
     if "vprobe" in teem:
         print("Teem (vprobe+jhisto) / fused %6.2f" % ((teem["vprobe"] + teem["jhisto"]) / fused))

@@ -38,6 +38,7 @@ int main(int argc, char** argv) {
   CLI::App app{"volsig: transfer-function design from function statistics of volume data"};
   app.set_version_flag("--version", std::string("volsig ") + VOLSIG_VERSION);
   app.require_subcommand(1);
+  app.fallthrough();  // --quiet is accepted after the subcommand too (inherited)
   volsig::cli::GlobalOptions global;
   app.add_flag("-q,--quiet", global.quiet, "No progress display on stderr");
 

@@ -151,12 +151,14 @@ class Background {
 struct Rows {
   detail::RowScratch scratch;
   std::vector<float> gx, gy, gz;
+  std::vector<std::int32_t> bin_x, bin_y;  // first guesses of the bins (FastBin::guess)
   explicit Rows(std::int64_t nx)
-      : scratch(nx), gx(static_cast<std::size_t>(nx)), gy(gx.size()), gz(gx.size()) {}
+      : scratch(nx), gx(static_cast<std::size_t>(nx)), gy(gx.size()), gz(gx.size()), bin_x(gx.size()),
+        bin_y(gx.size()) {}
 };
 
-// For every row: body(split, values_row, gradmag_row, mask_row) with |∇f| filled in on
-// [split.lo, split.hi) only; mask_row is null without a mask.
+// For every row: body(split, values_row, gradmag_row, mask_row, row_buffers) with |∇f|
+// filled in on [split.lo, split.hi) only; mask_row is null without a mask.
 template <class Body>
 void for_each_row(const GridView& v, const detail::GradientStencil& st, const Background& bg,
                   const std::uint8_t* mask, Body&& body) {
@@ -169,7 +171,7 @@ void for_each_row(const GridView& v, const detail::GradientStencil& st, const Ba
       const auto lo = static_cast<std::size_t>(sp.lo), n = static_cast<std::size_t>(sp.hi - sp.lo);
       detail::magnitudes(n, r.gx.data() + lo, r.gy.data() + lo, r.gz.data() + lo, r.gx.data() + lo);
       const std::size_t o = static_cast<std::size_t>(v.nx * (j + v.ny * k));
-      body(sp, v.row(j, k), r.gx.data(), mask == nullptr ? nullptr : mask + o);
+      body(sp, v.row(j, k), r.gx.data(), mask == nullptr ? nullptr : mask + o, r);
     }
   });
 }
@@ -179,7 +181,7 @@ void for_each_row(const GridView& v, const detail::GradientStencil& st, const Ba
 Range gradmag_range(const GridView& v, const detail::GradientStencil& st, const Background& bg,
                     const std::uint8_t* mask) {
   tbb::enumerable_thread_specific<Range> part;
-  for_each_row(v, st, bg, mask, [&](const Split& sp, const float*, const float* gm, const std::uint8_t* m) {
+  for_each_row(v, st, bg, mask, [&](const Split& sp, const float*, const float* gm, const std::uint8_t* m, Rows&) {
     Range& p = part.local();
     p.add(gm + sp.lo, m == nullptr ? nullptr : m + sp.lo, sp.hi - sp.lo);
     const auto any_kept = [&](std::int64_t a, std::int64_t b) {
@@ -206,22 +208,28 @@ class FastBin {
     lo_ = float_at_or_above(a.min);
     hi_ = float_at_or_below(a.max);
     base_ = lo_;
+    top_ = static_cast<float>(bins_ - 1);
     t_.resize(static_cast<std::size_t>(bins_ + 1));
     for (int i = 0; i <= bins_; ++i) t_[static_cast<std::size_t>(i)] = float_at_or_above(b.edge(i));
     t_[static_cast<std::size_t>(bins_)] = std::numeric_limits<float>::infinity();  // last bin closed
   }
 
-  // Bin of a finite v, or -1 outside [min, max].
-  int operator()(float v) const {
-    if (!(v >= lo_ && v <= hi_)) return -1;
+  // A first guess of v's bin in [0, bins): straight-line, so a loop of guesses vectorises.
+  // Any value (NaN, ±inf) gives some index in range; settle() decides.
+  int guess(float v) const {
     float x = (v - base_) * norm_;
-    x = x <= static_cast<float>(bins_ - 1) ? x : static_cast<float>(bins_ - 1);
-    int b = static_cast<int>(x >= 0.0f ? x : 0.0f);
+    x = x <= top_ ? x : top_;
+    return static_cast<int>(x >= 0.0f ? x : 0.0f);
+  }
+  // Bin of a finite v from a guess in [0, bins), or -1 outside [min, max].
+  int settle(int b, float v) const {
+    if (!(v >= lo_ && v <= hi_)) return -1;
     const float* t = t_.data();
     while (b > 0 && v < t[b]) --b;
     while (v >= t[b + 1]) ++b;
     return b;
   }
+  int operator()(float v) const { return settle(guess(v), v); }
 
  private:
   static float float_at_or_above(double e) {
@@ -236,7 +244,7 @@ class FastBin {
   }
 
   int bins_;
-  float norm_, lo_ = 0, hi_ = 0, base_ = 0;
+  float norm_, lo_ = 0, hi_ = 0, base_ = 0, top_ = 0;
   std::vector<float> t_;  // t_[b]: smallest float in bin ≥ b; t_[bins] = +inf
 };
 
@@ -292,7 +300,7 @@ hist::Histogram grid_value_gradient_histogram(const GridGeometry& grid, std::spa
   const auto row = static_cast<std::uint64_t>(v.nx);
 
   tbb::enumerable_thread_specific<Counts> counts([&] { return Counts{.small = std::vector<std::uint32_t>(nbins)}; });
-  for_each_row(v, st, bg, mask, [&](const Split& sp, const float* f, const float* gm, const std::uint8_t* m) {
+  for_each_row(v, st, bg, mask, [&](const Split& sp, const float* f, const float* gm, const std::uint8_t* m, Rows& r) {
     Counts& c = counts.local();
     if (c.pending + row > std::numeric_limits<std::uint32_t>::max()) c.fold();
     c.pending += row;
@@ -319,6 +327,9 @@ hist::Histogram grid_value_gradient_histogram(const GridGeometry& grid, std::spa
       if (run_bin >= 0) cnt[run_bin] += run; else c.out_of_range += run;
       run = 0;
     };
+    std::int32_t* gx = r.bin_x.data();
+    std::int32_t* gy = r.bin_y.data();
+    for (std::int64_t i = sp.lo; i < sp.hi; ++i) gx[i] = bin_value.guess(f[i]), gy[i] = bin_grad.guess(gm[i]);
     // The classification order of hist::histogram: mask, then non-finite, then range.
     for (std::int64_t i = sp.lo; i < sp.hi; ++i) {
       if (m != nullptr && m[i] != 0) {
@@ -336,16 +347,17 @@ hist::Histogram grid_value_gradient_histogram(const GridGeometry& grid, std::spa
         run_f = run_g = std::numeric_limits<float>::quiet_NaN();
         continue;
       }
-      const int bx = bin_value(fi), by = bin_grad(gi);
+      const int bx = bin_value.settle(gx[i], fi), by = bin_grad.settle(gy[i], gi);
       run_f = fi, run_g = gi, run = 1;
       run_bin = bx < 0 || by < 0 ? -1 : static_cast<std::ptrdiff_t>(static_cast<std::size_t>(bx) + bins_x * static_cast<std::size_t>(by));
     }
     flush();
   });
   h.counts.assign(nbins, 0);
-  for (Counts& c : counts) {
-    c.fold();
-    for (std::size_t b = 0; b < nbins; ++b) h.counts[b] += c.big[b];
+  for (const Counts& c : counts) {  // integer sums: exact in any order
+    for (std::size_t b = 0; b < nbins; ++b) h.counts[b] += c.small[b];
+    if (!c.big.empty())
+      for (std::size_t b = 0; b < nbins; ++b) h.counts[b] += c.big[b];
     h.out_of_range += c.out_of_range;
     h.nonfinite += c.nonfinite;
     h.excluded += c.excluded;

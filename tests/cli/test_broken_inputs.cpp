@@ -85,7 +85,7 @@ std::vector<Broken> corpus() {
       {"not_xml.vti", "<VTKFile type=\"ImageData\"><ImageData WholeExtent=\"0 3 0 3", ""},
       {"bad_header.mhd", "ObjectType = Image\nNDims = 3\nDimSize = 4 4\nElementType = MET_UCHAR\nElementDataFile = x.raw\n",
        ""},
-      {"wrong_size.raw", std::string(100, 'x'), "expected", {"--dims", "4x4x4", "--type", "uint8"}},
+      {"wrong_size.raw", std::string(100, 'x'), "needs 64", {"--dims", "4x4x4", "--type", "uint8"}},
       {"bad_type.raw", std::string(64, 'x'), "--type", {"--dims", "4x4x4", "--type", "floaty"}},
       {"bad_dims.raw", std::string(64, 'x'), "--dims", {"--dims", "4x0x4", "--type", "uint8"}},
   };

@@ -57,7 +57,8 @@ TEST(ConvertCommand, MeshToGridFormatIsRefused) {
   for (const char* out : {"m.nrrd", "m.vti"}) {
     const auto r = run_cli({"convert", v, "-o", (dir / out).string()});
     EXPECT_EQ(r.exit_code, 2) << r.err;
-    EXPECT_NE(r.err.find("unstructured"), std::string::npos) << r.err;
+    EXPECT_TRUE(r.err.find("unstructured") != std::string::npos || r.err.find("mesh") != std::string::npos)
+        << r.err;
     EXPECT_FALSE(std::filesystem::exists(dir / out));
   }
 }

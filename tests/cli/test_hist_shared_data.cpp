@@ -31,7 +31,9 @@ TEST_P(SharedDataHist, ValueGradientAndValueD2Pictures) {
         << y;
     EXPECT_EQ(j["out_of_range"], 0) << y;
     EXPECT_TRUE(std::filesystem::exists(dir / "h.png"));
-    if (std::string(e.kind) == "unstructured") EXPECT_TRUE(j["degenerate"].is_number());
+    if (std::string(e.kind) == "unstructured") {
+      EXPECT_TRUE(j["degenerate"].is_number());
+    }
   }
 }
 

@@ -65,7 +65,8 @@ TEST(InfoCommand, BoundsOfPlot3dGridMatchManifest) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto b = json::parse(r.out)["bounds"].get<std::vector<double>>();
   const double want[6] = {-7.816, 14.36, 0, 8.328, 0, 5.724};
-  for (int i = 0; i < 6; ++i) EXPECT_NEAR(b[i], want[i], 1e-3) << i;
+  // MANIFEST prints 4 significant digits: half a unit of the last one.
+  for (int i = 0; i < 6; ++i) EXPECT_NEAR(b[i], want[i], std::max(5e-4, 5e-4 * std::abs(want[i]))) << i;
 }
 
 TEST(InfoCommand, CarotidOriginShowsInBounds) {

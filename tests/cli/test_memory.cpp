@@ -3,7 +3,6 @@
 // (issue 2). Measured as the peak resident memory of `volsig info` on a large grid minus
 // that of the same command on a tiny grid (the program, VTK and Teem themselves).
 #include "support/test_support.hpp"
-#include "volsig/io.hpp"
 
 namespace volsig {
 namespace {
@@ -17,21 +16,6 @@ long peak_kb(const std::string& file) {
   return r.max_rss_kb;
 }
 
-Dataset ramp(std::int64_t nx, std::int64_t ny, std::int64_t nz, ScalarType original) {
-  Dataset d;
-  GridGeometry g;
-  g.dims = {nx, ny, nz};
-  d.geometry = g;
-  ScalarField f;
-  f.name = "ramp";
-  f.values.resize(g.node_count());
-  for (std::size_t i = 0; i < f.values.size(); ++i) f.values[i] = float((i * 7919) % 251);
-  f.original_type = original;
-  update_stats(f);
-  d.steps.push_back(std::move(f));
-  return d;
-}
-
 class GridMemory : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(GridMemory, PeakWithinFloatSizeTimes1Point1PlusFileSize) {
@@ -39,14 +23,18 @@ TEST_P(GridMemory, PeakWithinFloatSizeTimes1Point1PlusFileSize) {
   TempDir dir;
   const std::string ext = GetParam();
   const auto small = (dir / ("small" + ext)).string(), big = (dir / ("big" + ext)).string();
-  io::write(ramp(4, 4, 4, ScalarType::f32), small);
-  const Dataset large = ramp(256, 256, 160, ScalarType::f32);  // 40 MiB of floats
-  // Uncompressed NRRD: the file is as big as the floats. Compressed .vti: a small file,
-  // so only slab-by-slab streaming keeps the bound.
-  io::WriteOptions w;
-  w.compress = ext == ".vti";
-  io::write(large, big, w);
-  const double float_kb = double(large.sample_count()) * 4 / 1024;
+  // Files are made by volsig itself in child processes: a spawned child's peak RSS starts
+  // from its parent's high-water mark (vfork and exec keep it), so the test process must
+  // never hold the volume.
+  ASSERT_EQ(run_cli({"synth", "sphere", "--grid", "4", "-o", small, "-q"}).exit_code, 0);
+  const auto vti = (dir / "big_source.vti").string();
+  ASSERT_EQ(run_cli({"synth", "sphere", "--grid", "256", "-o", vti, "-q"}).exit_code, 0);
+  // Uncompressed NRRD: the file is as big as the floats. Compressed .vti: a small file, so
+  // only slab-by-slab streaming keeps the bound.
+  if (ext == ".vti") std::filesystem::rename(vti, big);
+  else ASSERT_EQ(run_cli({"convert", vti, "-o", big, "--no-compress", "-q"}).exit_code, 0);
+  const std::size_t samples = std::size_t{256} * 256 * 256;
+  const double float_kb = double(samples) * 4 / 1024;
   const double file_kb = double(std::filesystem::file_size(big)) / 1024;
   const long base = peak_kb(small), peak = peak_kb(big);
   const double used = double(peak - base);

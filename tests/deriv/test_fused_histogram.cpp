@@ -67,6 +67,46 @@ TEST(FusedHistogram, MatchesNonFusedPathOnARandomField) {
   }
 }
 
+// Background stretches (constant neighbourhoods, counted without the stencil) under a
+// mask, a non-finite constant row (+inf: its |∇f| is NaN, not 0) and a |∇f| range that
+// excludes 0, so the background falls out of range.
+TEST(FusedHistogram, MatchesNonFusedPathOnBackgroundWithMaskAndCutRanges) {
+  Dataset ds = synth::sphere_grid({}, 48);
+  auto& v = ds.steps[0].values;
+  const auto& g = ds.grid();
+  for (std::int64_t k = 4; k < 7; ++k)  // row (1, 5) sees +inf in all 9 neighbouring rows
+    for (std::int64_t j = 0; j < 3; ++j)
+      for (std::int64_t i = 0; i < 48; ++i) v[g.index(i, j, k)] = std::numeric_limits<float>::infinity();
+  std::vector<std::uint8_t> mask(v.size(), 0);
+  for (std::size_t n = 0; n < v.size(); n += 7) mask[n] = 1;
+  for (const Gradient e : {Gradient::prewitt, Gradient::ls26}) {
+    const auto a = deriv::grid_value_gradient_histogram(g, v, {.gradient = e, .excluded = mask});
+    expect_same(a, reference(g, v, e, a.axes, mask), "auto ranges + mask");
+    const auto b = deriv::grid_value_gradient_histogram(
+        g, v, {.gradient = e, .gradmag_range = {.kind = hist::RangeSpec::Kind::given, .a = 0.5, .b = 40}});
+    expect_same(b, reference(g, v, e, b.axes), "|grad f| range without 0");
+    EXPECT_GT(b.out_of_range, v.size() / 2);
+  }
+}
+
+// Values exactly on the bin edges and one float either side: the fused path's float bin
+// rule must agree with hist::histogram's double one everywhere.
+TEST(FusedHistogram, BinEdgesAgreeWithTheHistogramRule) {
+  const auto g = make_grid({64, 3, 3}, {1, 1, 1});
+  const hist::Axis ax{.name = "value", .bins = 10, .min = -0.3, .max = 0.7};
+  std::vector<float> v(g.node_count());
+  for (std::size_t n = 0; n < v.size(); ++n) {
+    const int b = static_cast<int>(n % 11);
+    const float e = static_cast<float>(b == 10 ? ax.max : ax.min + b * (ax.max - ax.min) / 10);
+    const int side = static_cast<int>(n / 11 % 3) - 1;
+    v[n] = side == 0 ? e : std::nextafter(e, side * INFINITY);
+  }
+  const auto h = deriv::grid_value_gradient_histogram(
+      g, v, {.bins_value = 10, .value_range = {.kind = hist::RangeSpec::Kind::given, .a = ax.min, .b = ax.max}});
+  expect_same(h, reference(g, v, Gradient::prewitt, h.axes), "edges");
+  EXPECT_GT(h.out_of_range, 0u);
+}
+
 TEST(FusedHistogram, AutomaticGradmagRangeIsZeroToMax) {
   const auto g = make_grid({20, 21, 22}, {1, 0.5, 1});
   const auto v = white_noise(g.node_count(), 42);

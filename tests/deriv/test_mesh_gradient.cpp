@@ -86,6 +86,13 @@ TEST(MeshGradient, CoplanarNeighbourhoodsArePseudoInvertedAndCounted) {
       ASSERT_NEAR(d.gy[i], kG[1], 1e-4);
       ASSERT_NEAR(d.gz[i], 0.0, 1e-4);
     }
+    for (SecondDerivative s : {SecondDerivative::twice, SecondDerivative::hessian}) {
+      const auto d2 = deriv::mesh_derivatives(m, f, deriv::knn_neighbours(p, 16),
+                                              {.gradient = g, .second = s});
+      EXPECT_EQ(d2.degenerate, p.size());
+      EXPECT_TRUE(test::all_finite(d2.d2));
+      for (float v : d2.d2) ASSERT_NEAR(v, 0.0f, 1e-3f);  // linear in the plane
+    }
   }
 }
 
