@@ -3,8 +3,8 @@
 // streaming read of the same volume; run-benchmarks times VTK's vtkImageGradientMagnitude
 // and Teem's vprobe + unu jhisto on that volume and prints the ratios (docs/PERFORMANCE.md).
 #include <benchmark/benchmark.h>
-#include <tbb/global_control.h>
 #include <fcntl.h>
+#include <tbb/global_control.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -40,7 +40,8 @@ std::filesystem::path raw_file(std::int64_t n) {
   if (!std::filesystem::exists(path)) {
     const auto& v = sphere(n).steps[0].values;
     std::ofstream(path, std::ios::binary)
-        .write(reinterpret_cast<const char*>(v.data()), static_cast<std::streamsize>(v.size() * sizeof(float)));
+        .write(reinterpret_cast<const char*>(v.data()),
+               static_cast<std::streamsize>(v.size() * sizeof(float)));
   }
   return path;
 }
@@ -50,13 +51,20 @@ void fused(benchmark::State& state, bool automatic) {
   volsig::deriv::FusedHistogramOptions o{.gradient = volsig::deriv::Gradient::prewitt};
   if (!automatic) o.gradmag_range = {.kind = volsig::hist::RangeSpec::Kind::given, .a = 0, .b = 80};
   for (auto _ : state)
-    benchmark::DoNotOptimize(volsig::deriv::grid_value_gradient_histogram(ds.grid(), ds.steps[0].values, o));
-  state.SetBytesProcessed(state.iterations() * static_cast<std::int64_t>(ds.steps[0].values.size() * 4));
+    benchmark::DoNotOptimize(
+        volsig::deriv::grid_value_gradient_histogram(ds.grid(), ds.steps[0].values, o));
+  state.SetBytesProcessed(state.iterations() *
+                          static_cast<std::int64_t>(ds.steps[0].values.size() * 4));
 }
 
 // Automatic ranges: one max-|∇f| pass plus the histogram pass.
 void BM_FusedPrewittHistogram(benchmark::State& state) { fused(state, true); }
-BENCHMARK(BM_FusedPrewittHistogram)->Arg(128)->Arg(256)->Arg(512)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_FusedPrewittHistogram)
+    ->Arg(128)
+    ->Arg(256)
+    ->Arg(512)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 // One thread, timed in CPU time: the figure to compare on a shared, loaded machine.
 void BM_FusedPrewittHistogram1Thread(benchmark::State& state) {
@@ -76,20 +84,25 @@ void BM_FusedPrewittHistogramNoise(benchmark::State& state) {
     x ^= x << 13, x ^= x >> 17, x ^= x << 5;
     f = static_cast<float>(x >> 8) * (1.0f / 16777216.0f);
   }
-  for (auto _ : state) benchmark::DoNotOptimize(volsig::deriv::grid_value_gradient_histogram(g, v, {}));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(volsig::deriv::grid_value_gradient_histogram(g, v, {}));
 }
 BENCHMARK(BM_FusedPrewittHistogramNoise)->Arg(256)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // A given |∇f| range: the histogram pass alone.
 void BM_FusedPrewittHistogramGivenRange(benchmark::State& state) { fused(state, false); }
-BENCHMARK(BM_FusedPrewittHistogramGivenRange)->Arg(256)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_FusedPrewittHistogramGivenRange)
+    ->Arg(256)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 // The non-fused gradient (∇f and |∇f| volumes), for comparison with VTK's filter.
 void BM_GridDerivativesPrewitt(benchmark::State& state) {
   const auto& ds = sphere(state.range(0));
   const volsig::deriv::GridDerivativeOptions o{.gradient = volsig::deriv::Gradient::prewitt,
                                                .second = volsig::deriv::SecondDerivative::none};
-  for (auto _ : state) benchmark::DoNotOptimize(volsig::deriv::grid_derivatives(ds.grid(), ds.steps[0].values, o));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(volsig::deriv::grid_derivatives(ds.grid(), ds.steps[0].values, o));
 }
 BENCHMARK(BM_GridDerivativesPrewitt)->Arg(256)->Unit(benchmark::kMillisecond)->UseRealTime();
 
@@ -106,7 +119,8 @@ void BM_StreamingRead(benchmark::State& state) {
     ::close(fd);
     benchmark::DoNotOptimize(sum);
   }
-  state.SetBytesProcessed(state.iterations() * static_cast<std::int64_t>(std::filesystem::file_size(path)));
+  state.SetBytesProcessed(state.iterations() *
+                          static_cast<std::int64_t>(std::filesystem::file_size(path)));
 }
 BENCHMARK(BM_StreamingRead)->Arg(256)->Unit(benchmark::kMillisecond);
 

@@ -53,7 +53,10 @@ struct GridDerivativeOptions {
   Gradient gradient = Gradient::prewitt;
   SecondDerivative second = SecondDerivative::hessian;
 };
-// Throws volsig::Error for a mesh-only estimator or a size mismatch.
+// Derivatives are taken along the grid axes with the real spacing and ∇f is returned in
+// world coordinates (rotated by the direction matrix). Borders and the anisotropic
+// Laplacian: docs/DERIVATIVES.md. Throws volsig::Error for a mesh-only estimator, a size
+// mismatch, non-positive spacing or a direction matrix that is not orthonormal.
 Derivatives grid_derivatives(const GridGeometry& grid, std::span<const float> values,
                              const GridDerivativeOptions& options);
 

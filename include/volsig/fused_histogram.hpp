@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 // Value × |∇f| histogram of a grid with the gradient stencil and the accumulation fused in
-// one pass over the volume: no gradient volume is stored (issue 3's performance target).
+// one pass over the volume (plus a max-|∇f| pass for an automatic |∇f| range and a cheap
+// per-row pre-pass): no gradient volume is stored (issue 3's performance target;
+// docs/PERFORMANCE.md).
 #include <cstdint>
 #include <span>
 
@@ -19,6 +21,9 @@ struct FusedHistogramOptions {
                                   // the whole |∇f| array: use grid_derivatives)
   std::span<const std::uint8_t> excluded = {};  // optional per-sample mask
 };
+// Bin for bin the counts of grid_derivatives + hist::histogram over the same axes. Nodes
+// whose 3×3×3 neighbourhood is one constant (background) skip the stencil. Throws
+// volsig::Error for a percentile |∇f| range, a mesh estimator or a size mismatch.
 hist::Histogram grid_value_gradient_histogram(const GridGeometry& grid,
                                               std::span<const float> values,
                                               const FusedHistogramOptions& options);

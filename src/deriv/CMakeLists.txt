@@ -17,3 +17,4 @@ target_sources(volsig_deriv PRIVATE grid_stencil_tables.cpp)
 # The gradient row kernel and |∇f| vectorise only without errno from sqrt (IEEE sqrt is
 # correctly rounded either way, so results do not change).
 set_source_files_properties(grid_gradient.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+target_sources(volsig_deriv PRIVATE fused_background.cpp)

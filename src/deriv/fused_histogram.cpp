@@ -1,14 +1,15 @@
 // SPDX-License-Identifier: MIT
-// The value × |∇f| histogram of a grid in one fused pass (METHODS.md §5, §2): per row the
-// shared gradient row kernel (grid_stencils.hpp) feeds the bin rule of hist::Histogram
-// (hist/binning.hpp) directly, so no gradient volume is stored and the counts equal those
-// of grid_derivatives + hist::histogram bin for bin. An automatic |∇f| range needs
-// max |∇f| first: a pass that runs the same kernel and keeps only the maximum.
-#include <tbb/enumerable_thread_specific.h>
+// The value × |∇f| histogram of a grid with the gradient stencil and the accumulation
+// fused (METHODS.md §5, §2): no gradient volume is stored. Per row, the row kernel and the
+// |∇f| function that grid_derivatives uses (grid_stencils.hpp, so the same bits) feed a
+// float form of hist::Histogram's bin rule (hist/binning.hpp), so the counts equal those
+// of grid_derivatives + hist::histogram bin for bin. Passes: for an automatic |∇f| range,
+// max |∇f| with the same kernel, which also records the constant stretches at each row's
+// ends and the value range; then the histogram, into per-thread counts merged at the end
+// (integer sums: exact for any thread count). See docs/DERIVATIVES.md.
+#include "volsig/fused_histogram.hpp"
 
-#ifdef __SSE2__
-#include <emmintrin.h>
-#endif
+#include <tbb/enumerable_thread_specific.h>
 
 #include <algorithm>
 #include <cmath>
@@ -16,181 +17,96 @@
 #include <string>
 #include <utility>
 
+#include "fused_background.hpp"
 #include "grid_stencils.hpp"
 #include "hist/binning.hpp"
 #include "volsig/error.hpp"
-#include "volsig/fused_histogram.hpp"
 
 namespace volsig::deriv {
 
 namespace {
 
+using detail::Background;
+using detail::EndsView;
 using detail::GridView;
-
-// [lo, hi] of the finite, non-excluded entries seen. GCC does not vectorise a float min
-// reduction without -ffast-math, so the unmasked loop is written with SSE2 (every x86-64).
-struct Range {
-  float lo = std::numeric_limits<float>::infinity(), hi = -std::numeric_limits<float>::infinity();
-
-  void add(const float* x, const std::uint8_t* m, std::int64_t n) {
-    constexpr float kBig = std::numeric_limits<float>::max(), kInf = std::numeric_limits<float>::infinity();
-    std::int64_t i = 0;
-#ifdef __SSE2__
-    if (m == nullptr && n >= 4) {
-      const __m128 big = _mm_set1_ps(kBig), inf = _mm_set1_ps(kInf), ninf = _mm_set1_ps(-kInf);
-      const __m128 abs_mask = _mm_castsi128_ps(_mm_set1_epi32(0x7fffffff));
-      __m128 a = inf, b = ninf;
-      for (; i + 4 <= n; i += 4) {
-        const __m128 v = _mm_loadu_ps(x + i);
-        const __m128 ok = _mm_cmple_ps(_mm_and_ps(v, abs_mask), big);  // finite (false for NaN)
-        a = _mm_min_ps(a, _mm_or_ps(_mm_and_ps(ok, v), _mm_andnot_ps(ok, inf)));
-        b = _mm_max_ps(b, _mm_or_ps(_mm_and_ps(ok, v), _mm_andnot_ps(ok, ninf)));
-      }
-      alignas(16) float la[4], lb[4];
-      _mm_store_ps(la, a);
-      _mm_store_ps(lb, b);
-      for (int l = 0; l < 4; ++l) lo = std::min(lo, la[l]), hi = std::max(hi, lb[l]);
-    }
-#endif
-    for (; i < n; ++i)
-      if (std::abs(x[i]) <= kBig && (m == nullptr || m[i] == 0)) lo = std::min(lo, x[i]), hi = std::max(hi, x[i]);
-  }
-  void merge(const Range& o) { lo = std::min(lo, o.lo), hi = std::max(hi, o.hi); }
-  // make_axis's automatic rule applied to this range (no finite value: a range around 0).
-  hist::Axis axis(std::string name, int bins) const {
-    const float ends[2] = {lo <= hi ? lo : 0.0f, lo <= hi ? hi : 0.0f};
-    return hist::make_axis(std::move(name), bins, {}, ends);
-  }
-};
-
-// Constant background (air, padding, the sphere's inside and outside) costs no stencil: a
-// node whose 3×3×3 neighbourhood holds one finite value c has ∇f = 0 exactly under every
-// estimator (all differences are 0), so it is counted at (c, 0) directly. Per row we keep
-// the value at each end and how far it extends.
-struct RowEnds {
-  float left, right;   // f[0], f[nx−1]
-  std::int32_t a, b;   // first index with f ≠ left (nx if none), last with f ≠ right (−1)
-};
-
-// Length of the prefix of f[0..n) equal to c, four at a time where SSE2 is there.
-std::int64_t equal_prefix(const float* f, std::int64_t n, float c) {
-  std::int64_t a = 0;
-#ifdef __SSE2__
-  const __m128 cv = _mm_set1_ps(c);
-  while (a + 4 <= n && _mm_movemask_ps(_mm_cmpeq_ps(_mm_loadu_ps(f + a), cv)) == 0xF) a += 4;
-#endif
-  while (a < n && f[a] == c) ++a;  // NaN never equals: never constant
-  return a;
-}
-
-std::int64_t equal_suffix(const float* f, std::int64_t n, float c) {
-  std::int64_t b = n;
-#ifdef __SSE2__
-  const __m128 cv = _mm_set1_ps(c);
-  while (b >= 4 && _mm_movemask_ps(_mm_cmpeq_ps(_mm_loadu_ps(f + b - 4), cv)) == 0xF) b -= 4;
-#endif
-  while (b > 0 && f[b - 1] == c) --b;
-  return n - b;
-}
-
-RowEnds row_ends(const float* f, std::int64_t nx) {
-  return {f[0], f[nx - 1], static_cast<std::int32_t>(equal_prefix(f, nx, f[0])),
-          static_cast<std::int32_t>(nx - 1 - equal_suffix(f, nx, f[nx - 1]))};
-}
-
-// The nodes [0, lo) of a row have the constant neighbourhood `left`, the nodes [hi, nx)
-// the constant `right`; the stencil runs on [lo, hi).
-struct Split {
-  std::int64_t lo, hi;
-  float left, right;
-};
-
-class Background {
- public:
-  Background(const GridView& v, const std::uint8_t* mask, bool want_range) : v_(v) {
-    ends_.resize(static_cast<std::size_t>(v.ny * v.nz));
-    tbb::enumerable_thread_specific<Range> part;
-    detail::for_each_slice(v.nz, [&](std::int64_t k) {
-      for (std::int64_t j = 0; j < v.ny; ++j) {
-        const std::size_t r = static_cast<std::size_t>(j + v.ny * k);
-        ends_[r] = row_ends(v.row(j, k), v.nx);
-        if (want_range) part.local().add(v.row(j, k), mask == nullptr ? nullptr : mask + r * v.nx, v.nx);
-      }
-    });
-    for (const auto& p : part) values_.merge(p);
-  }
-  const Range& values() const { return values_; }
-
-  Split split(std::int64_t j, std::int64_t k) const {
-    const RowEnds& c = at(j, k);
-    std::int64_t min_a = v_.nx, max_b = -1;
-    bool same_left = std::isfinite(c.left), same_right = std::isfinite(c.right);
-    for (int dk = -1; dk <= 1; ++dk)
-      for (int dj = -1; dj <= 1; ++dj) {
-        const RowEnds& e = at(std::clamp<std::int64_t>(j + dj, 0, v_.ny - 1), std::clamp<std::int64_t>(k + dk, 0, v_.nz - 1));
-        same_left = same_left && e.left == c.left;
-        same_right = same_right && e.right == c.right;
-        min_a = std::min<std::int64_t>(min_a, e.a);
-        max_b = std::max<std::int64_t>(max_b, e.b);
-      }
-    // Node i's x-neighbourhood is [i−1, i+1]: constant on the left while i + 1 < min_a.
-    const std::int64_t lo = same_left ? std::clamp<std::int64_t>(min_a - 1, 0, v_.nx) : 0;
-    const std::int64_t hi = same_right ? std::clamp<std::int64_t>(max_b + 2, 0, v_.nx) : v_.nx;
-    return {lo, std::max(lo, hi), c.left, c.right};
-  }
-
- private:
-  const RowEnds& at(std::int64_t j, std::int64_t k) const { return ends_[static_cast<std::size_t>(j + v_.ny * k)]; }
-
-  GridView v_;
-  std::vector<RowEnds> ends_;
-  Range values_;
-};
+using detail::Range;
+using detail::row_ends;
+using detail::RowEnds;
+using detail::Split;
 
 // Per-thread row buffers.
 struct Rows {
   detail::RowScratch scratch;
   std::vector<float> gx, gy, gz;
   std::vector<std::int32_t> bin_x, bin_y;  // first guesses of the bins (FastBin::guess)
+  std::vector<RowEnds> halo;               // a slab's row ends, when computed on the fly
   explicit Rows(std::int64_t nx)
-      : scratch(nx), gx(static_cast<std::size_t>(nx)), gy(gx.size()), gz(gx.size()), bin_x(gx.size()),
+      : scratch(nx),
+        gx(static_cast<std::size_t>(nx)),
+        gy(gx.size()),
+        gz(gx.size()),
+        bin_x(gx.size()),
         bin_y(gx.size()) {}
 };
 
+constexpr std::int64_t kSlab = 8;  // slices per task when the row ends come along (halo: 2)
+
 // For every row: body(split, values_row, gradmag_row, mask_row, row_buffers) with |∇f|
-// filled in on [split.lo, split.hi) only; mask_row is null without a mask.
+// filled in on [split.lo, split.hi) only; mask_row is null without a mask. When the
+// background is not filled yet, each slab computes its own row ends plus a one-slice halo
+// and records its slices, so that the pass does the background's work as well.
 template <class Body>
-void for_each_row(const GridView& v, const detail::GradientStencil& st, const Background& bg,
+void for_each_row(const GridView& v, const detail::GradientStencil& st, Background& bg,
                   const std::uint8_t* mask, Body&& body) {
   tbb::enumerable_thread_specific<Rows> rows([&] { return Rows(v.nx); });
-  detail::for_each_slice(v.nz, [&](std::int64_t k) {
+  tbb::enumerable_thread_specific<Range> ranges;
+  const bool on_the_fly = !bg.ready();
+  tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, v.nz, kSlab), [&](const auto& slab) {
     Rows& r = rows.local();
-    for (std::int64_t j = 0; j < v.ny; ++j) {
-      const Split sp = bg.split(j, k);
-      detail::gradient_row_part(v, st, j, k, sp.lo, sp.hi, r.scratch, r.gx.data(), r.gy.data(), r.gz.data());
-      const auto lo = static_cast<std::size_t>(sp.lo), n = static_cast<std::size_t>(sp.hi - sp.lo);
-      detail::magnitudes(n, r.gx.data() + lo, r.gy.data() + lo, r.gz.data() + lo, r.gx.data() + lo);
-      const std::size_t o = static_cast<std::size_t>(v.nx * (j + v.ny * k));
-      body(sp, v.row(j, k), r.gx.data(), mask == nullptr ? nullptr : mask + o, r);
+    EndsView ends = bg.all();
+    if (on_the_fly) {
+      bg.record(slab.begin(), slab.end(), ranges.local());
+      const std::int64_t kf = std::max<std::int64_t>(slab.begin() - 1, 0),
+                         kl = std::min(slab.end() + 1, v.nz);
+      r.halo.resize(static_cast<std::size_t>(v.ny * (kl - kf)));
+      for (std::int64_t k = kf; k < kl; ++k)
+        for (std::int64_t j = 0; j < v.ny; ++j)
+          r.halo[static_cast<std::size_t>(j + v.ny * (k - kf))] =
+              k >= slab.begin() && k < slab.end() ? bg.all().at(j, k) : row_ends(v.row(j, k), v.nx);
+      ends = {r.halo.data(), kf, v.ny, v.nz};
     }
+    for (std::int64_t k = slab.begin(); k != slab.end(); ++k)
+      for (std::int64_t j = 0; j < v.ny; ++j) {
+        const Split sp = split(v, ends, j, k);
+        detail::gradient_row_part(v, st, j, k, sp.lo, sp.hi, r.scratch, r.gx.data(), r.gy.data(),
+                                  r.gz.data());
+        const auto lo = static_cast<std::size_t>(sp.lo),
+                   n = static_cast<std::size_t>(sp.hi - sp.lo);
+        detail::magnitudes(n, r.gx.data() + lo, r.gy.data() + lo, r.gz.data() + lo,
+                           r.gx.data() + lo);
+        const std::size_t o = static_cast<std::size_t>(v.nx * (j + v.ny * k));
+        body(sp, v.row(j, k), r.gx.data(), mask == nullptr ? nullptr : mask + o, r);
+      }
   });
+  if (on_the_fly) bg.finish(ranges);
 }
 
 // max |∇f| over the finite, non-excluded samples: the background contributes 0 where it
 // has any non-excluded node. Exact in any order, so independent of the thread count.
-Range gradmag_range(const GridView& v, const detail::GradientStencil& st, const Background& bg,
+Range gradmag_range(const GridView& v, const detail::GradientStencil& st, Background& bg,
                     const std::uint8_t* mask) {
   tbb::enumerable_thread_specific<Range> part;
-  for_each_row(v, st, bg, mask, [&](const Split& sp, const float*, const float* gm, const std::uint8_t* m, Rows&) {
-    Range& p = part.local();
-    p.add(gm + sp.lo, m == nullptr ? nullptr : m + sp.lo, sp.hi - sp.lo);
-    const auto any_kept = [&](std::int64_t a, std::int64_t b) {
-      for (std::int64_t i = a; i < b; ++i)
-        if (m == nullptr || m[i] == 0) return true;
-      return false;
-    };
-    if (any_kept(0, sp.lo) || any_kept(sp.hi, v.nx)) p.merge({0.0f, 0.0f});
-  });
+  for_each_row(v, st, bg, mask,
+               [&](const Split& sp, const float*, const float* gm, const std::uint8_t* m, Rows&) {
+                 Range& p = part.local();
+                 p.add(gm + sp.lo, m == nullptr ? nullptr : m + sp.lo, sp.hi - sp.lo);
+                 const auto any_kept = [&](std::int64_t a, std::int64_t b) {
+                   for (std::int64_t i = a; i < b; ++i)
+                     if (m == nullptr || m[i] == 0) return true;
+                   return false;
+                 };
+                 if (any_kept(0, sp.lo) || any_kept(sp.hi, v.nx)) p.merge({0.0f, 0.0f});
+               });
   Range all;
   for (const auto& p : part) all.merge(p);
   return all;
@@ -203,7 +119,8 @@ Range gradmag_range(const GridView& v, const detail::GradientStencil& st, const 
 // against T, so the result is Binning's exactly, however far off the guess is.
 class FastBin {
  public:
-  explicit FastBin(const hist::Axis& a) : bins_(a.bins), norm_(static_cast<float>(a.bins / (a.max - a.min))) {
+  explicit FastBin(const hist::Axis& a)
+      : bins_(a.bins), norm_(static_cast<float>(a.bins / (a.max - a.min))) {
     const hist::detail::Binning b(a);
     lo_ = float_at_or_above(a.min);
     hi_ = float_at_or_below(a.max);
@@ -211,7 +128,8 @@ class FastBin {
     top_ = static_cast<float>(bins_ - 1);
     t_.resize(static_cast<std::size_t>(bins_ + 1));
     for (int i = 0; i <= bins_; ++i) t_[static_cast<std::size_t>(i)] = float_at_or_above(b.edge(i));
-    t_[static_cast<std::size_t>(bins_)] = std::numeric_limits<float>::infinity();  // last bin closed
+    t_[static_cast<std::size_t>(bins_)] =
+        std::numeric_limits<float>::infinity();  // last bin closed
   }
 
   // A first guess of v's bin in [0, bins): straight-line, so a loop of guesses vectorises.
@@ -265,7 +183,8 @@ struct Counts {
 
 }  // namespace
 
-hist::Histogram grid_value_gradient_histogram(const GridGeometry& grid, std::span<const float> values,
+hist::Histogram grid_value_gradient_histogram(const GridGeometry& grid,
+                                              std::span<const float> values,
                                               const FusedHistogramOptions& options) {
   detail::check_grid(grid, values.size());
   if (!options.excluded.empty() && options.excluded.size() != values.size())
@@ -282,77 +201,91 @@ hist::Histogram grid_value_gradient_histogram(const GridGeometry& grid, std::spa
   // range is widened exactly as the non-fused path does; |∇f| from [0, max].
   using Kind = hist::RangeSpec::Kind;
   const bool auto_value = options.value_range.kind == Kind::automatic;
-  const Background bg(v, mask, auto_value);
+  Background bg(v, mask, auto_value);
   hist::Histogram h;
   h.axes.resize(2);
-  h.axes[0] = auto_value ? bg.values().axis("value", options.bins_value)
-                         : hist::make_axis("value", options.bins_value, options.value_range, values, options.excluded);
   if (options.gradmag_range.kind == Kind::automatic) {
-    const Range g = gradmag_range(v, st, bg, mask);
-    h.axes[1] = Range{.lo = 0.0f, .hi = g.lo <= g.hi ? g.hi : 0.0f}.axis("gradmag", options.bins_gradmag);
+    const Range g = gradmag_range(v, st, bg, mask);  // fills the background on the way
+    h.axes[1] =
+        Range{.lo = 0.0f, .hi = g.lo <= g.hi ? g.hi : 0.0f}.axis("gradmag", options.bins_gradmag);
   } else {
+    if (auto_value) bg.fill();  // the value axis is needed before the histogram pass
     h.axes[1] = hist::make_axis("gradmag", options.bins_gradmag, options.gradmag_range, {});
   }
+  h.axes[0] = auto_value ? bg.values().axis("value", options.bins_value)
+                         : hist::make_axis("value", options.bins_value, options.value_range, values,
+                                           options.excluded);
   const FastBin bin_value(h.axes[0]), bin_grad(h.axes[1]);
   const std::size_t bins_x = static_cast<std::size_t>(h.axes[0].bins);
   const std::size_t nbins = bins_x * static_cast<std::size_t>(h.axes[1].bins);
   const int zero_bin = bin_grad(0.0f);  // the background's |∇f|
   const auto row = static_cast<std::uint64_t>(v.nx);
 
-  tbb::enumerable_thread_specific<Counts> counts([&] { return Counts{.small = std::vector<std::uint32_t>(nbins)}; });
-  for_each_row(v, st, bg, mask, [&](const Split& sp, const float* f, const float* gm, const std::uint8_t* m, Rows& r) {
-    Counts& c = counts.local();
-    if (c.pending + row > std::numeric_limits<std::uint32_t>::max()) c.fold();
-    c.pending += row;
-    std::uint32_t* cnt = c.small.data();
-    // A background stretch: every kept node lands in (bin(c), bin(0)).
-    const auto background = [&](std::int64_t a, std::int64_t b, float value) {
-      std::uint64_t kept = static_cast<std::uint64_t>(b - a);
-      if (m != nullptr)
-        for (std::int64_t i = a; i < b; ++i) kept -= m[i] != 0;
-      c.excluded += static_cast<std::uint64_t>(b - a) - kept;
-      const int bx = bin_value(value);
-      if (bx < 0 || zero_bin < 0)
-        c.out_of_range += kept;
-      else
-        cnt[static_cast<std::size_t>(bx) + bins_x * static_cast<std::size_t>(zero_bin)] += static_cast<std::uint32_t>(kept);
-    };
-    background(0, sp.lo, sp.left);
-    background(sp.hi, v.nx, sp.right);
-    // Runs of equal (value, |∇f|) pairs share their bin; counted in a register, added once.
-    float run_f = std::numeric_limits<float>::quiet_NaN(), run_g = run_f;
-    std::ptrdiff_t run_bin = -1;
-    std::uint32_t run = 0;
-    const auto flush = [&] {
-      if (run_bin >= 0) cnt[run_bin] += run; else c.out_of_range += run;
-      run = 0;
-    };
-    std::int32_t* gx = r.bin_x.data();
-    std::int32_t* gy = r.bin_y.data();
-    for (std::int64_t i = sp.lo; i < sp.hi; ++i) gx[i] = bin_value.guess(f[i]), gy[i] = bin_grad.guess(gm[i]);
-    // The classification order of hist::histogram: mask, then non-finite, then range.
-    for (std::int64_t i = sp.lo; i < sp.hi; ++i) {
-      if (m != nullptr && m[i] != 0) {
-        ++c.excluded;
-        continue;
-      }
-      const float fi = f[i], gi = gm[i];
-      if (fi == run_f && gi == run_g) {  // false for NaN: never a run of non-finite
-        ++run;
-        continue;
-      }
-      flush();
-      if (!std::isfinite(fi) || !std::isfinite(gi)) {
-        ++c.nonfinite;
-        run_f = run_g = std::numeric_limits<float>::quiet_NaN();
-        continue;
-      }
-      const int bx = bin_value.settle(gx[i], fi), by = bin_grad.settle(gy[i], gi);
-      run_f = fi, run_g = gi, run = 1;
-      run_bin = bx < 0 || by < 0 ? -1 : static_cast<std::ptrdiff_t>(static_cast<std::size_t>(bx) + bins_x * static_cast<std::size_t>(by));
-    }
-    flush();
-  });
+  tbb::enumerable_thread_specific<Counts> counts(
+      [&] { return Counts{.small = std::vector<std::uint32_t>(nbins)}; });
+  for_each_row(
+      v, st, bg, mask,
+      [&](const Split& sp, const float* f, const float* gm, const std::uint8_t* m, Rows& r) {
+        Counts& c = counts.local();
+        if (c.pending + row > std::numeric_limits<std::uint32_t>::max()) c.fold();
+        c.pending += row;
+        std::uint32_t* cnt = c.small.data();
+        // A background stretch: every kept node lands in (bin(c), bin(0)).
+        const auto background = [&](std::int64_t a, std::int64_t b, float value) {
+          std::uint64_t kept = static_cast<std::uint64_t>(b - a);
+          if (m != nullptr)
+            for (std::int64_t i = a; i < b; ++i) kept -= m[i] != 0;
+          c.excluded += static_cast<std::uint64_t>(b - a) - kept;
+          const int bx = bin_value(value);
+          if (bx < 0 || zero_bin < 0)
+            c.out_of_range += kept;
+          else
+            cnt[static_cast<std::size_t>(bx) + bins_x * static_cast<std::size_t>(zero_bin)] +=
+                static_cast<std::uint32_t>(kept);
+        };
+        background(0, sp.lo, sp.left);
+        background(sp.hi, v.nx, sp.right);
+        // Runs of equal (value, |∇f|) pairs share their bin; counted in a register, added once.
+        float run_f = std::numeric_limits<float>::quiet_NaN(), run_g = run_f;
+        std::ptrdiff_t run_bin = -1;
+        std::uint32_t run = 0;
+        const auto flush = [&] {
+          if (run_bin >= 0)
+            cnt[run_bin] += run;
+          else
+            c.out_of_range += run;
+          run = 0;
+        };
+        std::int32_t* gx = r.bin_x.data();
+        std::int32_t* gy = r.bin_y.data();
+        for (std::int64_t i = sp.lo; i < sp.hi; ++i)
+          gx[i] = bin_value.guess(f[i]), gy[i] = bin_grad.guess(gm[i]);
+        // The classification order of hist::histogram: mask, then non-finite, then range.
+        for (std::int64_t i = sp.lo; i < sp.hi; ++i) {
+          if (m != nullptr && m[i] != 0) {
+            ++c.excluded;
+            continue;
+          }
+          const float fi = f[i], gi = gm[i];
+          if (fi == run_f && gi == run_g) {  // false for NaN: never a run of non-finite
+            ++run;
+            continue;
+          }
+          flush();
+          if (!std::isfinite(fi) || !std::isfinite(gi)) {
+            ++c.nonfinite;
+            run_f = run_g = std::numeric_limits<float>::quiet_NaN();
+            continue;
+          }
+          const int bx = bin_value.settle(gx[i], fi), by = bin_grad.settle(gy[i], gi);
+          run_f = fi, run_g = gi, run = 1;
+          run_bin = bx < 0 || by < 0
+                        ? -1
+                        : static_cast<std::ptrdiff_t>(static_cast<std::size_t>(bx) +
+                                                      bins_x * static_cast<std::size_t>(by));
+        }
+        flush();
+      });
   h.counts.assign(nbins, 0);
   for (const Counts& c : counts) {  // integer sums: exact in any order
     for (std::size_t b = 0; b < nbins; ++b) h.counts[b] += c.small[b];

@@ -23,7 +23,8 @@ Rows neighbourhood(const GridView& v, std::int64_t j, std::int64_t k) {
   for (int dk = -1; dk <= 1; ++dk)
     for (int dj = -1; dj <= 1; ++dj)
       r[static_cast<std::size_t>(3 * (dk + 1) + dj + 1)] =
-          v.row(std::clamp<std::int64_t>(j + dj, 0, v.ny - 1), std::clamp<std::int64_t>(k + dk, 0, v.nz - 1));
+          v.row(std::clamp<std::int64_t>(j + dj, 0, v.ny - 1),
+                std::clamp<std::int64_t>(k + dk, 0, v.nz - 1));
   return r;
 }
 
@@ -43,9 +44,9 @@ void columns(std::int64_t nx, const CrossMask mx, const float* VOLSIG_RESTRICT m
              const float* VOLSIG_RESTRICT mz, const float* VOLSIG_RESTRICT mp,
              const float* VOLSIG_RESTRICT zm, const float* VOLSIG_RESTRICT zz,
              const float* VOLSIG_RESTRICT zp, const float* VOLSIG_RESTRICT pm,
-             const float* VOLSIG_RESTRICT pz, const float* VOLSIG_RESTRICT pp, float* VOLSIG_RESTRICT s,
-             float* VOLSIG_RESTRICT p0, float* VOLSIG_RESTRICT p1, float* VOLSIG_RESTRICT q0,
-             float* VOLSIG_RESTRICT q1) {
+             const float* VOLSIG_RESTRICT pz, const float* VOLSIG_RESTRICT pp,
+             float* VOLSIG_RESTRICT s, float* VOLSIG_RESTRICT p0, float* VOLSIG_RESTRICT p1,
+             float* VOLSIG_RESTRICT q0, float* VOLSIG_RESTRICT q1) {
   for (std::int64_t i = 0; i < nx; ++i) {
     p0[i] = zp[i] - zm[i];
     q0[i] = pz[i] - mz[i];
@@ -90,13 +91,15 @@ void combine(std::int64_t nx, const CrossMask my, const CrossMask mz, float sx, 
 // the columns of [i0 − 1, i1 + 1) (clamped copies beyond the row's ends); every value
 // depends only on its own column(s), so a sub-range gives the same bits as the full row.
 template <bool kFull>
-void kernel(const Rows& r, std::int64_t nx, std::int64_t i0, std::int64_t i1, const GradientStencil& st,
-            const std::array<float, 3>& sc, RowScratch& b, float* gx, float* gy, float* gz) {
+void kernel(const Rows& r, std::int64_t nx, std::int64_t i0, std::int64_t i1,
+            const GradientStencil& st, const std::array<float, 3>& sc, RowScratch& b, float* gx,
+            float* gy, float* gz) {
   float *s = b.s.data() + 1, *p0 = b.p0.data() + 1, *p1 = b.p1.data() + 1, *q0 = b.q0.data() + 1,
         *q1 = b.q1.data() + 1;
   const std::int64_t c0 = std::max<std::int64_t>(i0 - 1, 0), c1 = std::min(i1 + 1, nx);
-  columns<kFull>(c1 - c0, st.mask[0], r[0] + c0, r[1] + c0, r[2] + c0, r[3] + c0, r[4] + c0, r[5] + c0,
-                 r[6] + c0, r[7] + c0, r[8] + c0, s + c0, p0 + c0, p1 + c0, q0 + c0, q1 + c0);
+  columns<kFull>(c1 - c0, st.mask[0], r[0] + c0, r[1] + c0, r[2] + c0, r[3] + c0, r[4] + c0,
+                 r[5] + c0, r[6] + c0, r[7] + c0, r[8] + c0, s + c0, p0 + c0, p1 + c0, q0 + c0,
+                 q1 + c0);
   pad(b.s, nx);  // only the ends that were computed matter; the others are never read
   pad(b.p0, nx);
   pad(b.q0, nx);
@@ -104,16 +107,16 @@ void kernel(const Rows& r, std::int64_t nx, std::int64_t i0, std::int64_t i1, co
     pad(b.p1, nx);
     pad(b.q1, nx);
   }
-  combine<kFull>(i1 - i0, st.mask[1], st.mask[2], sc[0], sc[1], sc[2], s + i0, p0 + i0, p1 + i0, q0 + i0,
-                 q1 + i0, gx + i0, gy + i0, gz + i0);
-  // x borders: central's one-sided difference has its own normalisation (see make_).
+  combine<kFull>(i1 - i0, st.mask[1], st.mask[2], sc[0], sc[1], sc[2], s + i0, p0 + i0, p1 + i0,
+                 q0 + i0, q1 + i0, gx + i0, gy + i0, gz + i0);
+  // x borders: central's one-sided difference has its own normalisation (fixed_stencil).
   if (i0 == 0) gx[0] = st.border_scale[0] * (s[1] - s[-1]);
   if (i1 == nx) gx[nx - 1] = st.border_scale[0] * (s[nx] - s[nx - 2]);
 }
 
 // LS at a border node: only the neighbours that exist, ∇f = Σ c_n (f_n − f_c).
-void least_squares_node(const GridView& v, const GradientStencil& st, std::int64_t i, std::int64_t j,
-                        std::int64_t k, float& gx, float& gy, float& gz) {
+void least_squares_node(const GridView& v, const GradientStencil& st, std::int64_t i,
+                        std::int64_t j, std::int64_t k, float& gx, float& gy, float& gz) {
   const int cs = axis_state(i, v.nx) + 4 * axis_state(j, v.ny) + 16 * axis_state(k, v.nz);
   const float fc = v.at(i, j, k);
   float x = 0, y = 0, z = 0;
@@ -131,7 +134,8 @@ void least_squares_node(const GridView& v, const GradientStencil& st, std::int64
 }  // namespace
 
 void magnitudes(std::size_t n, const float* gx, const float* gy, const float* gz, float* out) {
-  for (std::size_t i = 0; i < n; ++i) out[i] = std::sqrt(gx[i] * gx[i] + gy[i] * gy[i] + gz[i] * gz[i]);
+  for (std::size_t i = 0; i < n; ++i)
+    out[i] = std::sqrt(gx[i] * gx[i] + gy[i] * gy[i] + gz[i] * gz[i]);
 }
 
 void gradient_row(const GridView& v, const GradientStencil& st, std::int64_t j, std::int64_t k,
@@ -140,7 +144,8 @@ void gradient_row(const GridView& v, const GradientStencil& st, std::int64_t j, 
 }
 
 void gradient_row_part(const GridView& v, const GradientStencil& st, std::int64_t j, std::int64_t k,
-                       std::int64_t i0, std::int64_t i1, RowScratch& scratch, float* gx, float* gy, float* gz) {
+                       std::int64_t i0, std::int64_t i1, RowScratch& scratch, float* gx, float* gy,
+                       float* gz) {
   if (i0 >= i1) return;
   const bool interior_row = j > 0 && j + 1 < v.ny && k > 0 && k + 1 < v.nz;
   if (!st.clamped && !interior_row) {
@@ -157,7 +162,8 @@ void gradient_row_part(const GridView& v, const GradientStencil& st, std::int64_
     kernel<false>(r, v.nx, i0, i1, st, sc, scratch, gx, gy, gz);
   if (!st.clamped) {  // LS: the x-border nodes of an interior row use the existing neighbours
     if (i0 == 0) least_squares_node(v, st, 0, j, k, gx[0], gy[0], gz[0]);
-    if (i1 == v.nx) least_squares_node(v, st, v.nx - 1, j, k, gx[v.nx - 1], gy[v.nx - 1], gz[v.nx - 1]);
+    if (i1 == v.nx)
+      least_squares_node(v, st, v.nx - 1, j, k, gx[v.nx - 1], gy[v.nx - 1], gz[v.nx - 1]);
   }
 }
 
@@ -168,8 +174,9 @@ void check_grid(const GridGeometry& grid, std::size_t values) {
   for (int a = 0; a < 3; ++a)
     if (grid.dims[a] < 1) throw Error("", "dims", "grid dimensions must be positive");
   if (values != grid.node_count())
-    throw Error("", "values", "grid has " + std::to_string(grid.node_count()) + " nodes but " +
-                                  std::to_string(values) + " values were given");
+    throw Error("", "values",
+                "grid has " + std::to_string(grid.node_count()) + " nodes but " +
+                    std::to_string(values) + " values were given");
   if (grid.axis_aligned()) return;
   const auto& d = grid.direction;
   for (int a = 0; a < 3; ++a)
@@ -216,7 +223,8 @@ Derivatives grid_derivatives(const GridGeometry& grid, std::span<const float> va
     for (std::int64_t j = 0; j < v.ny; ++j) {
       const std::size_t o = grid.index(0, j, k);
       detail::gradient_row(v, st, j, k, scratch, &d.gx[o], &d.gy[o], &d.gz[o]);
-      detail::magnitudes(static_cast<std::size_t>(v.nx), &d.gx[o], &d.gy[o], &d.gz[o], &d.gradmag[o]);
+      detail::magnitudes(static_cast<std::size_t>(v.nx), &d.gx[o], &d.gy[o], &d.gz[o],
+                         &d.gradmag[o]);
     }
   });
   if (options.second != SecondDerivative::none)

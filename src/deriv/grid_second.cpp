@@ -44,7 +44,8 @@ double second_weight(int d) { return d == 0 ? -2.0 : 1.0; }
 
 class Laplacian {
  public:
-  Laplacian(const GridView& v, const Vec3& h) : v_(v), rule_{{{v.nx, h[0]}, {v.ny, h[1]}, {v.nz, h[2]}}} {
+  Laplacian(const GridView& v, const Vec3& h)
+      : v_(v), rule_{{{v.nx, h[0]}, {v.ny, h[1]}, {v.nz, h[2]}}} {
     for (int dz = -1; dz <= 1; ++dz)
       for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx) {
@@ -58,7 +59,8 @@ class Laplacian {
   }
 
   float operator()(std::int64_t i, std::int64_t j, std::int64_t k) const {
-    const bool interior = i > 0 && i + 1 < v_.nx && j > 0 && j + 1 < v_.ny && k > 0 && k + 1 < v_.nz;
+    const bool interior =
+        i > 0 && i + 1 < v_.nx && j > 0 && j + 1 < v_.ny && k > 0 && k + 1 < v_.nz;
     if (!interior) return border(i, j, k);
     const float fc = v_.at(i, j, k);  // Σ w = 0: sum w·(f_n − f_c) for accuracy
     float sum = 0;
@@ -104,9 +106,11 @@ class Laplacian {
 // gᵀHg/|g|² with H from second differences (border rule above).
 class HessianPath {
  public:
-  HessianPath(const GridView& v, const Vec3& h) : v_(v), rule_{{{v.nx, h[0]}, {v.ny, h[1]}, {v.nz, h[2]}}} {}
+  HessianPath(const GridView& v, const Vec3& h)
+      : v_(v), rule_{{{v.nx, h[0]}, {v.ny, h[1]}, {v.nz, h[2]}}} {}
 
-  float operator()(std::int64_t i, std::int64_t j, std::int64_t k, float gx, float gy, float gz) const {
+  float operator()(std::int64_t i, std::int64_t j, std::int64_t k, float gx, float gy,
+                   float gz) const {
     const double g[3] = {gx, gy, gz};
     const double g2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
     if (g2 == 0.0) return 0.0f;
@@ -166,8 +170,9 @@ std::vector<float> twice(const GridView& v, const GradientStencil& st, const Der
       const std::size_t o = static_cast<std::size_t>(v.nx * (j + v.ny * k));
       for (std::size_t i = 0; i < hx.size(); ++i) {
         const float gm = d.gradmag[o + i];
-        out[o + i] = gm == 0.0f ? 0.0f
-                                : (hx[i] * d.gx[o + i] + hy[i] * d.gy[o + i] + hz[i] * d.gz[o + i]) / gm;
+        out[o + i] = gm == 0.0f
+                         ? 0.0f
+                         : (hx[i] * d.gx[o + i] + hy[i] * d.gy[o + i] + hz[i] * d.gz[o + i]) / gm;
       }
     }
   });

@@ -24,18 +24,21 @@ std::vector<double> weights(const GridSmoothing& o) {
   if (!(o.sigma > 0.0) || !std::isfinite(o.sigma))
     throw Error("", "sigma", "the Gaussian's sigma must be positive (samples)");
   if (!(o.cutoff >= 0.0) || o.cutoff > kMaxRadius)
-    throw Error("", "cutoff", "the cut-off must lie in [0, " + std::to_string(kMaxRadius) + "] samples");
+    throw Error("", "cutoff",
+                "the cut-off must lie in [0, " + std::to_string(kMaxRadius) + "] samples");
   const int r = static_cast<int>(std::floor(o.cutoff));
   std::vector<double> w(static_cast<std::size_t>(2 * r + 1));
   double sum = 0;
-  for (int m = -r; m <= r; ++m) sum += w[static_cast<std::size_t>(m + r)] = std::exp(-0.5 * m * m / (o.sigma * o.sigma));
+  for (int m = -r; m <= r; ++m)
+    sum += w[static_cast<std::size_t>(m + r)] = std::exp(-0.5 * m * m / (o.sigma * o.sigma));
   for (double& x : w) x /= sum;
   return w;
 }
 
 // One pass along `axis` from src into dst. Each output node reads only src, so slices are
 // independent and the result is the same for any thread count.
-void pass(const GridGeometry& g, const std::vector<float>& w, int axis, const float* src, float* dst) {
+void pass(const GridGeometry& g, const std::vector<float>& w, int axis, const float* src,
+          float* dst) {
   const std::int64_t n[3] = {g.dims[0], g.dims[1], g.dims[2]};
   const std::int64_t stride[3] = {1, n[0], n[0] * n[1]};
   const int r = static_cast<int>(w.size() / 2);
@@ -63,8 +66,9 @@ void pass(const GridGeometry& g, const std::vector<float>& w, int axis, const fl
 std::vector<float> smooth_grid(const GridGeometry& grid, std::span<const float> values,
                                const GridSmoothing& options) {
   if (values.size() != grid.node_count())
-    throw Error("", "values", "grid has " + std::to_string(grid.node_count()) + " nodes but " +
-                                  std::to_string(values.size()) + " values were given");
+    throw Error("", "values",
+                "grid has " + std::to_string(grid.node_count()) + " nodes but " +
+                    std::to_string(values.size()) + " values were given");
   if (options.levels < 0) throw Error("", "levels", "the smoothing level must be >= 0");
   const std::vector<double> wd = weights(options);
   const std::vector<float> w(wd.begin(), wd.end());

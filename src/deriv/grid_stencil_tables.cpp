@@ -4,7 +4,6 @@
 // for the least-squares family the solution of the 3×3 normal equations for every border
 // case (64: per axis, which of the ±1 neighbours exist), the interior case included.
 #include <Eigen/Dense>
-
 #include <algorithm>
 #include <cmath>
 
@@ -52,9 +51,12 @@ std::vector<Tap> solve_case(int state, const LsFamily& fam, const Vec3& h) {
   for (const auto& n : nb) closest = std::min(closest, n.dist);
   const auto weight = [&](const Neighbour& n) {
     switch (fam.weighting) {
-      case Weighting::inverse_distance: return 1.0 / n.dist;
-      case Weighting::closest_over_distance: return closest / n.dist;
-      case Weighting::uniform: break;
+      case Weighting::inverse_distance:
+        return 1.0 / n.dist;
+      case Weighting::closest_over_distance:
+        return closest / n.dist;
+      case Weighting::uniform:
+        break;
     }
     return 1.0;
   };
@@ -152,18 +154,27 @@ GradientStencil make_gradient_stencil(Gradient g, const Vec3& h) {
     if (!(h[a] > 0.0) || !std::isfinite(h[a]))
       throw Error("", "spacing", "grid spacing must be finite and positive");
   switch (g) {
-    case Gradient::central: return fixed_stencil(g, {1, 0, 0, 0}, false, h);
-    case Gradient::prewitt: return fixed_stencil(g, {1, 1, 1, 1}, true, h);
-    case Gradient::sobel: return fixed_stencil(g, {4, 2, 2, 1}, true, h);
-    case Gradient::ls6: return least_squares(g, {true, Weighting::uniform}, h);
-    case Gradient::ls26: return least_squares(g, {false, Weighting::uniform}, h);
-    case Gradient::wls: return least_squares(g, {false, Weighting::inverse_distance}, h);
-    case Gradient::wls_dc: return least_squares(g, {false, Weighting::closest_over_distance}, h);
-    default: break;
+    case Gradient::central:
+      return fixed_stencil(g, {1, 0, 0, 0}, false, h);
+    case Gradient::prewitt:
+      return fixed_stencil(g, {1, 1, 1, 1}, true, h);
+    case Gradient::sobel:
+      return fixed_stencil(g, {4, 2, 2, 1}, true, h);
+    case Gradient::ls6:
+      return least_squares(g, {true, Weighting::uniform}, h);
+    case Gradient::ls26:
+      return least_squares(g, {false, Weighting::uniform}, h);
+    case Gradient::wls:
+      return least_squares(g, {false, Weighting::inverse_distance}, h);
+    case Gradient::wls_dc:
+      return least_squares(g, {false, Weighting::closest_over_distance}, h);
+    default:
+      break;
   }
-  throw Error("", "gradient", std::string(gradient_name(g)) +
-                                  " is a mesh estimator; grids take central, prewitt, sobel, "
-                                  "ls6, ls26, wls or wls-dc");
+  throw Error("", "gradient",
+              std::string(gradient_name(g)) +
+                  " is a mesh estimator; grids take central, prewitt, sobel, "
+                  "ls6, ls26, wls or wls-dc");
 }
 
 }  // namespace volsig::deriv::detail

@@ -14,7 +14,7 @@
 #include <tbb/parallel_for.h>
 
 #include <array>
-#include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -48,7 +48,9 @@ struct Tap {
 // Border case of a node: per axis a 2-bit state (bit 0: the −1 neighbour exists, bit 1:
 // the +1 neighbour exists), packed x + 4·y + 16·z.
 constexpr int kBorderCases = 64;
-inline int axis_state(std::int64_t i, std::int64_t n) { return (i > 0 ? 1 : 0) | (i + 1 < n ? 2 : 0); }
+inline int axis_state(std::int64_t i, std::int64_t n) {
+  return (i > 0 ? 1 : 0) | (i + 1 < n ? 2 : 0);
+}
 
 struct GradientStencil {
   Gradient id = Gradient::prewitt;
@@ -74,7 +76,8 @@ void gradient_row(const GridView& v, const GradientStencil& st, std::int64_t j, 
 // The same for the nodes i0 ≤ i < i1 only (written at gx[i]...): bit-identical to the
 // full row there.
 void gradient_row_part(const GridView& v, const GradientStencil& st, std::int64_t j, std::int64_t k,
-                       std::int64_t i0, std::int64_t i1, RowScratch& scratch, float* gx, float* gy, float* gz);
+                       std::int64_t i0, std::int64_t i1, RowScratch& scratch, float* gx, float* gy,
+                       float* gz);
 
 // |∇f| = sqrt(gx² + gy² + gz²) for n nodes, as every grid path computes it: one
 // definition, so the fused histogram agrees bit for bit with grid_derivatives (sqrt is

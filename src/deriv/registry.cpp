@@ -44,8 +44,9 @@ constexpr bool rows_in_enum_order() {
     if (static_cast<std::size_t>(kSeconds[i].id) != i + 1) return false;
   return true;
 }
-static_assert(rows_in_enum_order(), "registry rows must follow the enum order (gradient_name "
-                                    "indexes kGradients by enumerator)");
+static_assert(rows_in_enum_order(),
+              "registry rows must follow the enum order (gradient_name "
+              "indexes kGradients by enumerator)");
 
 }  // namespace
 

@@ -25,11 +25,13 @@ std::vector<float> sample(const GridGeometry& g, F&& f) {
   std::vector<float> v(g.node_count());
   for (std::int64_t k = 0; k < g.dims[2]; ++k)
     for (std::int64_t j = 0; j < g.dims[1]; ++j)
-      for (std::int64_t i = 0; i < g.dims[0]; ++i) v[g.index(i, j, k)] = static_cast<float>(f(g.position(i, j, k)));
+      for (std::int64_t i = 0; i < g.dims[0]; ++i)
+        v[g.index(i, j, k)] = static_cast<float>(f(g.position(i, j, k)));
   return v;
 }
 
-inline std::vector<float> white_noise(std::size_t n, std::uint64_t seed, float lo = -1, float hi = 1) {
+inline std::vector<float> white_noise(std::size_t n, std::uint64_t seed, float lo = -1,
+                                      float hi = 1) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<float> u(lo, hi);
   std::vector<float> v(n);
@@ -37,9 +39,10 @@ inline std::vector<float> white_noise(std::size_t n, std::uint64_t seed, float l
   return v;
 }
 
-inline bool interior(const GridGeometry& g, std::int64_t i, std::int64_t j, std::int64_t k, std::int64_t margin = 1) {
-  return i >= margin && j >= margin && k >= margin && i < g.dims[0] - margin && j < g.dims[1] - margin &&
-         k < g.dims[2] - margin;
+inline bool interior(const GridGeometry& g, std::int64_t i, std::int64_t j, std::int64_t k,
+                     std::int64_t margin = 1) {
+  return i >= margin && j >= margin && k >= margin && i < g.dims[0] - margin &&
+         j < g.dims[1] - margin && k < g.dims[2] - margin;
 }
 
 // Every grid gradient estimator, from the registry.

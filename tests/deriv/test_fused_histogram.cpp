@@ -20,8 +20,10 @@ using deriv::Gradient;
 
 // The non-fused path over the fused result's own axes.
 hist::Histogram reference(const GridGeometry& g, const std::vector<float>& v, Gradient e,
-                          const std::vector<hist::Axis>& axes, std::span<const std::uint8_t> mask = {}) {
-  const auto d = deriv::grid_derivatives(g, v, {.gradient = e, .second = deriv::SecondDerivative::none});
+                          const std::vector<hist::Axis>& axes,
+                          std::span<const std::uint8_t> mask = {}) {
+  const auto d =
+      deriv::grid_derivatives(g, v, {.gradient = e, .second = deriv::SecondDerivative::none});
   return hist::histogram(axes, {v, d.gradmag}, mask);
 }
 
@@ -53,13 +55,17 @@ TEST(FusedHistogram, MatchesNonFusedPathOnARandomField) {
   for (std::size_t n = 0; n < v.size(); n += 13) mask[n] = 1;
   for (const Gradient e : grid_gradients()) {
     const std::string name(deriv::gradient_name(e));
-    const auto a = deriv::grid_value_gradient_histogram(g, v, {.gradient = e, .bins_value = 64, .bins_gradmag = 50});
+    const auto a = deriv::grid_value_gradient_histogram(
+        g, v, {.gradient = e, .bins_value = 64, .bins_gradmag = 50});
     expect_same(a, reference(g, v, e, a.axes), name);
     EXPECT_EQ(a.total() + a.nonfinite, v.size()) << name;
     const deriv::FusedHistogramOptions cut{
-        .gradient = e, .bins_value = 17, .bins_gradmag = 33,
+        .gradient = e,
+        .bins_value = 17,
+        .bins_gradmag = 33,
         .value_range = {.kind = hist::RangeSpec::Kind::given, .a = -0.5, .b = 0.75},
-        .gradmag_range = {.kind = hist::RangeSpec::Kind::given, .a = 0.1, .b = 1.2}, .excluded = mask};
+        .gradmag_range = {.kind = hist::RangeSpec::Kind::given, .a = 0.1, .b = 1.2},
+        .excluded = mask};
     const auto b = deriv::grid_value_gradient_histogram(g, v, cut);
     expect_same(b, reference(g, v, e, b.axes, mask), name + " given ranges + mask");
     EXPECT_GT(b.out_of_range, 0u);
@@ -76,14 +82,17 @@ TEST(FusedHistogram, MatchesNonFusedPathOnBackgroundWithMaskAndCutRanges) {
   const auto& g = ds.grid();
   for (std::int64_t k = 4; k < 7; ++k)  // row (1, 5) sees +inf in all 9 neighbouring rows
     for (std::int64_t j = 0; j < 3; ++j)
-      for (std::int64_t i = 0; i < 48; ++i) v[g.index(i, j, k)] = std::numeric_limits<float>::infinity();
+      for (std::int64_t i = 0; i < 48; ++i)
+        v[g.index(i, j, k)] = std::numeric_limits<float>::infinity();
   std::vector<std::uint8_t> mask(v.size(), 0);
   for (std::size_t n = 0; n < v.size(); n += 7) mask[n] = 1;
   for (const Gradient e : {Gradient::prewitt, Gradient::ls26}) {
     const auto a = deriv::grid_value_gradient_histogram(g, v, {.gradient = e, .excluded = mask});
     expect_same(a, reference(g, v, e, a.axes, mask), "auto ranges + mask");
     const auto b = deriv::grid_value_gradient_histogram(
-        g, v, {.gradient = e, .gradmag_range = {.kind = hist::RangeSpec::Kind::given, .a = 0.5, .b = 40}});
+        g, v,
+        {.gradient = e,
+         .gradmag_range = {.kind = hist::RangeSpec::Kind::given, .a = 0.5, .b = 40}});
     expect_same(b, reference(g, v, e, b.axes), "|grad f| range without 0");
     EXPECT_GT(b.out_of_range, v.size() / 2);
   }
@@ -102,7 +111,9 @@ TEST(FusedHistogram, BinEdgesAgreeWithTheHistogramRule) {
     v[n] = side == 0 ? e : std::nextafter(e, side * INFINITY);
   }
   const auto h = deriv::grid_value_gradient_histogram(
-      g, v, {.bins_value = 10, .value_range = {.kind = hist::RangeSpec::Kind::given, .a = ax.min, .b = ax.max}});
+      g, v,
+      {.bins_value = 10,
+       .value_range = {.kind = hist::RangeSpec::Kind::given, .a = ax.min, .b = ax.max}});
   expect_same(h, reference(g, v, Gradient::prewitt, h.axes), "edges");
   EXPECT_GT(h.out_of_range, 0u);
 }
@@ -162,7 +173,8 @@ TEST(FusedHistogram, PercentileGradmagRangeAsksForTheNonFusedPath) {
   const auto g = make_grid({4, 4, 4}, {1, 1, 1});
   const std::vector<float> v(g.node_count(), 1.0f);
   try {
-    deriv::grid_value_gradient_histogram(g, v, {.gradmag_range = hist::parse_range("p1:p99", "gradmag-range")});
+    deriv::grid_value_gradient_histogram(
+        g, v, {.gradmag_range = hist::parse_range("p1:p99", "gradmag-range")});
     FAIL() << "expected volsig::Error";
   } catch (const Error& e) {
     EXPECT_EQ(e.field(), "gradmag_range");

@@ -51,7 +51,8 @@ TEST(GridGradientRegistry, NamesRoundTripAndGridFlags) {
 TEST(GridGradient, LinearFieldsExactOnAnisotropicGrid) {
   const auto g = make_grid({9, 8, 7}, kAniso, {-1.0, 0.5, -3.0});
   const Vec3 a{1.5, -2.0, 0.75};
-  const auto v = sample(g, [&](const Vec3& p) { return 0.3 + a[0] * p[0] + a[1] * p[1] + a[2] * p[2]; });
+  const auto v =
+      sample(g, [&](const Vec3& p) { return 0.3 + a[0] * p[0] + a[1] * p[1] + a[2] * p[2]; });
   const double tol = 2e-5;  // |f| ≲ 10 in float: ~1e-6 per value, over spacings ≥ 0.5
   for (const Gradient e : grid_gradients()) {
     const bool exact_borders = e != Gradient::prewitt && e != Gradient::sobel;
@@ -61,7 +62,8 @@ TEST(GridGradient, LinearFieldsExactOnAnisotropicGrid) {
         for (std::int64_t i = 0; i < 9; ++i) {
           if (!exact_borders && !interior(g, i, j, k)) continue;
           const std::size_t n = g.index(i, j, k);
-          ASSERT_NEAR(d.gx[n], a[0], tol) << deriv::gradient_name(e) << " " << i << "," << j << "," << k;
+          ASSERT_NEAR(d.gx[n], a[0], tol)
+              << deriv::gradient_name(e) << " " << i << "," << j << "," << k;
           ASSERT_NEAR(d.gy[n], a[1], tol) << deriv::gradient_name(e);
           ASSERT_NEAR(d.gz[n], a[2], tol) << deriv::gradient_name(e);
         }
@@ -161,7 +163,8 @@ TEST(GridGradient, LeastSquaresVariantsCoincideOnLinearFields) {
     ASSERT_NEAR(b.gx[n], c.gx[n], 1e-5);
     ASSERT_NEAR(a.gz[n], c.gz[n], 1e-5);
   }
-  const auto nb = gradient_of(g, noise, Gradient::wls), nc = gradient_of(g, noise, Gradient::wls_dc),
+  const auto nb = gradient_of(g, noise, Gradient::wls),
+             nc = gradient_of(g, noise, Gradient::wls_dc),
              na = gradient_of(g, noise, Gradient::ls26);
   double differs = 0;
   for (std::size_t n = 0; n < noise.size(); ++n) {
@@ -267,7 +270,8 @@ TEST(GridGradient, RejectsMeshEstimatorsAndSizeMismatch) {
     FAIL() << "a mesh estimator on a grid must throw";
   } catch (const Error& e) {
     EXPECT_EQ(e.field(), "gradient");
-    EXPECT_NE(std::string(e.what()).find("knn-wls is a mesh estimator"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("knn-wls is a mesh estimator"), std::string::npos)
+        << e.what();
   }
   EXPECT_THROW(gradient_of(g, std::vector<float>(5), Gradient::prewitt), Error);
   auto bad = g;

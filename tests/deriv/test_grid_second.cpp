@@ -57,7 +57,8 @@ TEST(GridSecond, HessianPathExactForQuadraticsOnAnisotropicGrid) {
   const auto v = sample(g, [&](const Vec3& p) { return q.value(p); });
   for (const auto& info : deriv::gradient_registry()) {
     if (!info.for_grids) continue;
-    const auto d = deriv::grid_derivatives(g, v, {.gradient = info.id, .second = SecondDerivative::hessian});
+    const auto d =
+        deriv::grid_derivatives(g, v, {.gradient = info.id, .second = SecondDerivative::hessian});
     for (std::int64_t k = 1; k < 9; ++k)
       for (std::int64_t j = 1; j < 8; ++j)
         for (std::int64_t i = 1; i < 7; ++i)
@@ -71,7 +72,8 @@ TEST(GridSecond, LaplacianExactForQuadraticsOnAnisotropicGrid) {
   const auto g = make_grid({8, 9, 10}, kAniso, {-1.5, -4.0, -9.0});
   const Quadratic q;
   const auto v = sample(g, [&](const Vec3& p) { return q.value(p); });
-  const auto d = deriv::grid_derivatives(g, v, {.gradient = Gradient::central, .second = SecondDerivative::laplacian});
+  const auto d = deriv::grid_derivatives(
+      g, v, {.gradient = Gradient::central, .second = SecondDerivative::laplacian});
   for (std::size_t n = 0; n < v.size(); ++n) ASSERT_NEAR(d.d2[n], q.laplacian(), 2e-3) << n;
 }
 
@@ -80,7 +82,8 @@ TEST(GridSecond, LaplacianIsMethodsStencilOnIsotropicGrids) {
   const double h = 0.5;
   const auto g = make_grid({6, 7, 8}, {h, h, h});
   const auto v = white_noise(g.node_count(), 21, 0.5f, 1.5f);
-  const auto d = deriv::grid_derivatives(g, v, {.gradient = Gradient::central, .second = SecondDerivative::laplacian});
+  const auto d = deriv::grid_derivatives(
+      g, v, {.gradient = Gradient::central, .second = SecondDerivative::laplacian});
   for (std::int64_t k = 1; k < 7; ++k)
     for (std::int64_t j = 1; j < 6; ++j)
       for (std::int64_t i = 1; i < 5; ++i) {
@@ -100,13 +103,15 @@ TEST(GridSecond, ZeroForConstantAndLinearFields) {
   const auto g = make_grid({6, 5, 7}, kAniso);
   const std::vector<float> flat(g.node_count(), 3.0f);
   const auto lin = sample(g, [](const Vec3& p) { return 1 + p[0] - 2 * p[1] + 0.5 * p[2]; });
-  for (const auto s : {SecondDerivative::laplacian, SecondDerivative::twice, SecondDerivative::hessian}) {
+  for (const auto s :
+       {SecondDerivative::laplacian, SecondDerivative::twice, SecondDerivative::hessian}) {
     const auto c = deriv::grid_derivatives(g, flat, {.gradient = Gradient::prewitt, .second = s});
     for (const float x : c.d2) ASSERT_EQ(x, 0.0f);
     const auto l = deriv::grid_derivatives(g, lin, {.gradient = Gradient::ls26, .second = s});
     for (const float x : l.d2) ASSERT_NEAR(x, 0.0f, 5e-4);
   }
-  const auto none = deriv::grid_derivatives(g, lin, {.gradient = Gradient::ls26, .second = SecondDerivative::none});
+  const auto none = deriv::grid_derivatives(
+      g, lin, {.gradient = Gradient::ls26, .second = SecondDerivative::none});
   EXPECT_TRUE(none.d2.empty());
 }
 
@@ -120,7 +125,8 @@ TEST(GridSecond, BlurredSphereFollowsAnalyticSecondDerivative) {
   const Dataset ds = synth::sphere_grid(sphere, 128);
   const GridGeometry& g = ds.grid();
   const double k12 = 12.0 / sphere.width;
-  const double peak = k12 * k12 * 2.0 * std::sqrt(0.5) * std::exp(-0.5) / std::sqrt(M_PI);  // max |f''|
+  const double peak =
+      k12 * k12 * 2.0 * std::sqrt(0.5) * std::exp(-0.5) / std::sqrt(M_PI);  // max |f''|
   const auto median_error = [&](Gradient e, SecondDerivative s) {
     const auto d = deriv::grid_derivatives(g, ds.steps[0].values, {.gradient = e, .second = s});
     std::vector<double> err;
@@ -131,11 +137,13 @@ TEST(GridSecond, BlurredSphereFollowsAnalyticSecondDerivative) {
           if (sphere.gradient_magnitude(p) < 0.1 * k12 / std::sqrt(M_PI)) continue;
           err.push_back(std::abs(d.d2[g.index(i, j, k)] - sphere.second_derivative(p)) / peak);
         }
-    std::nth_element(err.begin(), err.begin() + static_cast<std::ptrdiff_t>(err.size() / 2), err.end());
+    std::nth_element(err.begin(), err.begin() + static_cast<std::ptrdiff_t>(err.size() / 2),
+                     err.end());
     return err[err.size() / 2];
   };
   for (const Gradient e : {Gradient::central, Gradient::prewitt, Gradient::wls}) {
-    const double hes = median_error(e, SecondDerivative::hessian), tw = median_error(e, SecondDerivative::twice);
+    const double hes = median_error(e, SecondDerivative::hessian),
+                 tw = median_error(e, SecondDerivative::twice);
     RecordProperty("hessian_" + std::string(deriv::gradient_name(e)), std::to_string(hes));
     RecordProperty("twice_" + std::string(deriv::gradient_name(e)), std::to_string(tw));
     EXPECT_LT(hes, 0.15) << deriv::gradient_name(e);

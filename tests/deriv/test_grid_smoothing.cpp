@@ -83,7 +83,8 @@ TEST(GridSmoothing, LevelsComposeLikeGaussianVariances) {
   v[g.index(20, 20, 20)] = 1.0f;
   const double sigma = 1.5;
   const auto two = deriv::smooth_grid(g, v, {.sigma = sigma, .cutoff = 5 * sigma, .levels = 2});
-  const auto one = deriv::smooth_grid(g, v, {.sigma = sigma * std::sqrt(2.0), .cutoff = 10 * sigma, .levels = 1});
+  const auto one = deriv::smooth_grid(
+      g, v, {.sigma = sigma * std::sqrt(2.0), .cutoff = 10 * sigma, .levels = 1});
   double peak = 0, diff = 0;
   for (std::size_t n = 0; n < v.size(); ++n) {
     peak = std::max(peak, double(one[n]));

@@ -48,8 +48,9 @@ TEST(MeshSecond, HessianFitExactOnQuadratics) {
                                      deriv::ring_neighbours(m, 2)};
   for (const auto& nb : hoods)
     for (Gradient g : {Gradient::knn_ls, Gradient::knn_wls, Gradient::knn_wls_dc}) {
-      const auto d = deriv::mesh::derivatives(m, f, nb, {.gradient = g, .second = SecondDerivative::hessian},
-                                              HessianDirection::quadratic_fit);
+      const auto d = deriv::mesh::derivatives(
+          m, f, nb, {.gradient = g, .second = SecondDerivative::hessian},
+          HessianDirection::quadratic_fit);
       EXPECT_EQ(d.degenerate, 0u);
       // Float values (rounding ~1e-7 of f) over offsets of ~0.1: ~1e-5 of |H|.
       for (std::size_t i = 0; i < m.points.size(); ++i)
