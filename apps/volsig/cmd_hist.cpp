@@ -68,7 +68,15 @@ std::string title_of(const stats::HistogramRequest& r, const stats::HistogramRes
   std::string t = std::filesystem::path(file).filename().string() + ": " +
                   res.histogram.axes[0].name;
   for (std::size_t a = 1; a < res.histogram.axes.size(); ++a) t += " x " + res.histogram.axes[a].name;
-  if (!res.gradient.empty()) t += " (" + res.gradient + ")";
+  if (!res.gradient.empty()) {
+    t += " (" + res.gradient;
+    if (r.neighbourhood != deriv::NeighbourhoodKind::knn && res.gradient.rfind("knn", 0) == 0)
+      t += r.neighbourhood == deriv::NeighbourhoodKind::ring1 ? ", 1-ring" : ", 2-ring";
+    if (r.x == stats::Measure::d2 || r.y == stats::Measure::d2 || r.z == stats::Measure::d2)
+      for (const auto& d : deriv::second_derivative_registry())
+        if (d.id == r.second) t += ", f'' " + std::string(d.name);
+    t += ")";
+  }
   if (r.smooth_levels > 0) t += ", smoothed " + std::to_string(r.smooth_levels) + "x";
   if (res.outliers > 0) t += ", " + std::to_string(res.outliers) + " outliers dropped";
   return t;

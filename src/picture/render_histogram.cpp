@@ -20,7 +20,7 @@ constexpr Rgb8 kFrame{128, 128, 128};
 constexpr Rgb8 kEmptyBin{0, 0, 0};  // distinct from viridis(0) = (68, 1, 84)
 constexpr Rgb8 kCurve{200, 30, 30};
 constexpr int kLargePlot = 384;     // plots at least this big get 2× text
-constexpr int kMinPlotSide = 128;  // 2D: the longer side of the plot, at least
+constexpr int kMinPlotSide = 128;  // 2D: each side of the plot, at least (pixels)
 constexpr int kMinBarPlotWidth = 256;
 constexpr int kBarPlotHeight = 200;
 
@@ -122,21 +122,23 @@ Image render_2d(const hist::Histogram& h, const HistogramPictureOptions& o) {
   const auto& ax = h.axes[0];
   const auto& ay = h.axes[1];
   const int nx = ax.bins, ny = ay.bins;
-  // Small histograms are enlarged so the labels around them have room.
-  const int s = std::max({1, o.scale, (kMinPlotSide + std::max(nx, ny) - 1) / std::max(nx, ny)});
+  // Small histograms are enlarged so the labels around them have room; each axis on its
+  // own, so that a time histogram of a few steps (rows) still shows readable rows.
+  const int sx = std::max({1, o.scale, (kMinPlotSide + nx - 1) / nx});
+  const int sy = std::max({1, o.scale, (kMinPlotSide + ny - 1) / ny});
   const std::uint64_t max = h.max_count();
   const auto [x_lo, x_hi] = axis_labels(ax);
   const auto [y_lo, y_hi] = axis_labels(ay);
   const Labels l{o.title, ax.name, x_lo, x_hi, ay.name, y_lo, y_hi};
   // Colour bar: a strip right of the plot, labelled with 0, the middle and the max count.
-  const int ts = std::max(nx * s, ny * s) >= kLargePlot ? 2 : 1;
+  const int ts = std::max(nx * sx, ny * sy) >= kLargePlot ? 2 : 1;
   const std::uint64_t mid = o.log_counts ? static_cast<std::uint64_t>(std::llround(
                                                std::expm1(0.5 * std::log1p(double(max)))))
                                          : max / 2;
   const std::string max_s = std::to_string(max), mid_s = std::to_string(mid);
   const int bar_w = 10 * ts, g = 4 * ts;
   const int right = 3 * g + bar_w + g + std::max(text_width(max_s, ts), text_width(mid_s, ts)) + g;
-  Layout L = make_layout(nx * s, ny * s, l, right);
+  Layout L = make_layout(nx * sx, ny * sy, l, right);
   L.width = std::max(L.width, L.left + L.w + 3 * g + text_width(count_label(o.log_counts), ts) + g);
   Image img = draw_frame(L, l);
 
@@ -144,7 +146,7 @@ Image render_2d(const hist::Histogram& h, const HistogramPictureOptions& o) {
     for (int bx = 0; bx < nx; ++bx) {
       const std::uint64_t c = h.at(bx, by);
       const Rgb8 col = c == 0 ? kEmptyBin : viridis(fraction(c, max, o.log_counts));
-      fill_rect(img, L.left + bx * s, L.top + (ny - 1 - by) * s, s, s, col);  // y upwards
+      fill_rect(img, L.left + bx * sx, L.top + (ny - 1 - by) * sy, sx, sy, col);  // y upwards
     }
 
   const int bar_x = L.left + L.w + 3 * g;

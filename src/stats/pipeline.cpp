@@ -57,12 +57,25 @@ class MeshContext {
   std::optional<double> mean_edge_;
 };
 
-std::vector<float> smoothed(const Dataset& d, std::size_t step, int levels, MeshContext& mesh) {
+// The values of a step after smoothing. Without smoothing it is a view of the step's own
+// array: no copy, so a 256³ histogram run stays near one volume of memory (issue 3).
+struct StepValues {
+  std::vector<float> owned;
+  std::span<const float> view;
+};
+StepValues smoothed(const Dataset& d, std::size_t step, int levels, MeshContext& mesh) {
   const auto& values = d.steps.at(step).values;
-  if (levels <= 0) return values;
-  if (d.structured()) return deriv::smooth_grid(d.grid(), values, {.levels = levels});
-  return deriv::smooth_mesh(d.mesh(), values, mesh.smoothing_neighbours(), mesh.mean_edge(),
-                            {.levels = levels});
+  StepValues out;
+  if (levels <= 0) {
+    out.view = values;
+    return out;
+  }
+  out.owned = d.structured()
+                  ? deriv::smooth_grid(d.grid(), values, {.levels = levels})
+                  : deriv::smooth_mesh(d.mesh(), values, mesh.smoothing_neighbours(),
+                                       mesh.mean_edge(), {.levels = levels});
+  out.view = out.owned;
+  return out;
 }
 
 deriv::Derivatives derivatives_of(const Dataset& d, std::span<const float> values,
@@ -72,7 +85,7 @@ deriv::Derivatives derivatives_of(const Dataset& d, std::span<const float> value
   return deriv::mesh_derivatives(d.mesh(), values, mesh.neighbours(), {.gradient = g, .second = second});
 }
 
-void append(std::vector<float>& to, const std::vector<float>& from) {
+void append(std::vector<float>& to, std::span<const float> from) {
   to.insert(to.end(), from.begin(), from.end());
 }
 
@@ -91,7 +104,8 @@ HistogramResult time_histograms(const Dataset& d, const HistogramRequest& r, Mes
   auto t0 = Clock::now();
   std::vector<ScalarField> steps = d.steps;
   if (r.smooth_levels > 0)
-    for (std::size_t s = 0; s < steps.size(); ++s) steps[s].values = smoothed(d, s, r.smooth_levels, mesh);
+    for (std::size_t s = 0; s < steps.size(); ++s)
+      steps[s].values = std::move(smoothed(d, s, r.smooth_levels, mesh).owned);
   out.timings.smooth = since(t0);
   t0 = Clock::now();
   if (r.y == Measure::time) {
@@ -133,11 +147,11 @@ HistogramResult compute_histogram(const Dataset& data, const HistogramRequest& r
       r.y == Measure::gradmag && r.z == Measure::none && !r.outlier_sigmas &&
       !percentile(r.range_x) && !percentile(r.range_y)) {
     auto t0 = Clock::now();
-    const std::vector<float> values = smoothed(data, steps[0], r.smooth_levels, mesh);
+    const StepValues values = smoothed(data, steps[0], r.smooth_levels, mesh);
     out.timings.smooth = since(t0);
     t0 = Clock::now();
     out.histogram = deriv::grid_value_gradient_histogram(
-        data.grid(), values,
+        data.grid(), values.view,
         {.gradient = g, .bins_value = r.bins_x, .bins_gradmag = r.bins_y, .value_range = r.range_x,
          .gradmag_range = r.range_y});
     out.timings.histogram = since(t0);
@@ -146,21 +160,29 @@ HistogramResult compute_histogram(const Dataset& data, const HistogramRequest& r
     return out;
   }
 
-  std::vector<float> value, gradmag, d2;
+  // Arrays over the samples used; a single step's values are viewed, not copied.
+  std::vector<float> pooled, gradmag, d2;
+  StepValues single;
+  const auto take = [](std::vector<float>& to, std::vector<float>&& from) {
+    if (to.empty()) to = std::move(from);
+    else to.insert(to.end(), from.begin(), from.end());
+  };
   for (std::size_t s : steps) {
     auto t0 = Clock::now();
-    std::vector<float> v = smoothed(data, s, r.smooth_levels, mesh);
+    StepValues v = smoothed(data, s, r.smooth_levels, mesh);
     out.timings.smooth += since(t0);
     if (need_derivatives) {
       t0 = Clock::now();
-      deriv::Derivatives dv = derivatives_of(data, v, g, need_d2 ? r.second : deriv::SecondDerivative::none, mesh);
+      deriv::Derivatives dv = derivatives_of(data, v.view, g, need_d2 ? r.second : deriv::SecondDerivative::none, mesh);
       out.timings.derivatives += since(t0);
       out.degenerate += dv.degenerate;
-      append(gradmag, dv.gradmag);
-      append(d2, dv.d2);
+      take(gradmag, std::move(dv.gradmag));
+      take(d2, std::move(dv.d2));
     }
-    append(value, v);
+    if (steps.size() == 1) single = std::move(v);
+    else append(pooled, v.view);
   }
+  const std::span<const float> value = steps.size() == 1 ? single.view : std::span<const float>(pooled);
   if (need_derivatives) out.gradient = deriv::gradient_name(g);
 
   auto t0 = Clock::now();
@@ -169,8 +191,9 @@ HistogramResult compute_histogram(const Dataset& data, const HistogramRequest& r
     mask = hist::outlier_mask(gradmag, *r.outlier_sigmas);
     out.outliers = mask.dropped;
   }
-  const auto array_of = [&](Measure m) -> const std::vector<float>& {
-    return m == Measure::value ? value : m == Measure::gradmag ? gradmag : d2;
+  const auto array_of = [&](Measure m) -> std::span<const float> {
+    if (m == Measure::value) return value;
+    return m == Measure::gradmag ? std::span<const float>(gradmag) : std::span<const float>(d2);
   };
   std::vector<hist::Axis> axes;
   std::vector<std::span<const float>> columns;
@@ -179,7 +202,7 @@ HistogramResult compute_histogram(const Dataset& data, const HistogramRequest& r
   for (const auto& [m, bins, range] : specs) {
     if (m == Measure::none) continue;
     axes.push_back(hist::make_axis(measure_name(m), bins, *range, array_of(m), mask.excluded));
-    columns.emplace_back(array_of(m));
+    columns.push_back(array_of(m));
   }
   out.histogram = hist::histogram(axes, columns, mask.excluded);
   out.timings.histogram = since(t0);
@@ -201,7 +224,10 @@ DeriveResult derive(const Dataset& data, const DeriveRequest& r) {
   MeshContext mesh(data, r.k, r.neighbourhood);
   DeriveResult out;
   auto t0 = Clock::now();
-  out.values = smoothed(data, r.time_step, r.smooth_levels, mesh);
+  {
+    StepValues v = smoothed(data, r.time_step, r.smooth_levels, mesh);
+    out.values = v.owned.empty() ? std::vector<float>(v.view.begin(), v.view.end()) : std::move(v.owned);
+  }
   out.timings.smooth = since(t0);
   const deriv::Gradient g = gradient_for(data, r.gradient);
   t0 = Clock::now();
@@ -216,7 +242,8 @@ std::vector<float> smooth(const Dataset& data, std::size_t step, int levels, std
     throw Error("", "--time", "expected a step below " + std::to_string(data.steps.size()));
   if (levels < 0 || levels > 100) throw Error("", "--levels", "expected 0 to 100 levels");
   MeshContext mesh(data, k, deriv::NeighbourhoodKind::knn);
-  return smoothed(data, step, levels, mesh);
+  StepValues v = smoothed(data, step, levels, mesh);
+  return v.owned.empty() ? std::vector<float>(v.view.begin(), v.view.end()) : std::move(v.owned);
 }
 
 }  // namespace volsig::stats

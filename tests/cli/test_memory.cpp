@@ -48,5 +48,24 @@ TEST_P(GridMemory, PeakWithinFloatSizeTimes1Point1PlusFileSize) {
 INSTANTIATE_TEST_SUITE_P(Formats, GridMemory, ::testing::Values(".nrrd", ".vti"),
                          [](const auto& info) { return std::string(info.param + 1); });
 
+TEST(HistMemory, ValueGradientHistogramOf256CubedWithin1Point3FloatSizes) {
+  // Issue 3: "peak memory of the 256³ histogram run at most 1.3× the volume's float size"
+  // (beyond what the program needs for a tiny volume). The fused path keeps no gradient
+  // volume; the compressed .vti is read slab by slab.
+  if (test::kSanitized) GTEST_SKIP() << "memory is not measurable under AddressSanitizer";
+  TempDir dir;
+  const auto small = (dir / "small.vti").string(), big = (dir / "big.vti").string();
+  ASSERT_EQ(run_cli({"synth", "sphere", "--grid", "4", "-o", small, "-q"}).exit_code, 0);
+  ASSERT_EQ(run_cli({"synth", "sphere", "--grid", "256", "-o", big, "-q"}).exit_code, 0);
+  const auto hist = [&](const std::string& f) {
+    const auto r = run_cli({"hist", f, "--bins", "256x256", "-o", (dir / "h.png").string(), "-q"});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return r.max_rss_kb;
+  };
+  const double used = double(hist(big) - hist(small));
+  const double float_kb = 256.0 * 256 * 256 * 4 / 1024;
+  EXPECT_LE(used, 1.3 * float_kb) << "used " << used << " KiB for " << float_kb << " KiB of floats";
+}
+
 }  // namespace
 }  // namespace volsig

@@ -43,20 +43,23 @@ std::pair<int, int> plot_origin(const Image& img) {
 
 TEST(RenderHistogram, TwoDBinsFollowLogCounts) {
   const int nx = 40, ny = 24, s = 4;
+  // Each plot side is at least 128 px: x keeps the asked scale (40·4 = 160), y is
+  // stretched to ⌈128/24⌉ = 6 px per bin.
+  const int sx = s, sy = 6;
   const hist::Histogram h = make2d(nx, ny);
   const Image img = render_histogram(h, {.title = "value x gradmag", .scale = s});
   const auto [ox, oy] = plot_origin(img);
   ASSERT_GE(ox, 1);
-  EXPECT_GT(img.width, ox + nx * s);  // margins around the plot and the colour bar
-  EXPECT_GT(img.height, oy + ny * s);
-  EXPECT_TRUE(same(img.get(ox + nx * s, oy), Rgb8{128, 128, 128}));  // right frame
-  EXPECT_TRUE(same(img.get(ox, oy + ny * s), Rgb8{128, 128, 128}));  // bottom frame
+  EXPECT_GT(img.width, ox + nx * sx);  // margins around the plot and the colour bar
+  EXPECT_GT(img.height, oy + ny * sy);
+  EXPECT_TRUE(same(img.get(ox + nx * sx, oy), Rgb8{128, 128, 128}));  // right frame
+  EXPECT_TRUE(same(img.get(ox, oy + ny * sy), Rgb8{128, 128, 128}));  // bottom frame
   std::vector<std::pair<std::uint64_t, double>> seen;
   for (int y = 0; y < ny; ++y)
     for (int x = 0; x < nx; ++x) {
-      // Bin (x, y) covers s × s pixels, y counted upwards from the bottom row.
-      const Rgb8 c = img.get(ox + x * s + s / 2, oy + (ny - 1 - y) * s + s / 2);
-      EXPECT_TRUE(same(c, img.get(ox + x * s, oy + (ny - 1 - y) * s + s - 1)));
+      // Bin (x, y) covers sx × sy pixels, y counted upwards from the bottom row.
+      const Rgb8 c = img.get(ox + x * sx + sx / 2, oy + (ny - 1 - y) * sy + sy / 2);
+      EXPECT_TRUE(same(c, img.get(ox + x * sx, oy + (ny - 1 - y) * sy + sy - 1)));
       const std::uint64_t n = h.at(x, y);
       if (n == 0) {
         EXPECT_TRUE(same(c, Rgb8{0, 0, 0})) << x << "," << y;
