@@ -33,6 +33,9 @@ struct GridGeometry {
   bool axis_aligned() const;  // direction is the identity
 };
 
+// n³ nodes spanning [lo, hi]³ (spacing (hi − lo)/(n − 1)): the synthetic fields' grids.
+GridGeometry cube_grid(std::int64_t n, double lo = 0.0, double hi = 1.0);
+
 using Tet = std::array<std::uint32_t, 4>;
 
 // Points and tetrahedra (4 point indices each, either orientation).
@@ -42,6 +45,10 @@ struct TetMesh {
 
   std::array<double, 6> bounds() const;
 };
+
+// Signed volume of tet t: positive when (p1−p0, p2−p0, p3−p0) is right-handed. Meshes
+// may hold either orientation (tetraMesh.vtk has both).
+double signed_volume(const TetMesh& mesh, const Tet& t);
 
 // Face adjacency: neighbour[4·t + f] is the tet across face f of tet t (the face opposite
 // vertex f), or -1 on the boundary. Computed on demand: O(T log T).

@@ -14,6 +14,15 @@ Vec3 GridGeometry::position(std::int64_t i, std::int64_t j, std::int64_t k) cons
   return p;
 }
 
+GridGeometry cube_grid(std::int64_t n, double lo, double hi) {
+  GridGeometry g;
+  g.dims = {n, n, n};
+  g.origin = {lo, lo, lo};
+  const double h = (hi - lo) / static_cast<double>(n - 1);
+  g.spacing = {h, h, h};
+  return g;
+}
+
 bool GridGeometry::axis_aligned() const {
   return direction == std::array<double, 9>{1, 0, 0, 0, 1, 0, 0, 0, 1};
 }
@@ -41,6 +50,16 @@ std::array<double, 6> TetMesh::bounds() const {
   std::array<double, 6> b{kInf, -kInf, kInf, -kInf, kInf, -kInf};
   for (const auto& p : points) grow(b, p);
   return b;
+}
+
+double signed_volume(const TetMesh& m, const Tet& t) {
+  const Vec3 &a = m.points[t[0]], &b = m.points[t[1]], &c = m.points[t[2]], &d = m.points[t[3]];
+  const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+  const double v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+  const double w[3] = {d[0] - a[0], d[1] - a[1], d[2] - a[2]};
+  return (u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0]) +
+          u[2] * (v[0] * w[1] - v[1] * w[0])) /
+         6.0;
 }
 
 }  // namespace volsig

@@ -27,11 +27,7 @@ double marschner_lobb(const Vec3& p) {
 
 Dataset marschner_lobb_grid(std::int64_t n) {
   if (n < 2) throw Error("", "n", "expected a grid size ≥ 2, got " + std::to_string(n));
-  GridGeometry g;
-  g.dims = {n, n, n};
-  g.origin = {-1.0, -1.0, -1.0};
-  const double h = 2.0 / static_cast<double>(n - 1);
-  g.spacing = {h, h, h};
+  const GridGeometry g = cube_grid(n, -1.0, 1.0);
 
   ScalarField field;
   field.name = "marschner_lobb";

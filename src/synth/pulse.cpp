@@ -54,11 +54,7 @@ Dataset pulse_series(const Pulse& pulse) {
   if (n < 2) throw Error("", "grid", "expected a grid size ≥ 2, got " + std::to_string(n));
   if (pulse.steps < 1)
     throw Error("", "steps", "expected at least 1 time step, got " + std::to_string(pulse.steps));
-  GridGeometry g;
-  g.dims = {n, n, n};
-  g.origin = {0.0, 0.0, 0.0};
-  const double h = 1.0 / static_cast<double>(n - 1);
-  g.spacing = {h, h, h};
+  const GridGeometry g = cube_grid(n);
 
   Dataset d;
   d.geometry = g;

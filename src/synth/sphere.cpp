@@ -168,11 +168,7 @@ double BlurredSphere::gradient_magnitude_at_value(double f) const {
 Dataset sphere_grid(const BlurredSphere& sphere, std::int64_t n) {
   check_sphere(sphere);
   if (n < 2) throw Error("", "n", "expected a grid size ≥ 2, got " + std::to_string(n));
-  GridGeometry g;
-  g.dims = {n, n, n};
-  g.origin = {0.0, 0.0, 0.0};
-  const double h = 1.0 / static_cast<double>(n - 1);
-  g.spacing = {h, h, h};
+  const GridGeometry g = cube_grid(n);
 
   Dataset d;
   d.geometry = g;

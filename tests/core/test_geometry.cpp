@@ -12,20 +12,21 @@
 namespace volsig {
 namespace {
 
-double signed_volume(const TetMesh& m, const Tet& t) {
-  const Vec3 &a = m.points[t[0]], &b = m.points[t[1]], &c = m.points[t[2]], &d = m.points[t[3]];
-  const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
-  const double v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-  const double w[3] = {d[0] - a[0], d[1] - a[1], d[2] - a[2]};
-  return (u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0]) +
-          u[2] * (v[0] * w[1] - v[1] * w[0])) / 6.0;
-}
 
 GridGeometry grid(std::int64_t nx, std::int64_t ny, std::int64_t nz, Vec3 spacing = {1, 1, 1}) {
   GridGeometry g;
   g.dims = {nx, ny, nz};
   g.spacing = spacing;
   return g;
+}
+
+TEST(SignedVolume, CornerTetIsOneSixthWithOrientationSign) {
+  TetMesh m;
+  m.points = {{0, 0, 0}, {2, 0, 0}, {0, 3, 0}, {0, 0, 4}};
+  EXPECT_DOUBLE_EQ(signed_volume(m, {0, 1, 2, 3}), 2.0 * 3 * 4 / 6);
+  EXPECT_DOUBLE_EQ(signed_volume(m, {0, 2, 1, 3}), -2.0 * 3 * 4 / 6);  // two vertices swapped
+  m.points.push_back({1, 1, 0});  // coplanar with 0, 1, 2
+  EXPECT_DOUBLE_EQ(signed_volume(m, {0, 1, 2, 4}), 0.0);
 }
 
 TEST(GridToTets, FiveTetsPerCellFillTheBoxExactly) {

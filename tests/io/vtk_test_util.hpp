@@ -30,14 +30,7 @@ inline std::vector<double> numbers(const std::string& text) {
   return out;
 }
 
-inline double tet_volume(const TetMesh& m, const Tet& t) {
-  const Vec3 &a = m.points[t[0]], &b = m.points[t[1]], &c = m.points[t[2]], &d = m.points[t[3]];
-  const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
-  const double v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-  const double w[3] = {d[0] - a[0], d[1] - a[1], d[2] - a[2]};
-  return (u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0]) +
-          u[2] * (v[0] * w[1] - v[1] * w[0])) / 6.0;
-}
+inline double tet_volume(const TetMesh& m, const Tet& t) { return signed_volume(m, t); }
 
 // Expects `f` to throw volsig::Error whose message names `file` (and contains `part`).
 template <typename F>

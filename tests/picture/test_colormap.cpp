@@ -3,22 +3,15 @@
 // relative luminance that rises from dark to light.
 #include <cmath>
 
+#include "picture/picture_test_util.hpp"
 #include "support/test_support.hpp"
 #include "volsig/picture.hpp"
 
 namespace volsig::picture {
 namespace {
 
-bool same(Rgb8 a, Rgb8 b) { return a.r == b.r && a.g == b.g && a.b == b.b; }
-
-// WCAG relative luminance of an sRGB colour.
-double luminance(Rgb8 c) {
-  const auto lin = [](std::uint8_t v) {
-    const double s = v / 255.0;
-    return s <= 0.04045 ? s / 12.92 : std::pow((s + 0.055) / 1.055, 2.4);
-  };
-  return 0.2126 * lin(c.r) + 0.7152 * lin(c.g) + 0.0722 * lin(c.b);
-}
+using testing_util::luminance;
+using testing_util::same;
 
 TEST(Colormap, MatchesMatplotlibAtKnownPoints) {
   EXPECT_TRUE(same(viridis(0.0), Rgb8{68, 1, 84}));     // #440154

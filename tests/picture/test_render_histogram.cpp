@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numeric>
 
+#include "picture/picture_test_util.hpp"
 #include "support/test_support.hpp"
 #include "volsig/error.hpp"
 #include "volsig/picture.hpp"
@@ -11,15 +12,8 @@
 namespace volsig::picture {
 namespace {
 
-bool same(Rgb8 a, Rgb8 b) { return a.r == b.r && a.g == b.g && a.b == b.b; }
-
-double luminance(Rgb8 c) {
-  const auto lin = [](std::uint8_t v) {
-    const double s = v / 255.0;
-    return s <= 0.04045 ? s / 12.92 : std::pow((s + 0.055) / 1.055, 2.4);
-  };
-  return 0.2126 * lin(c.r) + 0.7152 * lin(c.g) + 0.0722 * lin(c.b);
-}
+using testing_util::luminance;
+using testing_util::same;
 
 hist::Histogram make2d(int nx, int ny) {
   hist::Histogram h;
