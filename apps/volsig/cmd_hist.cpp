@@ -102,6 +102,11 @@ nlohmann::json summary(const stats::HistogramResult& res, double read_s, double 
   if (h.axes.size() > 2) j["range_z"] = {h.axes[2].min, h.axes[2].max};
   j["gradient"] = res.gradient;
   j["fused"] = res.fused;
+  if (res.dynamics)
+    j["dynamics"] = {{"static", res.dynamics->is_static},
+                     {"measure", "largest total-variation distance between consecutive rows"},
+                     {"value", res.dynamics->max_row_distance},
+                     {"threshold", res.dynamics->threshold}};
   j["timings"] = {{"read", read_s},
                   {"smooth", res.timings.smooth},
                   {"derivatives", res.timings.derivatives},

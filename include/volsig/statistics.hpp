@@ -10,6 +10,7 @@
 #include "volsig/dataset.hpp"
 #include "volsig/derivatives.hpp"
 #include "volsig/histogram.hpp"
+#include "volsig/time_stats.hpp"
 
 namespace volsig::stats {
 
@@ -52,6 +53,8 @@ struct HistogramResult {
   std::uint64_t undefined_cov = 0;
   std::string gradient;          // estimator used (registry name), empty if none
   bool fused = false;            // the one-pass grid path was used
+  // Time histograms: statistically static or dynamic, and the measure (METHODS.md §6).
+  std::optional<hist::Dynamics> dynamics;
   StageTimings timings;
 };
 

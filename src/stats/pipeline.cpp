@@ -110,6 +110,7 @@ HistogramResult time_histograms(const Dataset& d, const HistogramRequest& r, Mes
   t0 = Clock::now();
   if (r.y == Measure::time) {
     out.histogram = hist::time_histogram(steps, r.bins_x, r.range_x);
+    out.dynamics = hist::classify_dynamics(out.histogram);
   } else {
     const hist::TimeStatistics ts = hist::time_statistics(steps);
     out.undefined_cov = ts.undefined;

@@ -129,7 +129,39 @@ TEST(HistCommand, TimeSeriesHistograms) {
                           (dir / "t.csv").string(), "--json", "-q"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(parse_csv(test::read_text(dir / "t.csv")).size(), 6u);
-  EXPECT_EQ(json::parse(r.out)["samples"], 6 * 20 * 20 * 20);
+  const json j = json::parse(r.out);
+  EXPECT_EQ(j["samples"], 6 * 20 * 20 * 20);
+  // The pulse's sphere grows and its region oscillates: a dynamic series.
+  EXPECT_FALSE(j["dynamics"]["static"].get<bool>());
+  EXPECT_GT(j["dynamics"]["value"].get<double>(), j["dynamics"]["threshold"].get<double>());
+}
+
+TEST(HistCommand, StaticSeriesIsReportedStatic) {
+  // The same step three times: every row of the time histogram is identical.
+  TempDir dir;
+  const auto s = (dir / "s.nrrd").string();
+  ASSERT_EQ(run_cli({"synth", "sphere", "--grid", "16", "-o", s, "-q"}).exit_code, 0);
+  const auto r = run_cli({"hist", s, s, s, "--y", "time", "-o", (dir / "t.png").string(), "--json", "-q"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json j = json::parse(r.out);
+  EXPECT_TRUE(j["dynamics"]["static"].get<bool>());
+  EXPECT_EQ(j["dynamics"]["value"].get<double>(), 0.0);
+}
+
+TEST(HistCommand, HistogramVolumeCountsEverySample) {
+  TempDir dir;
+  const auto s = (dir / "s.nrrd").string(), counts = (dir / "v.nrrd").string();
+  ASSERT_EQ(run_cli({"synth", "sphere", "--grid", "20", "-o", s, "-q"}).exit_code, 0);
+  const auto r = run_cli({"hist", s, "--z", "d2", "--bins", "32x24x16", "-o", (dir / "v.png").string(), "--counts",
+                          counts, "--json", "-q"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json j = json::parse(r.out);
+  EXPECT_EQ(j["bins"], (std::vector<int>{32, 24, 16}));
+  EXPECT_EQ(j["samples"], 20 * 20 * 20);
+  // Teem reads the counts volume: 3 axes of the asked sizes.
+  const auto head = test::run({"teem-unu", "head", counts});
+  ASSERT_EQ(head.exit_code, 0) << head.err;
+  EXPECT_NE(head.out.find("sizes: 32 24 16"), std::string::npos) << head.out;
 }
 
 TEST(HistCommand, BadRequestsExitTwo) {
