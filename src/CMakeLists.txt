@@ -9,7 +9,8 @@ add_subdirectory(hist)
 add_subdirectory(deriv)
 add_subdirectory(picture)
 add_subdirectory(stats)
+add_subdirectory(study)
 
 add_library(volsig INTERFACE)
 target_link_libraries(volsig INTERFACE volsig_core volsig_io volsig_synth volsig_hist
-  volsig_deriv volsig_picture volsig_stats)
+  volsig_deriv volsig_picture volsig_stats volsig_study)

@@ -9,6 +9,7 @@ add_executable(volsig_cli
   cmd_demo.cpp
   cmd_hist.cpp
   cmd_derive.cpp
+  cmd_study.cpp
   stats_options.cpp
 )
 set_target_properties(volsig_cli PROPERTIES OUTPUT_NAME volsig)

@@ -62,5 +62,6 @@ void register_demo(CLI::App& app, const GlobalOptions& global);
 void register_hist(CLI::App& app, const GlobalOptions& global);
 void register_derive(CLI::App& app, const GlobalOptions& global);
 void register_smooth(CLI::App& app, const GlobalOptions& global);
+void register_study(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace volsig::cli

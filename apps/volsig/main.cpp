@@ -49,6 +49,7 @@ int main(int argc, char** argv) {
   volsig::cli::register_derive(app, global);
   volsig::cli::register_smooth(app, global);
   volsig::cli::register_demo(app, global);
+  volsig::cli::register_study(app, global);
 
   try {
     app.parse(argc, argv);
