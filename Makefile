@@ -5,6 +5,9 @@ SAN_BUILD  ?= build-sanitize
 # Warnings are errors in CI (CI=true), warnings elsewhere.
 WERROR     ?= $(if $(CI),ON,OFF)
 CTEST_JOBS ?= 2
+# ccache keys on absolute paths unless told the tree's root: with it, a fresh clone in
+# another folder (CI) reuses the objects of the last build.
+export CCACHE_BASEDIR ?= $(CURDIR)
 
 .PHONY: all deps configure build run test test-sanitize bench clean
 

@@ -117,7 +117,7 @@ void run(const StudyState& st, bool quiet) {
   options.quick = st.quick;
   options.seed = st.seed;
   if (!st.only.empty()) options.only = parse_sections(st.only);
-  options.bins = st.bins != 0 ? st.bins : (st.quick ? 256 : 512);
+  options.bins = st.bins;  // 0: the library's default for the mode
   options.data_file = st.data;
   require_file(st.data, "--data");
   const fs::path folder = data_folder();

@@ -59,7 +59,7 @@ struct StudyOptions {
   std::string data_file;         // --data: sections 5–9 on this dataset instead of the sphere
   std::string real_data;         // a real dataset for sections 8–9 (empty: none)
   std::string real_mesh;         // a real mesh for section 9 (empty: none)
-  int bins = 512;                // histogram bins per axis (quick: 256)
+  int bins = 0;                  // histogram bins per axis; 0: 512, or 256 with quick
   // Called with a stage description and the overall fraction done, from the calling thread.
   std::function<void(const std::string& stage, double fraction)> progress;
 };

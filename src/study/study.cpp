@@ -70,7 +70,7 @@ Plan plan(const StudyOptions& o) {
     if (o.only.empty() || std::find(o.only.begin(), o.only.end(), n) != o.only.end())
       p.sections.push_back(n);
   // Quick mode halves the default 512² resolution; an explicit other value is kept.
-  p.bins = o.quick && o.bins == 512 ? 256 : o.bins;
+  p.bins = o.bins != 0 ? o.bins : (o.quick ? 256 : 512);  // an explicit count is kept
   if (p.bins < 2 || p.bins > hist::kMaxBins)
     throw Error(
         "", "bins",
@@ -85,6 +85,7 @@ StudyResult run_study(const StudyOptions& options) {
   const Plan p = plan(options);
   StudyResult result;
   result.options = options;
+  result.options.bins = p.bins;  // the count actually used
   std::optional<Dataset> data;
   if (!options.data_file.empty()) {
     data = io::read(options.data_file);

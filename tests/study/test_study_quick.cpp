@@ -150,6 +150,21 @@ TEST(StudyQuick, OnlyRunsTheChosenSection) {
   }
 }
 
+TEST(StudyQuick, ExplicitBinCountIsKeptInQuickMode) {
+  // Regression: quick mode used to turn an explicit 512 into its default of 256.
+  for (const int bins : {0, 512, 96}) {
+    StudyOptions o;
+    o.quick = true;
+    o.only = {1};
+    o.bins = bins;
+    const StudyResult r = run_study(o);
+    const int want = bins == 0 ? 256 : bins;
+    EXPECT_EQ(r.options.bins, want);
+    ASSERT_FALSE(r.sections[0].figures.empty());
+    EXPECT_EQ(r.sections[0].figures[0].histogram.axes[0].bins, want);
+  }
+}
+
 TEST(StudyQuick, BadOptionsThrow) {
   StudyOptions o;
   o.quick = true;
