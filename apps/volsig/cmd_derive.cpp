@@ -21,6 +21,18 @@ ScalarField array(std::string name, std::vector<float> values) {
   return f;
 }
 
+// A step's name and time with new, computed values (float: no original type of their
+// own), without copying the old values.
+ScalarField with_values(const ScalarField& like, std::vector<float> values) {
+  ScalarField f;
+  f.name = like.name;
+  f.association = like.association;
+  f.time = like.time;
+  f.values = std::move(values);
+  update_stats(f);
+  return f;
+}
+
 }  // namespace
 
 void register_derive(CLI::App& app, const GlobalOptions& global) {
@@ -60,9 +72,7 @@ void register_derive(CLI::App& app, const GlobalOptions& global) {
     }
     t0 = std::chrono::steady_clock::now();
     // The output's main array is f as used (after smoothing); the rest ride along.
-    ScalarField main = data.steps[st->time];
-    main.values = res.values;
-    update_stats(main);
+    ScalarField main = with_values(data.steps[st->time], std::move(res.values));
     Dataset out{.geometry = std::move(data.geometry), .steps = {std::move(main)}, .source = data.source};
     io::WriteOptions w;
     auto& d = res.derivatives;
@@ -111,12 +121,12 @@ void register_smooth(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("-o,--output", st->output, "Output file")->required();
   cmd->callback([st, &global] {
     Dataset data = read_input(st->inputs, st->in, global.quiet);
-    ScalarField f = data.steps.at(std::min(st->time, data.steps.size() - 1));
+    std::vector<float> smoothed;
     {
       Progress p("smoothing", global.quiet);
-      f.values = stats::smooth(data, st->time, st->levels, st->k);
+      smoothed = stats::smooth(data, st->time, st->levels, st->k);
     }
-    update_stats(f);
+    ScalarField f = with_values(data.steps[st->time], std::move(smoothed));
     Dataset out{.geometry = std::move(data.geometry), .steps = {std::move(f)}, .source = data.source};
     io::write(out, st->output);
     if (!global.quiet) std::cerr << "volsig: wrote " << st->output << "\n";

@@ -3,7 +3,9 @@
 // (bit 0 = +i, bit 1 = +j, bit 2 = +k). Cells whose i+j+k is even use the central tet
 // on the odd corners {1,2,4,7}; odd cells use the mirror split on {0,3,5,6}. Neighbouring
 // cells then cut their shared face along the same diagonal, so the mesh is conforming.
-#include <stdexcept>
+#include <string>
+
+#include "volsig/error.hpp"
 
 #include "volsig/geometry.hpp"
 
@@ -16,8 +18,12 @@ constexpr int kOdd[5][4] = {{0, 3, 5, 6}, {1, 0, 3, 5}, {2, 0, 3, 6}, {4, 0, 5, 
 
 TetMesh grid_to_tets(const Index3& dims, const std::vector<Vec3>& points) {
   const std::size_t n = static_cast<std::size_t>(dims[0] * dims[1] * dims[2]);
-  if (points.size() != n) throw std::invalid_argument("grid_to_tets: point count != dims");
-  if (n > 0xffffffffu) throw std::invalid_argument("grid_to_tets: more than 2^32 points");
+  if (points.size() != n)
+    throw Error("", "points", "expected " + std::to_string(n) + " grid points, got " +
+                                  std::to_string(points.size()));
+  if (n > 0xffffffffu)
+    throw Error("", "dims", "a tetrahedral mesh holds at most 2^32 points, the grid has " +
+                                std::to_string(n));
   TetMesh mesh;
   mesh.points = points;
   const std::int64_t cx = std::max<std::int64_t>(dims[0] - 1, 0),

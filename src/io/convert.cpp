@@ -4,12 +4,19 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 
 #include "volsig/error.hpp"
 
 namespace volsig::io::detail {
+
+std::string format_number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  return buf;
+}
 
 void check_sample_count(std::uint64_t count, std::uint64_t max_samples, const std::string& file,
                         const std::string& field) {

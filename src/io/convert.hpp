@@ -10,6 +10,9 @@
 
 namespace volsig::io::detail {
 
+// A number for an error message: %.9g, enough to tell float values apart.
+std::string format_number(double v);
+
 // Throws Error(file, field, "...") unless 0 < count ≤ max_samples.
 void check_sample_count(std::uint64_t count, std::uint64_t max_samples, const std::string& file,
                         const std::string& field);

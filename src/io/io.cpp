@@ -178,7 +178,11 @@ Dataset read(const fs::path& path, const ReadOptions& options) {
     throw e.with_file(file);
   } catch (const std::bad_alloc&) {
     throw Error(file, "", "out of memory while reading");
-  } catch (const std::exception& e) {
+  } catch (const std::filesystem::filesystem_error& e) {
+    // File-system trouble is the input's (or the output folder's); any other exception
+    // is a bug and reaches the CLI as an internal error (exit 1).
+    throw Error(file, "", e.code().message());
+  } catch (const std::ios_base::failure& e) {
     throw Error(file, "", e.what());
   }
 }
@@ -206,7 +210,11 @@ void write(const Dataset& data, const fs::path& path, const WriteOptions& option
     throw e.with_file(file);
   } catch (const std::bad_alloc&) {
     throw Error(file, "", "out of memory while writing");
-  } catch (const std::exception& e) {
+  } catch (const std::filesystem::filesystem_error& e) {
+    // File-system trouble is the input's (or the output folder's); any other exception
+    // is a bug and reaches the CLI as an internal error (exit 1).
+    throw Error(file, "", e.code().message());
+  } catch (const std::ios_base::failure& e) {
     throw Error(file, "", e.what());
   }
 }

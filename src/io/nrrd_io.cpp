@@ -35,12 +35,6 @@ namespace volsig::io::detail {
 
 namespace {
 
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.9g", v);
-  return buf;
-}
-
 // Teem keeps process-wide state (biff's message stacks, nrrdStateVerboseIO), so calls
 // into it are serialised; the float conversion is cheap next to the file I/O.
 std::mutex g_teem_mutex;
@@ -199,7 +193,7 @@ GridGeometry header_geometry(const Nrrd* n, const std::string& file) {
     if (std::isnan(s)) continue;  // not given: unit spacing
     if (!(std::isfinite(s) && s > 0))
       throw Error(file, "spacings",
-                  "expected a positive spacing on every axis, got " + num(s) +
+                  "expected a positive spacing on every axis, got " + format_number(s) +
                       " on axis " + std::to_string(a));
     g.spacing[a] = s;
   }

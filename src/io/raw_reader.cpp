@@ -20,12 +20,6 @@ namespace volsig::io::detail {
 
 namespace {
 
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.9g", v);
-  return buf;
-}
-
 constexpr std::size_t kChunkBytes = std::size_t{4} << 20;  // 4 MiB, a multiple of 8
 
 }  // namespace
@@ -39,7 +33,7 @@ Dataset read_raw(const fs::path& path, const RawLayout& layout, const ReadOption
     if (!(std::isfinite(layout.spacing[a]) && layout.spacing[a] > 0))
       throw Error(file, "spacing",
                   "expected a positive spacing on every axis, got " +
-                      num(layout.spacing[a]) + " on axis " + std::to_string(a));
+                      format_number(layout.spacing[a]) + " on axis " + std::to_string(a));
   const std::uint64_t count = checked_product(layout.dims[0], layout.dims[1], layout.dims[2],
                                               options.max_samples, file, "dims");
   const std::uint64_t type_size = scalar_type_size(layout.type);

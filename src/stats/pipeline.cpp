@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 // smoothing → derivatives → outlier filter → histogram (METHODS.md §2–§6).
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <tuple>
 
 #include "volsig/error.hpp"
@@ -128,6 +130,19 @@ HistogramResult time_histograms(const Dataset& d, const HistogramRequest& r, Mes
 
 bool percentile(const hist::RangeSpec& r) { return r.kind == hist::RangeSpec::Kind::percentile; }
 
+// An automatic |∇f| axis starts at 0, where the arcs have their feet: [0, max], as the
+// fused grid path builds it, so both paths give the same histogram for the same request.
+hist::Axis axis_for(Measure m, int bins, const hist::RangeSpec& range, std::span<const float> data,
+                    std::span<const std::uint8_t> excluded) {
+  if (m != Measure::gradmag || range.kind != hist::RangeSpec::Kind::automatic)
+    return hist::make_axis(measure_name(m), bins, range, data, excluded);
+  float hi = 0;
+  for (std::size_t i = 0; i < data.size(); ++i)
+    if ((excluded.empty() || !excluded[i]) && std::isfinite(data[i])) hi = std::max(hi, data[i]);
+  const float ends[2] = {0.0f, hi};
+  return hist::make_axis(measure_name(m), bins, {}, ends);
+}
+
 }  // namespace
 
 HistogramResult compute_histogram(const Dataset& data, const HistogramRequest& r) {
@@ -202,7 +217,7 @@ HistogramResult compute_histogram(const Dataset& data, const HistogramRequest& r
       {r.x, r.bins_x, &r.range_x}, {r.y, r.bins_y, &r.range_y}, {r.z, r.bins_z, &r.range_z}};
   for (const auto& [m, bins, range] : specs) {
     if (m == Measure::none) continue;
-    axes.push_back(hist::make_axis(measure_name(m), bins, *range, array_of(m), mask.excluded));
+    axes.push_back(axis_for(m, bins, *range, array_of(m), mask.excluded));
     columns.push_back(array_of(m));
   }
   out.histogram = hist::histogram(axes, columns, mask.excluded);

@@ -91,6 +91,32 @@ TEST(HistCommand, MeshMatchesNumpyOverDerivedArrays) {
   expect_same_as_numpy(s, d, "sphere", {"--gradient", "knn-wls"});
 }
 
+TEST(HistCommand, FusedAndArrayPathsGiveTheSameHistogram) {
+  // An outlier filter that drops nothing sends the same request down the array path
+  // (derivative volumes, then binning) instead of the fused one-pass path: automatic
+  // ranges and every count must agree. Marschner–Lobb has no flat region, so its smallest
+  // |∇f| is above 0: the automatic |∇f| axis must still start at 0 on both paths.
+  TempDir dir;
+  const auto s = (dir / "s.nrrd").string();
+  ASSERT_EQ(run_cli({"synth", "marschner-lobb", "--grid", "33", "-o", s, "-q"}).exit_code, 0);
+  const auto run = [&](const std::string& name, std::vector<std::string> extra) {
+    std::vector<std::string> args{"hist", s, "--bins", "96x80", "-o", (dir / (name + ".png")).string(), "--counts",
+                                  (dir / (name + ".csv")).string(), "--json", "-q"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const auto r = run_cli(args);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return json::parse(r.out);
+  };
+  const json fused = run("fused", {}), arrays = run("arrays", {"--outlier", "1000"});
+  ASSERT_TRUE(fused["fused"].get<bool>());
+  ASSERT_FALSE(arrays["fused"].get<bool>());
+  EXPECT_EQ(arrays["outliers"], 0);
+  EXPECT_EQ(fused["range_x"], arrays["range_x"]);
+  EXPECT_EQ(fused["range_y"], arrays["range_y"]);
+  EXPECT_EQ(fused["range_y"][0], 0.0);
+  EXPECT_EQ(parse_csv(test::read_text(dir / "fused.csv")), parse_csv(test::read_text(dir / "arrays.csv")));
+}
+
 TEST(HistCommand, JsonSummaryHasEveryField) {
   TempDir dir;
   const auto s = (dir / "s.nrrd").string();

@@ -25,10 +25,8 @@ TEST_P(SharedDataHist, ValueGradientAndValueD2Pictures) {
     const auto r = test::run_cli(args);
     ASSERT_EQ(r.exit_code, 0) << y << ": " << r.err;
     const json j = json::parse(r.out);
-    // Every sample of the step lands somewhere: automatic ranges leave none out.
-    EXPECT_EQ(j["samples"].get<std::size_t>() + j["nonfinite"].get<std::size_t>(),
-              e.points * (j.contains("steps_used") ? j["steps_used"].get<std::size_t>() : 1))
-        << y;
+    // Every sample of the (first) step lands somewhere: automatic ranges leave none out.
+    EXPECT_EQ(j["samples"].get<std::size_t>() + j["nonfinite"].get<std::size_t>(), e.points) << y;
     EXPECT_EQ(j["out_of_range"], 0) << y;
     EXPECT_TRUE(std::filesystem::exists(dir / "h.png"));
     if (std::string(e.kind) == "unstructured") {

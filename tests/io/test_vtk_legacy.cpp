@@ -181,7 +181,7 @@ TEST(VtkLegacy, RealData) {
   EXPECT_EQ(tm.steps[0].stats.min, 0);
   EXPECT_EQ(tm.steps[0].stats.max, 4);
   std::size_t negative = 0;
-  for (const Tet& t : tm.mesh().tets) negative += tet_volume(tm.mesh(), t) < 0;
+  for (const Tet& t : tm.mesh().tets) negative += signed_volume(tm.mesh(), t) < 0;
   EXPECT_EQ(negative, 80u);  // orientation kept as in the file
 }
 

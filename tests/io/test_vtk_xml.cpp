@@ -172,7 +172,7 @@ TEST(VtkXml, SplitCellsKeepTheirVolume) {
     ASSERT_EQ(d.mesh().tets.size(), tets);
     double sum = 0;
     for (const Tet& t : d.mesh().tets) {
-      const double v = std::abs(tet_volume(d.mesh(), t));
+      const double v = std::abs(signed_volume(d.mesh(), t));
       EXPECT_GT(v, 1e-6 * volume) << "degenerate tet";
       sum += v;
     }
@@ -219,7 +219,7 @@ w = vtk.vtkXMLStructuredGridWriter(); w.SetInputData(g); w.SetFileName(sys.argv[
     EXPECT_FLOAT_EQ(d.steps[0].values[n], static_cast<float>(p[0] * p[1] - p[2]));
   }
   double sum = 0;  // every cell is a planar-faced parallelepiped only in z: check no gaps
-  for (const Tet& t : d.mesh().tets) sum += std::abs(tet_volume(d.mesh(), t));
+  for (const Tet& t : d.mesh().tets) sum += std::abs(signed_volume(d.mesh(), t));
   EXPECT_GT(sum, 0);
 }
 

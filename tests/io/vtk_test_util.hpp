@@ -30,8 +30,6 @@ inline std::vector<double> numbers(const std::string& text) {
   return out;
 }
 
-inline double tet_volume(const TetMesh& m, const Tet& t) { return signed_volume(m, t); }
-
 // Expects `f` to throw volsig::Error whose message names `file` (and contains `part`).
 template <typename F>
 void expect_error_naming(F&& f, const std::string& file, const std::string& part = {}) {

@@ -20,15 +20,6 @@ using volsig::TetMesh;
 using volsig::Vec3;
 using volsig::synth::delaunay;
 
-double signed_volume(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
-  const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
-  const double v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-  const double w[3] = {d[0] - a[0], d[1] - a[1], d[2] - a[2]};
-  return (u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0]) +
-          u[2] * (v[0] * w[1] - v[1] * w[0])) /
-         6.0;
-}
-
 std::vector<Vec3> random_points_with_corners(std::size_t n, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::vector<Vec3> pts;
@@ -41,7 +32,7 @@ std::vector<Vec3> random_points_with_corners(std::size_t n, std::uint64_t seed) 
 void expect_fills_unit_box(const TetMesh& m) {
   double total = 0;
   for (const Tet& t : m.tets) {
-    const double v = signed_volume(m.points[t[0]], m.points[t[1]], m.points[t[2]], m.points[t[3]]);
+    const double v = volsig::signed_volume(m, t);
     ASSERT_GT(v, 0.0);  // CGAL cells are positively oriented; none is flat
     total += v;
   }
