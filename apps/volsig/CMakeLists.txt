@@ -10,6 +10,11 @@ add_executable(volsig_cli
   cmd_hist.cpp
   cmd_derive.cpp
   cmd_study.cpp
+  cmd_tf.cpp
+  cmd_tf_design.cpp
+  cmd_tf_output.cpp
+  tf_cli.cpp
+  cmd_render.cpp
   stats_options.cpp
 )
 set_target_properties(volsig_cli PROPERTIES OUTPUT_NAME volsig)

@@ -63,5 +63,7 @@ void register_hist(CLI::App& app, const GlobalOptions& global);
 void register_derive(CLI::App& app, const GlobalOptions& global);
 void register_smooth(CLI::App& app, const GlobalOptions& global);
 void register_study(CLI::App& app, const GlobalOptions& global);
+void register_tf(CLI::App& app, const GlobalOptions& global);
+void register_render(CLI::App& app, const GlobalOptions& global);  // render, animate
 
 }  // namespace volsig::cli

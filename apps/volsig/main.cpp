@@ -50,6 +50,8 @@ int main(int argc, char** argv) {
   volsig::cli::register_smooth(app, global);
   volsig::cli::register_demo(app, global);
   volsig::cli::register_study(app, global);
+  volsig::cli::register_tf(app, global);
+  volsig::cli::register_render(app, global);
 
   try {
     app.parse(argc, argv);

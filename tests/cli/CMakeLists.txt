@@ -8,6 +8,8 @@ volsig_add_test(volsig_cli_tests LIBS volsig nlohmann_json::nlohmann_json SOURCE
   test_memory.cpp
   test_hist_cmd.cpp
   test_hist_shared_data.cpp
+  test_tf_cmd.cpp
+  test_render_cmd.cpp
 )
 add_dependencies(volsig_cli_tests volsig_cli)
 

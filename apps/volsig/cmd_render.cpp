@@ -1,0 +1,234 @@
+// SPDX-License-Identifier: MIT
+// volsig render FILE --tf tf.json -o image.png and volsig animate SERIES --tf timeline.json
+// -o frames/: volume rendering with the designed TFs (issue 6), the histogram-linked
+// highlight, and one frame per time step with the key-framed TF.
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "tf_cli.hpp"
+#include "volsig/error.hpp"
+#include "volsig/highlight.hpp"
+#include "volsig/scene.hpp"
+#include "volsig/tf_histogram.hpp"
+
+namespace volsig::cli {
+
+namespace {
+
+struct ViewOptions {
+  std::string tf_file, node;
+  std::string size = "512x512";
+  double azimuth = 30, elevation = 20, zoom = 1;
+  std::string look_at;
+  bool orthographic = false;
+  std::string shading = "on";
+  double step = 0.5;
+  int subsample = 1;
+  int threads = 0;
+  std::string background = "0,0,0";
+  std::string highlight;
+  std::string highlight_colour = "1,0.25,0.1";
+  float highlight_opacity = 0.8f;
+  int highlight_radius = 1;
+  int table_size = 0;
+};
+
+void add_view_options(CLI::App* cmd, ViewOptions& o) {
+  cmd->add_option("--tf", o.tf_file, "TF document (volsig tf …)")->required();
+  cmd->add_option("--node", o.node, "TF, ensemble or 'timeline' (default: the document's output)");
+  cmd->add_option("--size", o.size, "Image size WxH")->capture_default_str();
+  cmd->add_option("--azimuth", o.azimuth, "Degrees about +z (0 looks along +y)")->capture_default_str();
+  cmd->add_option("--elevation", o.elevation, "Degrees above the horizontal")->capture_default_str();
+  cmd->add_option("--zoom", o.zoom, "> 1 moves closer")->capture_default_str();
+  cmd->add_option("--look-at", o.look_at, "Point X,Y,Z (default: the centre of the bounds)");
+  cmd->add_flag("--orthographic", o.orthographic, "Parallel projection");
+  cmd->add_option("--shading", o.shading, "Blinn–Phong shading from the gradient: on or off")
+      ->check(CLI::IsMember({"on", "off"}))->capture_default_str();
+  cmd->add_option("--step", o.step, "Ray step in voxels (grids) or mean edges (meshes)")->capture_default_str();
+  cmd->add_option("--subsample", o.subsample, "Trace every n-th pixel (progressive preview): 1, 2, 4 or 8")
+      ->check(CLI::IsMember({1, 2, 4, 8}))->capture_default_str();
+  cmd->add_option("--threads", o.threads, "Threads (0: all)")->capture_default_str();
+  cmd->add_option("--background", o.background, "Background colour R,G,B in [0,1]")->capture_default_str();
+  cmd->add_option("--highlight", o.highlight, "Draw the samples of a histogram region, e.g. "
+                                              "'value=0.4:0.6,gradmag=10:inf' or 'polygon=v:g;v:g;v:g'");
+  cmd->add_option("--highlight-colour", o.highlight_colour, "R,G,B")->capture_default_str();
+  cmd->add_option("--highlight-opacity", o.highlight_opacity, "0 to 1")->capture_default_str();
+  cmd->add_option("--highlight-radius", o.highlight_radius, "Pixels")->capture_default_str();
+  cmd->add_option("--table-size", o.table_size, "Entries per TF table axis (default: the space's bins)");
+}
+
+std::array<float, 3> parse_colour(const std::string& text, const std::string& option) {
+  const auto v = parse_numbers(text, option);
+  if (v.size() != 3) throw Error("", option, "expected R,G,B, got '" + text + "'");
+  for (double c : v)
+    if (c < 0 || c > 1) throw Error("", option, "expected components in [0, 1], got '" + text + "'");
+  return {static_cast<float>(v[0]), static_cast<float>(v[1]), static_cast<float>(v[2])};
+}
+
+render::RenderOptions render_options(const ViewOptions& o) {
+  render::RenderOptions r;
+  const auto size = parse_sizes(o.size, "--size");
+  if (size.size() != 2) throw Error("", "--size", "expected WxH, got '" + o.size + "'");
+  r.camera.width = size[0];
+  r.camera.height = size[1];
+  r.camera.azimuth = o.azimuth;
+  r.camera.elevation = o.elevation;
+  r.camera.zoom = o.zoom;
+  r.camera.orthographic = o.orthographic;
+  if (!o.look_at.empty()) r.camera.look_at = parse_triple(o.look_at, "--look-at");
+  if (!(o.step > 0) || o.step > 100) throw Error("", "--step", "expected a step in (0, 100]");
+  r.step = o.step;
+  r.lighting.enabled = o.shading == "on";
+  r.subsample = o.subsample;
+  if (o.threads < 0) throw Error("", "--threads", "expected 0 (all) or more");
+  r.threads = o.threads;
+  return r;
+}
+
+// Everything one frame needs from a dataset step: the baked table (reductions weighed by
+// this step's counts), the channels and the caster.
+struct Frame {
+  tf::Table table;
+  std::unique_ptr<render::VolumeRenderer> renderer;
+};
+
+Frame prepare(const Dataset& data, std::size_t step, const tf::Document& doc, const ViewOptions& o,
+              const DataOptions& d, std::optional<double> time, bool quiet) {
+  stats::HistogramRequest base = base_request(d);
+  base.time_step = step;
+  const std::string node = o.node.empty() ? doc.output : o.node;
+  tf::BakeRequest bake;
+  bake.node = node;
+  bake.time = time;
+  if (o.table_size > 0) bake.size.assign(doc.space_of(node).dims(), o.table_size);
+  if (!tf::reduction_spaces(doc, node).empty()) {
+    Progress p("histogramming for the TF's reductions", quiet);
+    bake.histograms = tf::reduction_histograms(doc, node, data, base);
+  }
+  Frame f;
+  f.table = tf::bake(doc, bake);
+  render::ChannelNeeds needs = render::needs_for(f.table, o.shading == "on");
+  if (!o.highlight.empty()) needs.gradient = true;  // regions are over value × |∇f|
+  stats::DeriveRequest dr;
+  dr.gradient = base.gradient;
+  dr.second = base.second;
+  dr.k = base.k;
+  dr.neighbourhood = base.neighbourhood;
+  dr.smooth_levels = base.smooth_levels;
+  dr.time_step = step;
+  Progress p("computing the channels", quiet);
+  f.renderer = std::make_unique<render::VolumeRenderer>(data, render::make_channels(data, step, needs, dr));
+  return f;
+}
+
+picture::Image draw(const Dataset& data, const Frame& f, const ViewOptions& o,
+                    render::RenderStats* stats, std::size_t* highlighted) {
+  const render::RenderOptions r = render_options(o);
+  render::Image img = f.renderer->render(f.table, r, stats);
+  if (!o.highlight.empty()) {
+    const render::Region region = render::parse_region(o.highlight);
+    const auto samples = render::select_samples(f.renderer->channels(), region);
+    const render::View view(r.camera, f.renderer->bounds());
+    render::HighlightStyle style;
+    style.colour = parse_colour(o.highlight_colour, "--highlight-colour");
+    if (o.highlight_opacity < 0 || o.highlight_opacity > 1)
+      throw Error("", "--highlight-opacity", "expected 0 to 1");
+    style.opacity = o.highlight_opacity;
+    if (o.highlight_radius < 0 || o.highlight_radius > 32)
+      throw Error("", "--highlight-radius", "expected 0 to 32 pixels");
+    style.radius = o.highlight_radius;
+    *highlighted = render::draw_highlight(img, view, render::sample_positions(data, samples), style);
+  }
+  return render::to_picture(img, parse_colour(o.background, "--background"));
+}
+
+struct RenderState {
+  std::vector<std::string> inputs;
+  DataOptions data;
+  ViewOptions view;
+  std::optional<double> time;
+  std::string output;
+};
+
+void run_render(const RenderState& st, bool quiet) {
+  if (std::filesystem::path(st.output).extension() != ".png")
+    throw Error("", "--output", "expected a .png file, got '" + st.output + "'");
+  render_options(st.view);  // bad view options fail before any reading
+  const tf::Document doc = load_tf(st.view.tf_file);
+  const Dataset data = read_input(st.inputs, st.data.in, quiet);
+  std::size_t step = st.data.step.value_or(st.time && data.steps.size() > 1 ? render::step_at(data, *st.time) : 0);
+  const Frame f = prepare(data, step, doc, st.view, st.data, st.time, quiet);
+  render::RenderStats stats;
+  std::size_t highlighted = 0;
+  picture::Image img;
+  {
+    Progress p("rendering", quiet);
+    img = draw(data, f, st.view, &stats, &highlighted);
+  }
+  picture::write_png(img, st.output);
+  std::ostringstream what;
+  what << img.width << "x" << img.height << ", " << (f.renderer->grid() ? "grid" : "mesh") << ", "
+       << std::fixed << std::setprecision(3) << stats.seconds << " s";
+  if (!st.view.highlight.empty()) what << ", " << highlighted << " samples highlighted";
+  report_written(st.output, what.str(), quiet);
+}
+
+struct AnimateState {
+  std::vector<std::string> inputs;
+  DataOptions data;
+  ViewOptions view;
+  std::string output;
+};
+
+void run_animate(const AnimateState& st, bool quiet) {
+  render_options(st.view);
+  const tf::Document doc = load_tf(st.view.tf_file);
+  const Dataset data = read_input(st.inputs, st.data.in, quiet);
+  std::filesystem::create_directories(st.output);
+  const int digits = std::max<int>(4, static_cast<int>(std::to_string(data.steps.size()).size()));
+  double seconds = 0;
+  for (std::size_t s = 0; s < data.steps.size(); ++s) {
+    const double t = render::step_time(data, s);
+    const Frame f = prepare(data, s, doc, st.view, st.data, t, quiet);
+    render::RenderStats stats;
+    std::size_t highlighted = 0;
+    const picture::Image img = draw(data, f, st.view, &stats, &highlighted);
+    std::ostringstream name;
+    name << "frame_" << std::setw(digits) << std::setfill('0') << s << ".png";
+    picture::write_png(img, std::filesystem::path(st.output) / name.str());
+    seconds += stats.seconds;
+  }
+  std::ostringstream what;
+  what << data.steps.size() << " frames, " << std::fixed << std::setprecision(2) << seconds << " s rendering";
+  report_written(st.output, what.str(), quiet);
+}
+
+}  // namespace
+
+void register_render(CLI::App& app, const GlobalOptions& global) {
+  {
+    auto st = std::make_shared<RenderState>();
+    CLI::App* cmd = app.add_subcommand("render", "Volume-render a grid or tetrahedral mesh with a TF document");
+    cmd->add_option("FILE", st->inputs, "Dataset (file, pattern or list of a series)")->required();
+    add_data_options(cmd, st->data);
+    add_view_options(cmd, st->view);
+    cmd->add_option("--time", st->time, "Time: of the TF's timeline, and the series step nearest it");
+    cmd->add_option("-o,--output", st->output, "Image (.png)")->required();
+    cmd->callback([st, &global] { run_render(*st, global.quiet); });
+  }
+  {
+    auto st = std::make_shared<AnimateState>();
+    CLI::App* cmd = app.add_subcommand("animate", "One frame per time step of a series, with the key-framed TF");
+    cmd->add_option("SERIES", st->inputs, "Series (pattern, .pvd or list of files)")->required();
+    add_data_options(cmd, st->data);
+    add_view_options(cmd, st->view);
+    cmd->add_option("-o,--output", st->output, "Folder for frame_0000.png, …")->required();
+    cmd->callback([st, &global] { run_animate(*st, global.quiet); });
+  }
+}
+
+}  // namespace volsig::cli

@@ -1,0 +1,126 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// Volume rendering of grids and tetrahedral meshes with baked TFs (METHODS.md §8):
+// emission–absorption, front to back, C ← C + (1 − A)·α'·c, A ← A + (1 − A)·α', with the
+// opacity corrected for the step, α' = 1 − (1 − α)^(Δs/Δs₀); early ray termination;
+// Blinn–Phong shading from the gradient (a headlight). The TF is a tf::Table (1D/2D/3D)
+// whose axes name the per-sample quantities it needs (value, gradmag, d2, cov); bake it
+// with the range map composed and at the wanted time first. Multi-threaded over image
+// tiles (oneTBB); every pixel is computed independently, so the image is the same for any
+// thread count.
+#include <array>
+#include <cstddef>
+#include <memory>
+#include <vector>
+
+#include "volsig/camera.hpp"
+#include "volsig/dataset.hpp"
+#include "volsig/picture.hpp"
+#include "volsig/statistics.hpp"
+#include "volsig/tf.hpp"
+
+namespace volsig::render {
+
+// Per-sample (grid node or mesh vertex) quantities. A table axis over gradmag needs
+// `gradmag`, over d2 `d2`, over cov `cov`; shading needs the gradient (gx, gy, gz, world
+// coordinates). Empty vectors: not available.
+struct SampleChannels {
+  std::vector<float> value;
+  std::vector<float> gradmag, d2, cov;
+  std::vector<float> gx, gy, gz;
+  const std::vector<float>* channel(tf::Quantity q) const;  // nullptr when empty
+};
+
+struct ChannelNeeds {
+  bool gradient = true;  // shading or a gradmag axis
+  bool d2 = false;
+  bool cov = false;      // a time series' coefficient of variation (value then stays the step's value)
+};
+// The channels of one step of `data`, derivatives by the statistics pipeline's estimators
+// (`base`: estimator, smoothing, k…; grids prewitt, meshes knn-wls by default).
+SampleChannels make_channels(const Dataset& data, std::size_t step, const ChannelNeeds& needs,
+                             const stats::DeriveRequest& base = {});
+// What a table needs (plus the gradient when shading).
+ChannelNeeds needs_for(const tf::Table& table, bool shading);
+
+struct Lighting {
+  bool enabled = true;
+  double ambient = 0.25, diffuse = 0.65, specular = 0.3, shininess = 24;
+};
+
+struct RenderOptions {
+  Camera camera;
+  // Sampling distance and the TF's reference step Δs₀, both in units of the data's
+  // reference length: the smallest grid spacing, or a mesh's mean edge length. The TF's α
+  // is the opacity of one Δs₀.
+  double step = 0.5;
+  double reference_step = 1.0;
+  Lighting lighting;
+  bool empty_space_skipping = true;  // grids: macro-cells whose value range maps to α = 0
+  double termination = 0.99;         // stop a ray at A ≥ this (≥ 1: never)
+  int threads = 0;                   // 0: oneTBB's default; the image does not depend on it
+  int tile = 16;                     // pixels per tile side
+  int subsample = 1;                 // progressive mode: trace every n-th pixel in x and y
+                                     // (n = 1, 2, 4, 8) and fill the rest bilinearly
+};
+
+// Composited colour (premultiplied: Σ (1 − A)·α'·c) and accumulated opacity A per pixel,
+// rows top to bottom.
+struct Image {
+  int width = 0, height = 0;
+  std::vector<float> rgba;
+  std::array<float, 4> at(int x, int y) const;
+};
+// Over a background colour: C + (1 − A)·background, to 8 bits.
+picture::Image to_picture(const Image& img, std::array<float, 3> background = {0, 0, 0});
+// Root-mean-square difference of the composited RGB over a background (for quality checks).
+double rmse(const Image& a, const Image& b, std::array<float, 3> background = {0, 0, 0});
+
+struct RenderStats {
+  std::size_t rays = 0;          // rays that hit the data's bounds
+  std::size_t samples = 0;       // TF lookups
+  std::size_t skipped = 0;       // macro-cells (grids) skipped as empty
+  std::size_t reentries = 0;     // meshes: rays re-entering through further boundary faces
+  std::size_t degenerate = 0;    // meshes: degenerate tets stepped over
+  double seconds = 0;
+};
+
+// Trilinear sampling of the channels on a regular grid (axis-aligned or rotated by the
+// direction matrix). Construction precomputes the macro-cells (min/max of every channel
+// per 8³ block of cells).
+class GridRenderer {
+ public:
+  GridRenderer(const GridGeometry& grid, SampleChannels channels);
+  ~GridRenderer();
+  GridRenderer(GridRenderer&&) noexcept;
+  Image render(const tf::Table& table, const RenderOptions& options, RenderStats* stats = nullptr) const;
+  double reference_length() const;  // the smallest spacing
+  std::array<double, 6> bounds() const;
+  const SampleChannels& channels() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Rays enter through boundary faces (a BVH over them), walk tet to tet through face
+// adjacency with exact exit faces, interpolate the channels linearly inside each tet and
+// integrate each segment in sub-steps no longer than `step`; rays leaving a non-convex or
+// disconnected mesh re-enter through the next boundary face along the ray; degenerate or
+// inverted tets are stepped over.
+class MeshRenderer {
+ public:
+  MeshRenderer(const TetMesh& mesh, SampleChannels channels);
+  ~MeshRenderer();
+  MeshRenderer(MeshRenderer&&) noexcept;
+  Image render(const tf::Table& table, const RenderOptions& options, RenderStats* stats = nullptr) const;
+  double reference_length() const;  // the mean edge length
+  std::array<double, 6> bounds() const;
+  const SampleChannels& channels() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace volsig::render

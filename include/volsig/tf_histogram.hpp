@@ -1,0 +1,35 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// Histograms of a dataset over TF spaces, through the statistics pipeline: what a TF is
+// drawn over (tf plot --over), what reductions weigh by (tf bake --histogram-of) and where
+// new spaces get their ranges (tf new --from).
+#include <map>
+#include <string>
+#include <vector>
+
+#include "volsig/dataset.hpp"
+#include "volsig/statistics.hpp"
+#include "volsig/tf.hpp"
+
+namespace volsig::tf {
+
+stats::Measure measure_of(Quantity q);
+
+// The histogram of `data` over `space`: its quantities, bins and given ranges, with the
+// derivative options (estimator, smoothing, time step …) of `base`. The histogram's axes
+// equal the space's, so bake() accepts it for reductions.
+hist::Histogram histogram_over(const Dataset& data, const Space& space,
+                               const stats::HistogramRequest& base = {});
+
+// Every histogram baking `node` needs (reduction_spaces), keyed by space id.
+std::map<std::string, hist::Histogram> reduction_histograms(const Document& doc,
+                                                             std::string_view node,
+                                                             const Dataset& data,
+                                                             const stats::HistogramRequest& base = {});
+
+// A space over `quantities` whose ranges are the data's (automatic, as `volsig hist`;
+// |∇f| axes start at 0) with the given bins per axis.
+Space space_from_data(const Dataset& data, std::string id, const std::vector<Quantity>& quantities,
+                      const std::vector<int>& bins, const stats::HistogramRequest& base = {});
+
+}  // namespace volsig::tf

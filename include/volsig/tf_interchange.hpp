@@ -1,0 +1,45 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// ParaView colour-map/opacity presets (the JSON that ParaView's "Import/Export presets"
+// and paraview.simple.ImportPresets read) and volsig's built-in presets.
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "volsig/tf.hpp"
+
+namespace volsig::tf {
+
+// Exports a 1D node (a Curve1D TF exactly; a 1D ensemble, sampled TF or 1D timeline at
+// `time` by baking it at `samples` entries) as a one-element ParaView preset array:
+// {"Name", "ColorSpace": "RGB", "RGBPoints": [x, r, g, b, …], "Points": [x, a, 0.5, 0, …]}.
+// Throws volsig::Error for 2D/3D nodes (ParaView cannot hold them).
+std::string export_paraview_preset(const Document& doc, std::string_view node,
+                                   const std::string& name, int samples = 256,
+                                   double time = 0);
+
+// Imports one preset from a ParaView preset file (an array of presets or one object):
+// the one named `name`, or the first with RGBPoints when `name` is empty. ColorSpace RGB
+// is taken as is; Lab, CIELAB, Diverging, HSV and Step are converted to RGB points
+// through the same interpolation as vtkColorTransferFunction; opacity Points with
+// midpoint ≠ 0.5 or sharpness ≠ 0 are densified as vtkPiecewiseFunction evaluates them.
+// The result: a document with space "value" over the points' range and one TF.
+// Errors name the file and the JSON path ("[0].RGBPoints: expected 4·n numbers").
+Document import_paraview_preset(const std::string& json_text, const std::string& file = {},
+                                const std::string& name = {});
+
+// Built-in presets: colour maps (viridis, inferno, cool-warm, grey) span [min, max] of the
+// value axis; opacity presets for CT (ct-bone, ct-soft-tissue, ct-muscle) are in Hounsfield
+// units and carry their own colours.
+struct PresetInfo {
+  std::string name;
+  std::string kind;         // "colour" or "opacity"
+  std::string description;
+};
+std::vector<PresetInfo> presets();
+// Applies a preset to a curve: colour presets replace the colour points (scaled to
+// [min, max]); opacity presets replace the opacity and colour points. Unknown names throw
+// volsig::Error(field "preset").
+void apply_preset(Curve1D& curve, std::string_view name, double min, double max);
+
+}  // namespace volsig::tf

@@ -1,0 +1,180 @@
+// SPDX-License-Identifier: MIT
+// The grid ray caster (render.hpp, METHODS.md §8). Rays are transformed into index space
+// once (node (i, j, k) at index coordinates (i, j, k)), so axis-aligned and rotated grids
+// share one kernel, and the ray parameter t stays the world distance. Sampling scheme:
+// with L = t_exit − t_enter and Δs the step, N = ⌊L/Δs⌋ full steps are sampled at their
+// midpoints t_enter + (k + ½)Δs, and the remaining partial step of length r = L − NΔs at
+// its own midpoint with α corrected for r (α' = 1 − (1 − α)^(r/Δs₀)). This is the
+// midpoint rule of the emission–absorption integral: a homogeneous medium is exact for
+// any step, and the image changes smoothly with the step instead of jumping when a sample
+// enters or leaves the box.
+#include <tbb/enumerable_thread_specific.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "grid_ray.hpp"
+#include "macro_cells.hpp"
+#include "sampling.hpp"
+#include "volsig/error.hpp"
+
+namespace volsig::render {
+
+struct GridRenderer::Impl {
+  GridGeometry grid;
+  SampleChannels channels;
+  std::array<double, 9> to_index{};  // (direction · diag(spacing))⁻¹, row-major
+  detail::MacroGrid macro;
+};
+
+namespace {
+
+std::array<double, 9> inverse(const std::array<double, 9>& m) {
+  const double a = m[0], b = m[1], c = m[2], d = m[3], e = m[4], f = m[5], g = m[6], h = m[7],
+               i = m[8];
+  const double det = a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g);
+  if (!(std::abs(det) > 1e-300) || !std::isfinite(det))
+    throw Error("", "direction", "the grid's direction matrix is singular");
+  return {(e * i - f * h) / det, (c * h - b * i) / det, (b * f - c * e) / det,
+          (f * g - d * i) / det, (a * i - c * g) / det, (c * d - a * f) / det,
+          (d * h - e * g) / det, (b * g - a * h) / det, (a * e - b * d) / det};
+}
+
+void check_channels(const GridGeometry& g, const SampleChannels& c) {
+  for (int a = 0; a < 3; ++a)
+    if (g.dims[a] < 2)
+      throw Error("", "dims", "rendering a grid needs at least 2 nodes per axis, not " +
+                                  std::to_string(g.dims[a]));
+  for (int a = 0; a < 3; ++a)
+    if (!(g.spacing[a] > 0)) throw Error("", "spacing", "must be > 0");
+  const std::size_t n = g.node_count();
+  const std::pair<const char*, const std::vector<float>*> all[] = {
+      {"value", &c.value}, {"gradmag", &c.gradmag}, {"d2", &c.d2}, {"cov", &c.cov},
+      {"gx", &c.gx},       {"gy", &c.gy},           {"gz", &c.gz}};
+  if (c.value.empty()) throw Error("", "value", "the renderer needs the value channel");
+  for (const auto& [name, v] : all)
+    if (!v->empty() && v->size() != n)
+      throw Error("", name,
+                  "has " + std::to_string(v->size()) + " values for " + std::to_string(n) + " nodes");
+  const bool any_g = !c.gx.empty() || !c.gy.empty() || !c.gz.empty();
+  if (any_g && (c.gx.empty() || c.gy.empty() || c.gz.empty()))
+    throw Error("", "gradient", "needs all of gx, gy, gz or none");
+}
+
+detail::AxisMap axis_map(const tf::SpaceAxis& a) {
+  detail::AxisMap m;
+  const double span = a.max - a.min;
+  m.last = static_cast<float>(a.bins - 1);
+  m.scale = span != 0 ? static_cast<float>(a.bins / span) : 0.0f;
+  m.offset = span != 0 ? static_cast<float>(-a.min * a.bins / span - 0.5) : 0.0f;
+  return m;
+}
+
+// Chooses the kernel once per render (STYLE.md habit 2): table dimension × shading ×
+// the opacity correction's ratio.
+template <int kDims, bool kShade>
+std::array<float, 4> trace_ratio(const detail::GridRay& k, detail::RatioKind ratio, const Ray& r,
+                                 detail::RayCounts& c) {
+  using detail::RatioKind;
+  switch (ratio) {
+    case RatioKind::one: return k.trace<kDims, kShade, RatioKind::one>(r, c);
+    case RatioKind::half: return k.trace<kDims, kShade, RatioKind::half>(r, c);
+    default: return k.trace<kDims, kShade, RatioKind::general>(r, c);
+  }
+}
+template <int kDims>
+std::array<float, 4> trace_dims(const detail::GridRay& k, bool shade, detail::RatioKind ratio,
+                                const Ray& r, detail::RayCounts& c) {
+  return shade ? trace_ratio<kDims, true>(k, ratio, r, c) : trace_ratio<kDims, false>(k, ratio, r, c);
+}
+
+}  // namespace
+
+GridRenderer::GridRenderer(const GridGeometry& grid, SampleChannels channels)
+    : impl_(std::make_unique<Impl>()) {
+  check_channels(grid, channels);
+  impl_->grid = grid;
+  std::array<double, 9> m = grid.direction;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) m[3 * r + c] *= grid.spacing[c];
+  impl_->to_index = inverse(m);
+  impl_->macro = detail::build_macro_grid(grid.dims, channels);
+  impl_->channels = std::move(channels);
+}
+
+GridRenderer::~GridRenderer() = default;
+GridRenderer::GridRenderer(GridRenderer&&) noexcept = default;
+
+double GridRenderer::reference_length() const {
+  const Vec3& s = impl_->grid.spacing;
+  return std::min({s[0], s[1], s[2]});
+}
+std::array<double, 6> GridRenderer::bounds() const { return impl_->grid.bounds(); }
+const SampleChannels& GridRenderer::channels() const { return impl_->channels; }
+
+Image GridRenderer::render(const tf::Table& table, const RenderOptions& options,
+                           RenderStats* stats) const {
+  const auto start = std::chrono::steady_clock::now();
+  detail::check_options(options);
+  const View view(options.camera, bounds());
+  const detail::AxisChannels axes = detail::resolve_axes(table, impl_->channels);
+  const SampleChannels& ch = impl_->channels;
+
+  detail::GridRay k;
+  k.dims = impl_->grid.dims;
+  k.origin = impl_->grid.origin;
+  k.to_index = impl_->to_index;
+  k.table = table.rgba.data();
+  k.table_size = {table.size(0), table.size(1), table.size(2)};
+  for (int a = 0; a < axes.dims; ++a) {
+    k.axis[a] = axis_map(table.axes[static_cast<std::size_t>(a)]);
+    k.axis_channel[a] = axes.channel[static_cast<std::size_t>(a)]->data();
+  }
+  k.gx = ch.gx.data();
+  k.gy = ch.gy.data();
+  k.gz = ch.gz.data();
+  k.lighting = options.lighting;
+  k.step = options.step * reference_length();
+  k.step_ratio = options.step / options.reference_step;
+  k.reference = options.reference_step * reference_length();
+  k.termination = options.termination >= 1 ? std::numeric_limits<float>::infinity()
+                                           : static_cast<float>(options.termination);
+  std::vector<std::uint8_t> empty;
+  if (options.empty_space_skipping) {
+    empty = detail::classify_empty(impl_->macro, table);
+    k.empty = empty.data();
+    k.macro_dims = impl_->macro.dims;
+  }
+  // Without a gradient there is nothing to light: unshaded (render.hpp).
+  const bool shade = options.lighting.enabled && !ch.gx.empty();
+  const detail::RatioKind ratio = k.step_ratio == 1    ? detail::RatioKind::one
+                                  : k.step_ratio == 0.5 ? detail::RatioKind::half
+                                                        : detail::RatioKind::general;
+
+  tbb::enumerable_thread_specific<detail::RayCounts> counts;
+  Image img;
+  detail::for_each_tile(options, img, [&](int px, int py) {
+    const Ray r = view.ray(px + 0.5, py + 0.5);
+    detail::RayCounts& c = counts.local();
+    switch (axes.dims) {
+      case 1: return trace_dims<1>(k, shade, ratio, r, c);
+      case 2: return trace_dims<2>(k, shade, ratio, r, c);
+      default: return trace_dims<3>(k, shade, ratio, r, c);
+    }
+  });
+  if (stats != nullptr) {
+    *stats = RenderStats{};
+    for (const auto& c : counts) {
+      stats->rays += c.rays;
+      stats->samples += c.samples;
+      stats->skipped += c.skipped;
+    }
+    stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+  return img;
+}
+
+}  // namespace volsig::render

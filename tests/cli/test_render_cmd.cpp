@@ -1,0 +1,139 @@
+// SPDX-License-Identifier: MIT
+// `volsig render` and `volsig animate` end to end: the synthetic fields with their
+// automatic TFs, the highlight on grids and meshes, a time series with a key-framed TF,
+// and every dataset of ../shared/data.
+#include <regex>
+#include <sstream>
+
+#include "cli/manifest.hpp"
+#include "support/test_support.hpp"
+#include "volsig/io.hpp"
+
+namespace volsig {
+namespace {
+
+using test::run_cli;
+using test::TempDir;
+
+// PNG width and height from the IHDR chunk.
+std::pair<int, int> png_size(const std::string& png) {
+  if (png.size() < 24 || png.substr(1, 3) != "PNG") return {0, 0};
+  const auto be32 = [&](int o) {
+    return (static_cast<unsigned char>(png[o]) << 24) | (static_cast<unsigned char>(png[o + 1]) << 16) |
+           (static_cast<unsigned char>(png[o + 2]) << 8) | static_cast<unsigned char>(png[o + 3]);
+  };
+  return {be32(16), be32(20)};
+}
+
+void ok(const std::vector<std::string>& args) {
+  const auto r = run_cli(args);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+}
+
+TEST(RenderCommand, SphereGridAndMeshWithAutomaticTfAndHighlight) {
+  TempDir dir;
+  const std::string grid = (dir / "sphere.nrrd").string(), mesh = (dir / "sphere.vtu").string();
+  const std::string tf = (dir / "auto.json").string();
+  ok({"synth", "sphere", "--grid", "32", "-o", grid, "-q"});
+  ok({"synth", "sphere", "--points", "8000", "--distribution", "boundary", "-o", mesh, "-q"});
+  ok({"tf", "auto", grid, "--bins", "64x64x16", "-o", tf, "-q"});
+  for (const std::string& input : {grid, mesh}) {
+    const std::string out = (dir / "r.png").string();
+    const auto r = run_cli({"render", input, "--tf", tf, "--size", "80x60", "--highlight",
+                            "value=0.4:0.6,gradmag=1:inf", "-o", out});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(png_size(test::read_text(out)), std::make_pair(80, 60));
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(r.err, m, std::regex("([0-9]+) samples highlighted"))) << r.err;
+    EXPECT_GT(std::stoul(m[1]), 0u) << r.err;
+    std::filesystem::remove(out);
+  }
+}
+
+TEST(RenderCommand, BadInputExitsTwoWithoutOutput) {
+  TempDir dir;
+  const std::string grid = (dir / "s.nrrd").string(), tf = (dir / "t.json").string();
+  const std::string out = (dir / "o.png").string();
+  ok({"synth", "sphere", "--grid", "12", "-o", grid, "-q"});
+  ok({"tf", "new", "-o", tf, "-q"});
+  for (const auto& extra : std::vector<std::vector<std::string>>{
+           {"--size", "0x10"}, {"--step", "-1"}, {"--elevation", "95"}, {"--highlight", "value=a:b"},
+           {"--tf", (dir / "missing.json").string()}}) {
+    std::vector<std::string> args{"render", grid, "--tf", tf, "-o", out, "-q"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const auto r = run_cli(args);
+    EXPECT_EQ(r.exit_code, 2) << extra[0] << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(out));
+  }
+}
+
+TEST(RenderCommand, AnimateWritesOneFramePerStep) {
+  TempDir dir;
+  const std::string series = (dir / "pulse.pvd").string();
+  ok({"synth", "pulse", "--grid", "24", "--steps", "3", "-o", series, "-q"});
+  const std::string a = (dir / "a.json").string(), b = (dir / "b.json").string();
+  const std::string timeline = (dir / "timeline.json").string();
+  ok({"tf", "new", "-o", a, "-q"});
+  ok({"tf", "new", "--preset", "inferno", "-o", b, "-q"});
+  ok({"tf", "keyframe", "--key", "0:" + a, "--key", "2:" + b, "--curve", "ease-in-out", "-o", timeline, "-q"});
+  const std::string frames = (dir / "frames").string();
+  ok({"animate", series, "--tf", timeline, "--size", "48x48", "-o", frames, "-q"});
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(frames)) {
+    EXPECT_EQ(png_size(test::read_text(e.path())), std::make_pair(48, 48)) << e.path();
+    ++n;
+  }
+  EXPECT_EQ(n, 3);
+  EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(frames) / "frame_0000.png"));
+}
+
+// Every dataset of ../shared/data renders with its automatic TF to a picture that is not
+// empty: some pixel differs from the background.
+TEST(RenderCommand, EverySharedDatasetRenders) {
+  VOLSIG_REQUIRE_SHARED_DATA();
+  VOLSIG_REQUIRE_PYTHON_VTK();
+  TempDir dir;
+  std::vector<std::string> pictures;
+  for (const test::Expected& e : test::manifest()) {
+    SCOPED_TRACE(e.name);
+    const auto input = test::input_args(e, test::shared_data());
+    const std::string tf = (dir / "tf.json").string();
+    std::string name = "r";
+    name += std::to_string(pictures.size());
+    name += ".png";
+    const std::string out = (dir / name).string();
+    std::vector<std::string> a{"tf", "auto"};
+    a.insert(a.end(), input.begin(), input.end());
+    for (const char* s : {"--bins", "64x64x16", "-o", tf.c_str(), "-q"}) a.push_back(s);
+    const auto ra = run_cli(a);
+    ASSERT_EQ(ra.exit_code, 0) << ra.err;
+    std::vector<std::string> r{"render"};
+    r.insert(r.end(), input.begin(), input.end());
+    for (const char* s : {"--tf", tf.c_str(), "--size", "64x48", "-o", out.c_str(), "-q"}) r.push_back(s);
+    const auto rr = run_cli(r);
+    ASSERT_EQ(rr.exit_code, 0) << rr.err;
+    EXPECT_EQ(png_size(test::read_text(out)), std::make_pair(64, 48));
+    pictures.push_back(out);
+  }
+  // VTK's PNG reader as the independent decoder: every picture has a pixel brighter than
+  // the black background, i.e. the automatic TF made something visible.
+  const auto py = test::run_python(R"(
+import sys, vtk
+from vtk.util.numpy_support import vtk_to_numpy
+for p in sys.argv[1:]:
+    r = vtk.vtkPNGReader(); r.SetFileName(p); r.Update()
+    print(int(vtk_to_numpy(r.GetOutput().GetPointData().GetScalars()).max()))
+)", pictures);
+  ASSERT_EQ(py.exit_code, 0) << py.err;
+  std::istringstream in(py.out);
+  const auto names = test::manifest();
+  for (std::size_t i = 0; i < pictures.size(); ++i) {
+    int max = -1;
+    in >> max;
+    EXPECT_GT(max, 0) << names[i].name << ": the rendering is all background";
+  }
+}
+
+}  // namespace
+}  // namespace volsig

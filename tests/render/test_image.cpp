@@ -1,0 +1,107 @@
+// SPDX-License-Identifier: MIT
+// Rendered images (render.hpp) and the tile loop (sampling.hpp): compositing over a
+// background, RMSE, and the progressive fill, which must reproduce an affine image exactly.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+
+#include "../../src/render/sampling.hpp"
+#include "volsig/error.hpp"
+#include "volsig/render.hpp"
+
+namespace volsig::render {
+namespace {
+
+Image two_pixels() {
+  Image img;
+  img.width = 2, img.height = 1;
+  // Premultiplied: a half-transparent red, and an over-bright opaque pixel.
+  img.rgba = {0.5f, 0.0f, 0.1f, 0.5f, 1.2f, 0.3f, 0.0f, 1.0f};
+  return img;
+}
+
+TEST(RenderImage, ToPictureCompositesOverTheBackground) {
+  const std::array<float, 3> bg{0.2f, 0.4f, 1.0f};
+  const picture::Image p = to_picture(two_pixels(), bg);
+  ASSERT_EQ(p.width, 2);
+  ASSERT_EQ(p.height, 1);
+  // C + (1 − A)·background, clamped to [0, 1], × 255 rounded.
+  const auto expect = [](double v) { return static_cast<int>(std::lround(std::clamp(v, 0.0, 1.0) * 255)); };
+  EXPECT_EQ(p.rgb[0], expect(0.5 + 0.5 * 0.2));
+  EXPECT_EQ(p.rgb[1], expect(0.0 + 0.5 * 0.4));
+  EXPECT_EQ(p.rgb[2], expect(0.1 + 0.5 * 1.0));
+  EXPECT_EQ(p.rgb[3], 255);  // 1.2 clamped
+  EXPECT_EQ(p.rgb[4], expect(0.3));
+  EXPECT_EQ(p.rgb[5], 0);    // opaque: no background
+}
+
+TEST(RenderImage, RmseAndAt) {
+  Image a = two_pixels(), b = two_pixels();
+  EXPECT_EQ(rmse(a, b), 0.0);
+  b.rgba[1] += 0.3f;  // one channel of one pixel
+  EXPECT_NEAR(rmse(a, b), std::sqrt(0.09 / 6), 1e-7);
+  // Opacity changes show through the background only.
+  Image c = two_pixels();
+  c.rgba[3] = 0.0f;
+  EXPECT_EQ(rmse(a, c), 0.0);
+  EXPECT_NEAR(rmse(a, c, {1, 1, 1}), std::sqrt(3 * 0.25 / 6), 1e-7);
+  EXPECT_EQ(a.at(1, 0)[3], 1.0f);
+  EXPECT_THROW(a.at(2, 0), volsig::Error);
+  EXPECT_THROW(a.at(0, -1), volsig::Error);
+  Image small;
+  small.width = 1, small.height = 1, small.rgba = {0, 0, 0, 0};
+  EXPECT_THROW(rmse(a, small), volsig::Error);
+}
+
+// An affine image is reproduced exactly by the bilinear fill, for every subsample and
+// image sizes that are not multiples of it (the last row and column are traced).
+TEST(RenderTiles, ProgressiveFillIsExactOnAffineImages) {
+  const auto f = [](int x, int y) {
+    return std::array<float, 4>{0.01f * x, 0.02f * y, 0.5f + 0.003f * x - 0.002f * y, 1.0f};
+  };
+  for (int n : {1, 2, 4, 8}) {
+    RenderOptions o;
+    o.camera.width = 37, o.camera.height = 21, o.subsample = n, o.tile = 5;
+    std::atomic<int> calls{0};
+    Image img;
+    detail::for_each_tile(o, img, [&](int x, int y) {
+      ++calls;
+      return f(x, y);
+    });
+    // Traced: every n-th column and row plus the last ones, each exactly once.
+    const auto traced = [n](int size) {
+      int c = 0;
+      for (int i = 0; i < size; ++i) c += (i % n == 0 || i == size - 1) ? 1 : 0;
+      return c;
+    };
+    EXPECT_EQ(calls.load(), traced(37) * traced(21)) << "subsample " << n;
+    ASSERT_EQ(img.width, 37);
+    ASSERT_EQ(img.height, 21);
+    double worst = 0;
+    for (int y = 0; y < 21; ++y)
+      for (int x = 0; x < 37; ++x)
+        for (int k = 0; k < 4; ++k) worst = std::max(worst, double(std::abs(img.at(x, y)[k] - f(x, y)[k])));
+    EXPECT_LT(worst, 1e-6) << "subsample " << n;
+  }
+}
+
+TEST(RenderTiles, RejectsBadOptions) {
+  const auto bad = [](auto change) {
+    RenderOptions o;
+    change(o);
+    Image img;
+    EXPECT_THROW(detail::for_each_tile(o, img, [](int, int) { return std::array<float, 4>{}; }),
+                 volsig::Error);
+  };
+  bad([](RenderOptions& o) { o.subsample = 3; });
+  bad([](RenderOptions& o) { o.tile = 0; });
+  bad([](RenderOptions& o) { o.threads = -1; });
+  bad([](RenderOptions& o) { o.step = 0; });
+  bad([](RenderOptions& o) { o.reference_step = -1; });
+  bad([](RenderOptions& o) { o.termination = 0; });
+  bad([](RenderOptions& o) { o.lighting.shininess = std::nan(""); });
+}
+
+}  // namespace
+}  // namespace volsig::render
