@@ -1,12 +1,19 @@
 // SPDX-License-Identifier: MIT
-// volsig demo -o DIR: the built-in showcase on generated data. For now it generates the
-// blurred sphere as a grid and as a Delaunay mesh, writes them and their `info`.
+// volsig demo -o DIR: the built-in showcase on generated data. It generates the blurred
+// sphere as a grid and as a Delaunay mesh and the Marschner–Lobb field, writes them and
+// their `info`, designs an automatic boundary TF (Kindlmann–Durkin) for each grid and
+// renders it.
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
 #include "cli_common.hpp"
 #include "volsig/error.hpp"
+#include "volsig/render.hpp"
+#include "volsig/scene.hpp"
+#include "volsig/statistics.hpp"
+#include "volsig/tf_auto.hpp"
+#include "volsig/tf_document.hpp"
 #include "volsig/summary.hpp"
 #include "volsig/synth.hpp"
 
@@ -37,6 +44,30 @@ void write_info(const Dataset& data, const std::filesystem::path& file,
   std::ofstream(json_path) << j.dump(2) << "\n";
 }
 
+// The automatic boundary TF of a grid (from its histogram volume), saved as a document,
+// and the grid rendered with it.
+void auto_tf_and_render(const Dataset& data, const std::filesystem::path& tf_path,
+                        const std::filesystem::path& png_path, const std::string& colour, bool quiet) {
+  Progress p("designing an automatic TF and rendering " + png_path.filename().string(), quiet);
+  stats::HistogramRequest r;
+  r.x = stats::Measure::value;
+  r.y = stats::Measure::gradmag;
+  r.z = stats::Measure::d2;
+  r.bins_x = 256;
+  r.bins_y = 256;
+  r.bins_z = 64;
+  r.range_z = {.kind = hist::RangeSpec::Kind::percentile, .a = 0.5, .b = 99.5};
+  const hist::Histogram volume = stats::compute_histogram(data, r).histogram;
+  const tf::Document doc = tf::automatic_boundary_tf(volume, tf::parse_emphasis("tent:1"), 1, colour);
+  tf::save_document_file(doc, tf_path);
+  const tf::Table table = tf::bake(doc, {});
+  const render::VolumeRenderer renderer(data, render::make_channels(data, 0, render::needs_for(table, true)));
+  render::RenderOptions o;
+  o.camera.width = o.camera.height = 512;
+  o.camera.zoom = 1.4;
+  picture::write_png(render::to_picture(renderer.render(table, o)), png_path);
+}
+
 void run_demo(const DemoState& st, bool quiet) {
   const std::filesystem::path dir(st.output);
   std::filesystem::create_directories(dir);
@@ -64,13 +95,26 @@ void run_demo(const DemoState& st, bool quiet) {
   }
   write_info(mesh, dir / "sphere_mesh.vtu", dir / "sphere_mesh.info.json");
 
+  auto_tf_and_render(grid, dir / "sphere.tf.json", dir / "sphere_render.png", "cool-warm", quiet);
+  Dataset ml;
+  {
+    Progress p("generating the Marschner–Lobb field on a " + std::to_string(st.grid) + "³ grid", quiet);
+    ml = synth::marschner_lobb_grid(st.grid);
+    ml.source = "volsig synth marschner-lobb --grid " + std::to_string(st.grid);
+    io::write(ml, dir / "marschner_lobb.nrrd");
+  }
+  auto_tf_and_render(ml, dir / "marschner_lobb.tf.json", dir / "marschner_lobb_render.png", "viridis", quiet);
+
   std::cout << "volsig demo: output in " << std::filesystem::absolute(dir).lexically_normal().string()
             << "\n"
             << "  sphere.nrrd        blurred sphere, " << st.grid << "³ grid (open in ParaView or 3D Slicer)\n"
             << "  sphere.info.json   its volsig info\n"
             << "  sphere_mesh.vtu    the same sphere on a Delaunay mesh of " << mesh.sample_count()
             << " points, " << mesh.mesh().tets.size() << " tets, with analytic derivatives\n"
-            << "  sphere_mesh.info.json\n";
+            << "  sphere_mesh.info.json\n"
+            << "  sphere.tf.json     its automatic boundary TF (volsig tf auto); sphere_render.png the rendering\n"
+            << "  marschner_lobb.nrrd, marschner_lobb.tf.json, marschner_lobb_render.png: the same for the\n"
+            << "                     Marschner–Lobb test signal\n";
 }
 
 }  // namespace
