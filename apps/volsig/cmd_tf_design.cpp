@@ -90,7 +90,9 @@ struct AutoState {
   std::string emphasis = "tent:1";
   std::string space = "value";
   std::string bins = "256x256x64";
-  std::string colour = "grey";
+  // Never black: a black colour would hide what the TF makes opaque (grey starts at black).
+  std::string colour = "cool-warm";
+  double min_gradient = tf::kDefaultMinGradient;
   std::string output;
   bool json = false;
 };
@@ -117,8 +119,8 @@ void run_auto(const AutoState& st, bool quiet) {
     Progress p("computing the histogram volume", quiet);
     volume = stats::compute_histogram(data, r).histogram;
   }
-  const tf::BoundaryAnalysis a = tf::analyse_boundaries(volume);
-  tf::Document doc = tf::automatic_boundary_tf(volume, emphasis, dims, st.colour);
+  const tf::BoundaryAnalysis a = tf::analyse_boundaries(volume, st.min_gradient);
+  tf::Document doc = tf::automatic_boundary_tf(volume, emphasis, dims, st.colour, st.min_gradient);
   tf::save_document_file(doc, st.output);
   if (st.json) {
     nlohmann::json j{{"sigma", a.sigma}, {"g_max", a.g_max}, {"h_max", a.h_max},
@@ -303,6 +305,10 @@ void register_tf_design(CLI::App* tf, const GlobalOptions& global) {
         ->capture_default_str();
     cmd->add_option("--bins", st->bins, "Histogram volume bins (value x gradmag x d2)")->capture_default_str();
     cmd->add_option("--colour", st->colour, "Colour preset")->capture_default_str();
+    cmd->add_option("--min-gradient", st->min_gradient,
+                    "Fraction of the largest mean |grad f| below which values count as flat, "
+                    "not boundaries (raise for noisy data)")
+        ->capture_default_str();
     cmd->add_option("-o,--output", st->output, "TF document (.json)")->required();
     cmd->add_flag("--json", st->json, "Print sigma, g_max and |h|_max as JSON");
     cmd->callback([st, &global] { run_auto(*st, global.quiet); });

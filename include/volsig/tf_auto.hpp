@@ -30,19 +30,25 @@ Emphasis parse_emphasis(const std::string& text, const std::string& option = "--
 struct BoundaryAnalysis {
   std::vector<double> value;   // bin centres
   std::vector<double> g, h;    // mean |∇f| and mean f'' of the samples in the bin
-  std::vector<double> p;       // −σ² h / g (NaN where the bin is empty or g < 4 % of
-                               // g_max: flat regions, where h/g is noise)
+  std::vector<double> p;       // −σ² h / g (NaN where the bin is empty or g is below
+                               // min_gradient·g_max: flat regions, where h/g is noise)
   std::vector<std::uint64_t> count;
   double sigma = 0, g_max = 0, h_max = 0;  // σ = g_max / (√e · |h|_max)
 };
 // Throws volsig::Error when the histogram is not value × gradmag × d2 or holds no sample.
-BoundaryAnalysis analyse_boundaries(const hist::Histogram& volume);
+// min_gradient: the fraction of g_max below which a bin (1D) or a |∇f| (2D) counts as
+// flat rather than as a boundary; raise it for noisy data (e.g. 0.2 for CT background).
+inline constexpr double kDefaultMinGradient = 0.2;
+BoundaryAnalysis analyse_boundaries(const hist::Histogram& volume,
+                                    double min_gradient = kDefaultMinGradient);
 
 // A document with spaces "value" (the volume's value axis) and "value-gradmag" (its first
 // two axes), TF "boundary" (1D: opacity b(p(v)/σ) at the bin centres, colour from the
 // colour preset) and TF "boundary-2d" (sampled: α(v, g) = b(−σ² h(v) / g / σ)); output
-// is "boundary" for dims = 1, "boundary-2d" for dims = 2.
+// is "boundary" for dims = 1, "boundary-2d" for dims = 2; in 2D, |∇f| below
+// min_gradient·g_max is transparent too.
 Document automatic_boundary_tf(const hist::Histogram& volume, const Emphasis& emphasis,
-                               int dims = 1, const std::string& colour_preset = "grey");
+                               int dims = 1, const std::string& colour_preset = "cool-warm",
+                               double min_gradient = kDefaultMinGradient);
 
 }  // namespace volsig::tf

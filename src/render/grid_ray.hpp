@@ -2,17 +2,22 @@
 #pragma once
 // The per-ray kernel of the grid caster (grid_renderer.cpp, METHODS.md §8), in the named
 // steps of STYLE.md habit 11: entry/exit (slabs in index space) → sample (trilinear) →
-// classify (multilinear table lookup, as tf::Table::lookup) → shade → composite →
-// terminate, with the macro-cell skip before the sample. Everything the kernel needs is
-// resolved once per render into GridRay; the table dimension and shading are template
-// parameters, so the per-sample code has no branches on them, no virtual calls and no
-// allocation.
+// classify (multilinear lookup in the per-render table with α' already corrected for the
+// step, grid_tables.hpp) → shade → composite → terminate, with the macro-cell skip before
+// the sample. Everything the kernel needs is resolved once per render into GridRay; the
+// table dimension and shading are template parameters, so the per-sample code has no
+// branches on them, no virtual calls, no allocation and no transcendental functions.
+// Speed (docs/PERFORMANCE.md, issue 6): the shaded kernel reads one interleaved
+// (gx, gy, gz, value) float quadruple per node, so a trilinear fetch of value and gradient
+// is 8 aligned 16-byte loads and 7 four-wide lerps; sample positions are float
+// (index-space coordinates ≤ 2^24, position error ≤ 1e-5 cell for 256³).
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 
+#include "grid_tables.hpp"
 #include "macro_cells.hpp"
 #include "sampling.hpp"
 
@@ -28,80 +33,107 @@ struct RayCounts {
   std::size_t rays = 0, samples = 0, skipped = 0;
 };
 
-// Opacity correction α' = 1 − (1 − α)^ratio (METHODS.md §8) in float, through log1p and
-// expm1 so that small α keep their relative precision (1 − α would round them).
-inline float corrected_alpha(float alpha, float ratio) {
-  if (alpha >= 1.0f) return 1.0f;
-  return -std::expm1(ratio * std::log1p(-alpha));
-}
-// The same for the full steps, whose ratio is fixed per render: the default ratio ½
-// (step 0.5, reference 1) and 1 are exact identities that avoid two transcendental
-// functions per sample, 1 − (1 − α)^½ = α / (1 + √(1 − α)) (no cancellation for small α).
-enum class RatioKind { one, half, general };
-template <RatioKind kKind>
-inline float corrected_alpha_fixed(float alpha, float ratio) {
-  if constexpr (kKind == RatioKind::one) return alpha;
-  if constexpr (kKind == RatioKind::half) return alpha >= 1.0f ? 1.0f : alpha / (1.0f + std::sqrt(1.0f - alpha));
-  return corrected_alpha(alpha, ratio);
-}
-
 struct GridRay {
   Index3 dims{0, 0, 0};
   Vec3 origin{0, 0, 0};
   std::array<double, 9> to_index{};
+  // Classification: the baked table (full steps) and the TF itself (the partial step).
+  const V4* baked = nullptr;
+  std::array<std::size_t, 3> baked_stride{0, 0, 0};
   const tf::Rgba* table = nullptr;
   std::array<int, 3> table_size{1, 1, 1};
   std::array<AxisMap, 3> axis{};
   std::array<const float*, 3> axis_channel{nullptr, nullptr, nullptr};
-  const float *gx = nullptr, *gy = nullptr, *gz = nullptr;
-  Lighting lighting;
-  double step = 1, step_ratio = 1, reference = 1;  // Δs and Δs₀ in world units
+  const V4* node = nullptr;  // (gx, gy, gz, value) per node; shading only
+  // Shading: ambient and diffuse coefficients, the specular table (grid_tables.hpp).
+  float ambient = 0, diffuse = 0;
+  const float* specular = nullptr;
+  double step = 1, reference = 1;  // Δs and Δs₀ in world units
   float termination = 1;
   const std::uint8_t* empty = nullptr;  // per macro-cell, or null: no skipping
   std::array<std::int64_t, 3> macro_dims{0, 0, 0};
 
+  static constexpr I4 lit_rgb_mask{-1, -1, -1, 0};
+  // Set by finish() from dims.
+  std::size_t sy = 0, sz = 0;
+  I4 last_cell4{0, 0, 0, 0};
+  void finish() {
+    sy = static_cast<std::size_t>(dims[0]);
+    sz = sy * static_cast<std::size_t>(dims[1]);
+    for (int a = 0; a < 3; ++a) last_cell4[a] = static_cast<int>(dims[a] - 2);
+  }
+
   // The trilinear cell of an index-space point: base node and fractions.
   struct Cell {
     std::size_t base = 0;
-    std::array<std::int64_t, 3> i{0, 0, 0};
+    std::array<int, 3> i{0, 0, 0};
     float fx = 0, fy = 0, fz = 0;
   };
-  [[gnu::always_inline]] Cell cell_at(const double* p) const {
+  // Sample points lie in the box [0, n − 1]³ up to float rounding (≤ 1e-4 cell): a point
+  // just below 0 truncates to cell 0 and one just above n − 1 is held in the last cell,
+  // both with a fraction just outside [0, 1] (a negligible extrapolation). p = (x, y, z, 0);
+  // the three axes are converted at once.
+  [[gnu::always_inline]] Cell cell_at(V4 p) const {
+    I4 i = __builtin_convertvector(p, I4);  // truncation
+    i = i > last_cell4 ? last_cell4 : i;
+    const V4 f = p - __builtin_convertvector(i, V4);
     Cell c;
-    float f[3];
-    for (int a = 0; a < 3; ++a) {
-      const double hi = static_cast<double>(dims[a] - 1);
-      const double x = std::clamp(p[a], 0.0, hi);  // rounding may step just outside
-      c.i[a] = std::min(static_cast<std::int64_t>(x), dims[a] - 2);
-      f[a] = static_cast<float>(x - static_cast<double>(c.i[a]));
-    }
+    c.i = {i[0], i[1], i[2]};
     c.fx = f[0], c.fy = f[1], c.fz = f[2];
-    c.base = static_cast<std::size_t>(c.i[0] + dims[0] * (c.i[1] + dims[1] * c.i[2]));
+    c.base = static_cast<std::size_t>(i[0]) + sy * static_cast<std::size_t>(i[1]) +
+             sz * static_cast<std::size_t>(i[2]);
     return c;
   }
-  [[gnu::always_inline]] float interp(const float* v, const Cell& c) const {
-    const std::size_t sy = static_cast<std::size_t>(dims[0]);
-    const std::size_t sz = sy * static_cast<std::size_t>(dims[1]);
-    const float* p = v + c.base;
-    const float x00 = p[0] + (p[1] - p[0]) * c.fx;
-    const float x10 = p[sy] + (p[sy + 1] - p[sy]) * c.fx;
-    const float x01 = p[sz] + (p[sz + 1] - p[sz]) * c.fx;
-    const float x11 = p[sz + sy] + (p[sz + sy + 1] - p[sz + sy]) * c.fx;
-    const float y0 = x00 + (x10 - x00) * c.fy, y1 = x01 + (x11 - x01) * c.fy;
+  template <class T>
+  [[gnu::always_inline]] T interp(const T* v, const Cell& c) const {
+    const T* p = v + c.base;
+    const T x00 = p[0] + (p[1] - p[0]) * c.fx;
+    const T x10 = p[sy] + (p[sy + 1] - p[sy]) * c.fx;
+    const T x01 = p[sz] + (p[sz + 1] - p[sz]) * c.fx;
+    const T x11 = p[sz + sy] + (p[sz + sy + 1] - p[sz + sy]) * c.fx;
+    const T y0 = x00 + (x10 - x00) * c.fy, y1 = x01 + (x11 - x01) * c.fy;
     return y0 + (y1 - y0) * c.fz;
   }
 
+  // Entry coordinate of q on axis a: lower entry and weight of the upper one.
+  [[gnu::always_inline]] float entry(float q, int a, int& i0) const {
+    float f = q * axis[a].scale + axis[a].offset;
+    f = f > 0.0f ? f : 0.0f;  // also NaN, as tf::Table::lookup
+    f = f < axis[a].last ? f : axis[a].last;
+    i0 = static_cast<int>(f);
+    return f - static_cast<float>(i0);
+  }
+
+  // (α'·c, α') of the full step, multilinear in the baked table (padded: no upper clamp).
   template <int kDims>
-  [[gnu::always_inline]] tf::Rgba lookup(const float* q) const {
+  [[gnu::always_inline]] V4 classify(const float* q) const {
+    std::size_t o = 0;
+    float t[3] = {0, 0, 0};
+    for (int a = 0; a < kDims; ++a) {
+      int i = 0;
+      t[a] = entry(q[a], a, i);
+      o += a == 0 ? static_cast<std::size_t>(i) : static_cast<std::size_t>(i) * baked_stride[a];
+    }
+    const V4* e = baked + o;
+    const auto row = [&](std::size_t r) { return e[r] + (e[r + 1] - e[r]) * t[0]; };
+    if constexpr (kDims == 1) return row(0);
+    const auto plane = [&](std::size_t p) {
+      const V4 a = row(p), b = row(p + baked_stride[1]);
+      return a + (b - a) * t[1];
+    };
+    if constexpr (kDims == 2) return plane(0);
+    const V4 a = plane(0), b = plane(baked_stride[2]);
+    return a + (b - a) * t[2];
+  }
+
+  // The TF itself (as tf::Table::lookup), for the partial step's own correction.
+  template <int kDims>
+  tf::Rgba lookup(const float* q) const {
     int i0[3] = {0, 0, 0}, i1[3] = {0, 0, 0};
     float t[3] = {0, 0, 0};
     for (int a = 0; a < kDims; ++a) {
-      float f = q[a] * axis[a].scale + axis[a].offset;
-      if (!(f > 0)) f = 0;  // also NaN, as tf::Table::lookup
-      if (f > axis[a].last) f = axis[a].last;
-      i0[a] = static_cast<int>(f);
+      t[a] = entry(q[a], a, i0[a]);
       i1[a] = std::min(i0[a] + 1, table_size[a] - 1);
-      t[a] = f - static_cast<float>(i0[a]);
     }
     const auto mix = [](const tf::Rgba& a, const tf::Rgba& b, float w) {
       return tf::Rgba{a.r + (b.r - a.r) * w, a.g + (b.g - a.g) * w, a.b + (b.b - a.b) * w,
@@ -119,20 +151,81 @@ struct GridRay {
     return mix(plane(i0[2]), plane(i1[2]), t[2]);
   }
 
-  // Where the ray (index space o + t·d) leaves the macro-cell holding cell c.
-  double macro_exit(const Cell& c, const double* o, const double* inv_d) const {
-    double t = std::numeric_limits<double>::infinity();
-    for (int a = 0; a < 3; ++a) {
-      if (!std::isfinite(inv_d[a])) continue;
-      const std::int64_t lo = (c.i[a] >> kMacroShift) << kMacroShift;
-      const double bound = inv_d[a] > 0 ? static_cast<double>(std::min(lo + kMacroCells, dims[a] - 1))
-                                        : static_cast<double>(lo);
-      t = std::min(t, (bound - o[a]) * inv_d[a]);
-    }
-    return t;
+  // Blinn–Phong with the headlight (sampling.hpp's shade() on a premultiplied colour:
+  // α'·min(1, c·(k_a + k_d·|n·l|) + k_s·|n·l|^s) = min(α', α'c·(…) + α'·k_s·|n·l|^s)).
+  // A zero gradient leaves the colour unshaded.
+  // Branch-free: a sample of α' = 0 is shaded too (and adds nothing), which is cheaper
+  // than a mispredicted branch on the alternating α of a shell.
+  [[gnu::always_inline]] V4 shade(V4 c, V4 g, V4 dir) const {
+    const V4 gg = g * g, gd = g * dir;
+    const float n2 = gg[0] + gg[1] + gg[2];
+    float nl = std::abs(gd[0] + gd[1] + gd[2]) / std::sqrt(n2 > 0.0f ? n2 : 1.0f);
+    nl = nl > 0.0f ? nl : 0.0f;  // NaN too
+    nl = nl < 1.0f ? nl : 1.0f;
+    const float f = nl * static_cast<float>(kSpecularIntervals);
+    const int i = static_cast<int>(f);
+    const float spec = specular[i] + (specular[i + 1] - specular[i]) * (f - static_cast<float>(i));
+    const V4 a = V4{1, 1, 1, 1} * c[3];
+    const V4 s = c * (ambient + diffuse * nl) + spec * a;
+    const V4 lit = s < a ? s : a;
+    const I4 use = n2 > 0.0f ? lit_rgb_mask : I4{0, 0, 0, 0};  // α' unchanged
+    return use ? lit : c;
   }
 
-  template <int kDims, bool kShade, RatioKind kRatio>
+  [[gnu::always_inline]] bool is_empty(const Cell& c) const {
+    const auto m = static_cast<std::size_t>(
+        (c.i[0] >> kMacroShift) +
+        macro_dims[0] * ((c.i[1] >> kMacroShift) + macro_dims[1] * (c.i[2] >> kMacroShift)));
+    return empty[m] != 0;
+  }
+
+  // Sample and classify at p: (α'·c, α') shaded, or α' = 0. kValueLane: the table's first
+  // axis is the value, read from the interleaved node data.
+  template <int kDims, bool kShade, bool kValueLane, bool kPartial>
+  [[gnu::always_inline]] V4 sample(const Cell& cell, V4 dir, double rest_ratio) const {
+    float q[3] = {0, 0, 0};
+    V4 g{0, 0, 0, 0};
+    if constexpr (kShade) g = interp(node, cell);
+    for (int a = 0; a < kDims; ++a) {
+      if (kShade && kValueLane && a == 0) q[0] = g[3];
+      else q[a] = interp(axis_channel[a], cell);
+    }
+    V4 c;
+    if constexpr (kPartial) {
+      const tf::Rgba r = lookup<kDims>(q);
+      const float alpha = static_cast<float>(corrected_opacity(r.a, rest_ratio));
+      c = V4{alpha * r.r, alpha * r.g, alpha * r.b, alpha};
+    } else {
+      c = classify<kDims>(q);
+    }
+    if constexpr (kShade) c = shade(c, g, dir);
+    return c;
+  }
+
+  // Full steps k ∈ [k, end) at first + k·delta, composited into acc (α' = 0 adds
+  // nothing: no branch); true once the ray is opaque enough to stop. k and acc stay in
+  // registers here.
+  template <int kDims, bool kShade, bool kValueLane>
+  [[gnu::noinline]] bool composite(std::int64_t& k_io, std::int64_t end, V4 first, V4 delta, V4 dir,
+                                   V4& acc_io) const {
+    V4 acc = acc_io;
+    std::int64_t k = k_io;
+    bool stop = false;
+    for (; k < end;) {
+      const V4 c = sample<kDims, kShade, kValueLane, false>(cell_at(first + static_cast<float>(k) * delta), dir, 0.0);
+      acc += (1.0f - acc[3]) * c;
+      ++k;
+      if (acc[3] >= termination) {
+        stop = true;
+        break;
+      }
+    }
+    acc_io = acc;
+    k_io = k;
+    return stop;
+  }
+
+  template <int kDims, bool kShade, bool kValueLane>
   std::array<float, 4> trace(const Ray& ray, RayCounts& counts) const {
     // Entry/exit: the ray in index space, clipped to the node box [0, n − 1]³.
     double o[3], d[3], inv_d[3];
@@ -145,13 +238,13 @@ struct GridRay {
     }
     double t0 = 0, t1 = std::numeric_limits<double>::infinity();
     for (int a = 0; a < 3; ++a) {
-      const double hi = static_cast<double>(dims[a] - 1);
+      const double h = static_cast<double>(dims[a] - 1);
       inv_d[a] = d[a] != 0 ? 1.0 / d[a] : std::numeric_limits<double>::infinity();
       if (d[a] == 0) {
-        if (o[a] < 0 || o[a] > hi) return {0, 0, 0, 0};
+        if (o[a] < 0 || o[a] > h) return {0, 0, 0, 0};
         continue;
       }
-      double ta = -o[a] * inv_d[a], tb = (hi - o[a]) * inv_d[a];
+      double ta = -o[a] * inv_d[a], tb = (h - o[a]) * inv_d[a];
       if (ta > tb) std::swap(ta, tb);
       t0 = std::max(t0, ta);
       t1 = std::min(t1, tb);
@@ -159,52 +252,94 @@ struct GridRay {
     if (!(t1 > t0)) return {0, 0, 0, 0};
     ++counts.rays;
 
-    // Midpoints of N full steps, then the partial step's midpoint (grid_renderer.cpp).
+    // Midpoints of N full steps, then the partial step's midpoint (grid_renderer.cpp):
+    // full step k at first + k·delta (index space).
     const double length = t1 - t0;
     const auto full = static_cast<std::int64_t>(std::floor(length / step));
     const double rest = length - static_cast<double>(full) * step;
-    const std::int64_t total = full + (rest > 1e-6 * step ? 1 : 0);
-    const float full_ratio = static_cast<float>(step_ratio);
-    const float rest_ratio = static_cast<float>(rest / reference);
+    const V4 dir{static_cast<float>(ray.direction[0]), static_cast<float>(ray.direction[1]),
+                 static_cast<float>(ray.direction[2]), 0.0f};
+    V4 first{0, 0, 0, 0}, delta{0, 0, 0, 0};
+    for (int a = 0; a < 3; ++a) {
+      first[a] = static_cast<float>(o[a] + (t0 + 0.5 * step) * d[a]);
+      delta[a] = static_cast<float>(step * d[a]);
+    }
 
-    Accumulator acc;
+    V4 acc{0, 0, 0, 0};
+    std::size_t samples = 0, skipped = 0;
     std::int64_t k = 0;
-    while (k < total) {
-      const bool partial = k >= full;
-      const double t = partial ? t0 + static_cast<double>(full) * step + 0.5 * rest
-                               : t0 + (static_cast<double>(k) + 0.5) * step;
-      const double p[3] = {o[0] + t * d[0], o[1] + t * d[1], o[2] + t * d[2]};
-      const Cell cell = cell_at(p);
-      if (empty != nullptr) {
-        const auto m = static_cast<std::size_t>(
-            (cell.i[0] >> kMacroShift) +
-            macro_dims[0] * ((cell.i[1] >> kMacroShift) + macro_dims[1] * (cell.i[2] >> kMacroShift)));
-        if (empty[m] != 0) {
-          // Skip: α = 0 everywhere in the macro-cell, so its samples add nothing; go on
-          // at the first sample past its exit (the same sample positions as without).
-          ++counts.skipped;
-          const double exit = macro_exit(cell, o, inv_d);
-          const double next = std::floor((exit - t0) / step - 0.5) + 1;
-          k = std::max(k + 1, next < static_cast<double>(full) ? static_cast<std::int64_t>(next) : full);
+    const auto run = [&](std::int64_t end) {
+      const std::int64_t from = k;
+      const bool stop = composite<kDims, kShade, kValueLane>(k, end, first, delta, dir, acc);
+      samples += static_cast<std::size_t>(k - from);
+      return stop;
+    };
+    // The first full step whose midpoint t0 + (k + ½)Δs is at or past t.
+    const auto first_at = [&](double t) {
+      const double f = std::ceil((t - t0) / step - 0.5);
+      return f <= 0 ? std::int64_t{0} : f >= static_cast<double>(full) ? full : static_cast<std::int64_t>(f);
+    };
+    bool done = false;
+    if (empty == nullptr) {
+      done = run(full);
+    } else {
+      // Macro-cells along the ray (a 3D DDA in index space, Amanatides–Woo): the samples of
+      // an empty one are skipped, since α = 0 wherever its channel ranges map (a sample
+      // rounded across a shared face takes values within float rounding of that face,
+      // which classify_empty's one-entry margin covers). The same sample positions as
+      // without skipping.
+      std::int64_t m[3], move[3];
+      double next[3], span[3];
+      for (int a = 0; a < 3; ++a) {
+        const double x = std::clamp(o[a] + t0 * d[a], 0.0, static_cast<double>(dims[a] - 1));
+        m[a] = std::min(static_cast<std::int64_t>(x) >> kMacroShift, macro_dims[a] - 1);
+        move[a] = d[a] > 0 ? 1 : -1;
+        if (d[a] == 0) {
+          next[a] = span[a] = std::numeric_limits<double>::infinity();
           continue;
         }
+        const double bound = static_cast<double>((m[a] + (d[a] > 0 ? 1 : 0)) << kMacroShift);
+        next[a] = (bound - o[a]) * inv_d[a];
+        span[a] = std::abs(kMacroCells * inv_d[a]);
       }
-      // Sample and classify.
-      float q[3] = {0, 0, 0};
-      for (int a = 0; a < kDims; ++a) q[a] = interp(axis_channel[a], cell);
-      ++counts.samples;
-      tf::Rgba c = lookup<kDims>(q);
-      ++k;
-      if (!(c.a > 0)) continue;
-      const float alpha = partial ? corrected_alpha(c.a, rest_ratio)
-                                  : corrected_alpha_fixed<kRatio>(c.a, full_ratio);
-      if constexpr (kShade)
-        c = shade(c, interp(gx, cell), interp(gy, cell), interp(gz, cell), ray.direction, lighting);
-      // Composite and terminate.
-      acc.add(c, alpha);
-      if (acc.a >= termination) break;
+      while (k < full) {
+        const int a = next[0] < next[1] ? (next[0] < next[2] ? 0 : 2) : (next[1] < next[2] ? 1 : 2);
+        const std::int64_t end = next[a] >= t1 ? full : first_at(next[a]);
+        const auto cell = static_cast<std::size_t>(m[0] + macro_dims[0] * (m[1] + macro_dims[1] * m[2]));
+        if (empty[cell] != 0) {
+          if (end > k) ++skipped;
+          k = std::max(k, end);
+        } else if (run(end)) {
+          done = true;
+          break;
+        }
+        if (next[a] >= t1) break;
+        // Rounding may put the last boundary just before t1: stay in the last macro-cell.
+        const std::int64_t to = m[a] + move[a];
+        if (to < 0 || to >= macro_dims[a]) {
+          next[a] = std::numeric_limits<double>::infinity();
+        } else {
+          m[a] = to;
+          next[a] += span[a];
+        }
+      }
     }
-    return {acc.r, acc.g, acc.b, acc.a};
+    // The partial step, α corrected for its own length r/Δs₀.
+    if (!done && rest > 1e-6 * step) {
+      const double t = t0 + static_cast<double>(full) * step + 0.5 * rest;
+      const Cell cell = cell_at(V4{static_cast<float>(o[0] + t * d[0]), static_cast<float>(o[1] + t * d[1]),
+                                   static_cast<float>(o[2] + t * d[2]), 0.0f});
+      if (empty != nullptr && is_empty(cell)) {
+        ++skipped;
+      } else {
+        ++samples;
+        const V4 c = sample<kDims, kShade, kValueLane, true>(cell, dir, rest / reference);
+        if (c[3] > 0) acc += (1.0f - acc[3]) * c;
+      }
+    }
+    counts.samples += samples;
+    counts.skipped += skipped;
+    return {acc[0], acc[1], acc[2], acc[3]};
   }
 };
 

@@ -8,7 +8,9 @@
 // midpoint rule of the emission–absorption integral: a homogeneous medium is exact for
 // any step, and the image changes smoothly with the step instead of jumping when a sample
 // enters or leaves the box.
+#include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <chrono>
@@ -28,6 +30,7 @@ struct GridRenderer::Impl {
   SampleChannels channels;
   std::array<double, 9> to_index{};  // (direction · diag(spacing))⁻¹, row-major
   detail::MacroGrid macro;
+  std::vector<detail::V4> node;  // interleave(channels); empty without a gradient
 };
 
 namespace {
@@ -73,22 +76,23 @@ detail::AxisMap axis_map(const tf::SpaceAxis& a) {
   return m;
 }
 
-// Chooses the kernel once per render (STYLE.md habit 2): table dimension × shading ×
-// the opacity correction's ratio.
-template <int kDims, bool kShade>
-std::array<float, 4> trace_ratio(const detail::GridRay& k, detail::RatioKind ratio, const Ray& r,
-                                 detail::RayCounts& c) {
-  using detail::RatioKind;
-  switch (ratio) {
-    case RatioKind::one: return k.trace<kDims, kShade, RatioKind::one>(r, c);
-    case RatioKind::half: return k.trace<kDims, kShade, RatioKind::half>(r, c);
-    default: return k.trace<kDims, kShade, RatioKind::general>(r, c);
-  }
-}
+// Chooses the kernel once per render (STYLE.md habit 2): table dimension × shading.
 template <int kDims>
-std::array<float, 4> trace_dims(const detail::GridRay& k, bool shade, detail::RatioKind ratio,
-                                const Ray& r, detail::RayCounts& c) {
-  return shade ? trace_ratio<kDims, true>(k, ratio, r, c) : trace_ratio<kDims, false>(k, ratio, r, c);
+std::array<float, 4> trace_dims(const detail::GridRay& k, bool shade, bool value_lane, const Ray& r,
+                                detail::RayCounts& c) {
+  if (!shade) return k.trace<kDims, false, false>(r, c);
+  return value_lane ? k.trace<kDims, true, true>(r, c) : k.trace<kDims, true, false>(r, c);
+}
+
+// (gx, gy, gz, value) per node: what the shaded kernel reads at each trilinear corner.
+std::vector<detail::V4> interleave(const SampleChannels& c) {
+  std::vector<detail::V4> out;
+  if (c.gx.empty()) return out;
+  out.resize(c.value.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, out.size(), 1 << 16), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t i = r.begin(); i != r.end(); ++i) out[i] = detail::V4{c.gx[i], c.gy[i], c.gz[i], c.value[i]};
+  });
+  return out;
 }
 
 }  // namespace
@@ -102,6 +106,7 @@ GridRenderer::GridRenderer(const GridGeometry& grid, SampleChannels channels)
     for (int c = 0; c < 3; ++c) m[3 * r + c] *= grid.spacing[c];
   impl_->to_index = inverse(m);
   impl_->macro = detail::build_macro_grid(grid.dims, channels);
+  impl_->node = interleave(channels);
   impl_->channels = std::move(channels);
 }
 
@@ -127,18 +132,27 @@ Image GridRenderer::render(const tf::Table& table, const RenderOptions& options,
   k.dims = impl_->grid.dims;
   k.origin = impl_->grid.origin;
   k.to_index = impl_->to_index;
+  k.finish();
+  // α' for the full step baked into the table once (grid_tables.hpp); the TF itself for
+  // the partial step.
+  const detail::BakedTable baked = detail::bake_table(table, options.step / options.reference_step);
+  k.baked = baked.rgba.data();
+  k.baked_stride = baked.stride;
   k.table = table.rgba.data();
   k.table_size = {table.size(0), table.size(1), table.size(2)};
   for (int a = 0; a < axes.dims; ++a) {
     k.axis[a] = axis_map(table.axes[static_cast<std::size_t>(a)]);
     k.axis_channel[a] = axes.channel[static_cast<std::size_t>(a)]->data();
   }
-  k.gx = ch.gx.data();
-  k.gy = ch.gy.data();
-  k.gz = ch.gz.data();
-  k.lighting = options.lighting;
+  // Without a gradient there is nothing to light: unshaded (render.hpp).
+  const bool shade = options.lighting.enabled && !impl_->node.empty();
+  const std::vector<float> specular = shade ? detail::specular_table(options.lighting) : std::vector<float>{};
+  k.node = impl_->node.data();
+  k.ambient = static_cast<float>(options.lighting.ambient);
+  k.diffuse = static_cast<float>(options.lighting.diffuse);
+  k.specular = specular.data();
+  const bool value_lane = axes.channel[0] == &ch.value;
   k.step = options.step * reference_length();
-  k.step_ratio = options.step / options.reference_step;
   k.reference = options.reference_step * reference_length();
   k.termination = options.termination >= 1 ? std::numeric_limits<float>::infinity()
                                            : static_cast<float>(options.termination);
@@ -148,11 +162,6 @@ Image GridRenderer::render(const tf::Table& table, const RenderOptions& options,
     k.empty = empty.data();
     k.macro_dims = impl_->macro.dims;
   }
-  // Without a gradient there is nothing to light: unshaded (render.hpp).
-  const bool shade = options.lighting.enabled && !ch.gx.empty();
-  const detail::RatioKind ratio = k.step_ratio == 1    ? detail::RatioKind::one
-                                  : k.step_ratio == 0.5 ? detail::RatioKind::half
-                                                        : detail::RatioKind::general;
 
   tbb::enumerable_thread_specific<detail::RayCounts> counts;
   Image img;
@@ -160,9 +169,9 @@ Image GridRenderer::render(const tf::Table& table, const RenderOptions& options,
     const Ray r = view.ray(px + 0.5, py + 0.5);
     detail::RayCounts& c = counts.local();
     switch (axes.dims) {
-      case 1: return trace_dims<1>(k, shade, ratio, r, c);
-      case 2: return trace_dims<2>(k, shade, ratio, r, c);
-      default: return trace_dims<3>(k, shade, ratio, r, c);
+      case 1: return trace_dims<1>(k, shade, value_lane, r, c);
+      case 2: return trace_dims<2>(k, shade, value_lane, r, c);
+      default: return trace_dims<3>(k, shade, value_lane, r, c);
     }
   });
   if (stats != nullptr) {

@@ -4,7 +4,13 @@
 // faces; a render packs the channels it needs per vertex (the table's axes, then the
 // gradient when shading) so the walk reads one short run of floats per vertex, and picks
 // the kernel for the table's dimension × shading once (tet_walk.hpp).
+#include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <array>
 
 #include <chrono>
 #include <cmath>
@@ -21,7 +27,7 @@ namespace volsig::render {
 struct MeshRenderer::Impl {
   std::vector<Vec3> points;
   std::vector<detail::TetRecord> tets;
-  std::vector<std::uint8_t> flat;
+  std::vector<std::uint8_t> kind;  // detail::TetKind per tet
   detail::BoundaryBvh bvh;
   SampleChannels channels;
   double mean_edge = 1;
@@ -97,10 +103,67 @@ std::vector<float> pack_channels(const detail::AxisChannels& axes, const SampleC
   return out;
 }
 
+// Traces every pixel the tile loop will ask for, tile by tile in parallel, kLanes rays at
+// a time (tet_walk.hpp), into `rgba`; `done` marks them. Which pixels are traced follows
+// for_each_tile (every subsample-th column and row, and the last); any other pixel it
+// asks for is traced on the spot, so the image never depends on this guess.
+template <int kDims, bool kShade>
+void trace_all(const detail::MeshKernel& k, const View& view, const RenderOptions& o,
+               std::vector<std::array<float, 4>>& rgba, std::vector<std::uint8_t>& done,
+               tbb::enumerable_thread_specific<detail::WalkCounts>& counts) {
+  const int w = o.camera.width, h = o.camera.height, n = o.subsample, tile = o.tile;
+  const auto traced = [n](int i, int size) { return i % n == 0 || i == size - 1; };
+  const int tiles_x = (w + tile - 1) / tile, tiles_y = (h + tile - 1) / tile;
+  const auto ray_of = [&view](int x, int y) { return view.ray(x + 0.5, y + 0.5); };
+  const auto run = [&] {
+    tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y), [&](const tbb::blocked_range<int>& r) {
+      std::vector<std::array<int, 2>> pixels;
+      std::vector<std::array<float, 4>> out;
+      detail::WalkCounts& c = counts.local();
+      for (int t = r.begin(); t != r.end(); ++t) {
+        const int x0 = (t % tiles_x) * tile, y0 = (t / tiles_x) * tile;
+        pixels.clear();
+        for (int y = y0; y < std::min(y0 + tile, h); ++y)
+          for (int x = x0; x < std::min(x0 + tile, w); ++x)
+            if (traced(x, w) && traced(y, h)) pixels.push_back({x, y});
+        out.resize(pixels.size());
+        detail::trace_pixels<kDims, kShade>(k, ray_of, pixels.data(), static_cast<int>(pixels.size()),
+                                            out.data(), c);
+        for (std::size_t i = 0; i < pixels.size(); ++i) {
+          const std::size_t at = static_cast<std::size_t>(pixels[i][1]) * static_cast<std::size_t>(w) +
+                                 static_cast<std::size_t>(pixels[i][0]);
+          rgba[at] = out[i];
+          done[at] = 1;
+        }
+      }
+    });
+  };
+  if (o.threads > 0) {
+    tbb::task_arena arena(o.threads);
+    arena.execute(run);
+  } else {
+    run();
+  }
+}
+
 template <int kDims>
-std::array<float, 4> trace_dims(const detail::MeshKernel& k, bool shade, const Ray& r,
-                                detail::WalkCounts& c) {
-  return shade ? k.trace<kDims, true>(r, c) : k.trace<kDims, false>(r, c);
+void trace_dims(const detail::MeshKernel& k, bool shade, const View& view, const RenderOptions& o,
+                std::vector<std::array<float, 4>>& rgba, std::vector<std::uint8_t>& done,
+                tbb::enumerable_thread_specific<detail::WalkCounts>& counts) {
+  if (shade)
+    trace_all<kDims, true>(k, view, o, rgba, done, counts);
+  else
+    trace_all<kDims, false>(k, view, o, rgba, done, counts);
+}
+
+template <int kDims, bool kShade>
+std::array<float, 4> trace_one(const detail::MeshKernel& k, const View& view, int x, int y,
+                               detail::WalkCounts& counts) {
+  const std::array<int, 2> pixel{x, y};
+  std::array<float, 4> out{};
+  detail::trace_pixels<kDims, kShade>(
+      k, [&view](int px, int py) { return view.ray(px + 0.5, py + 0.5); }, &pixel, 1, &out, counts);
+  return out;
 }
 
 }  // namespace
@@ -117,7 +180,7 @@ MeshRenderer::MeshRenderer(const TetMesh& mesh, SampleChannels channels)
   const FaceAdjacency adj = compute_face_adjacency(mesh);
   const std::size_t nt = mesh.tets.size();
   m.tets.resize(nt);
-  m.flat.resize(nt);
+  m.kind.resize(nt);
   std::vector<detail::BoundaryFace> faces;
   faces.reserve(adj.boundary_faces + adj.nonmanifold_faces);
   const double flat_volume = kFlatVolume * m.mean_edge * m.mean_edge * m.mean_edge;
@@ -129,7 +192,11 @@ MeshRenderer::MeshRenderer(const TetMesh& mesh, SampleChannels channels)
       // Unpaired faces (boundary or non-manifold) are where rays enter and leave.
       if (r.nb[f] < 0) faces.push_back(boundary_face(mesh, t, f));
     }
-    m.flat[t] = std::abs(signed_volume(mesh, mesh.tets[t])) <= flat_volume ? 1 : 0;
+    const Tet& v = mesh.tets[t];
+    const bool repeated = v[0] == v[1] || v[0] == v[2] || v[0] == v[3] || v[1] == v[2] || v[1] == v[3] || v[2] == v[3];
+    m.kind[t] = repeated ? detail::kRepeated
+                : std::abs(signed_volume(mesh, v)) <= flat_volume ? detail::kFlat
+                                                                   : detail::kRegular;
   }
   m.bvh = detail::BoundaryBvh(m.points, std::move(faces));
   m.channels = std::move(channels);
@@ -156,7 +223,7 @@ Image MeshRenderer::render(const tf::Table& table, const RenderOptions& options,
   detail::MeshKernel k{.lookup = detail::TableLookup(table)};
   k.tets = impl_->tets.data();
   k.points = &impl_->points;
-  k.flat = impl_->flat.data();
+  k.kind = impl_->kind.data();
   k.bvh = &impl_->bvh;
   k.channels = packed.data();
   k.lighting = options.lighting;
@@ -169,14 +236,24 @@ Image MeshRenderer::render(const tf::Table& table, const RenderOptions& options,
   k.max_steps = 4 * impl_->tets.size() + 64;
 
   tbb::enumerable_thread_specific<detail::WalkCounts> counts;
+  const std::size_t pixels = static_cast<std::size_t>(options.camera.width) * static_cast<std::size_t>(options.camera.height);
+  std::vector<std::array<float, 4>> rgba(pixels);
+  std::vector<std::uint8_t> done(pixels, 0);
+  switch (axes.dims) {
+    case 1: trace_dims<1>(k, shade, view, options, rgba, done, counts); break;
+    case 2: trace_dims<2>(k, shade, view, options, rgba, done, counts); break;
+    default: trace_dims<3>(k, shade, view, options, rgba, done, counts); break;
+  }
   Image img;
   detail::for_each_tile(options, img, [&](int px, int py) {
-    const Ray r = view.ray(px + 0.5, py + 0.5);
+    const std::size_t at = static_cast<std::size_t>(py) * static_cast<std::size_t>(options.camera.width) +
+                           static_cast<std::size_t>(px);
+    if (done[at]) return rgba[at];
     detail::WalkCounts& c = counts.local();
     switch (axes.dims) {
-      case 1: return trace_dims<1>(k, shade, r, c);
-      case 2: return trace_dims<2>(k, shade, r, c);
-      default: return trace_dims<3>(k, shade, r, c);
+      case 1: return shade ? trace_one<1, true>(k, view, px, py, c) : trace_one<1, false>(k, view, px, py, c);
+      case 2: return shade ? trace_one<2, true>(k, view, px, py, c) : trace_one<2, false>(k, view, px, py, c);
+      default: return shade ? trace_one<3, true>(k, view, px, py, c) : trace_one<3, false>(k, view, px, py, c);
     }
   });
   if (stats != nullptr) {
@@ -186,6 +263,7 @@ Image MeshRenderer::render(const tf::Table& table, const RenderOptions& options,
       stats->samples += c.samples;
       stats->reentries += c.reentries;
       stats->degenerate += c.degenerate;
+      stats->skipped += c.steps;  // I-TEMP
     }
     stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }

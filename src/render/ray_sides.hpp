@@ -35,6 +35,7 @@ struct RayFrame {
   Vec3 origin{}, dir{};  // dir of unit length: t is the world distance
   double tie1[3]{}, tie2[3]{};  // d × g1, d × g2: the simulated shift's effect on sides
 
+  RayFrame() = default;
   RayFrame(const Vec3& o, const Vec3& d) : origin(o), dir(d) {
     // Directions no mesh edge and axis-aligned view is likely to share a plane with.
     constexpr double g1[3] = {0.5773502691896258, 0.6153846153846154, -0.5371900826446281};
@@ -78,8 +79,17 @@ inline double ordered(const RayFrame& r, const RayVertex& u, const RayVertex& v)
 }  // namespace sides
 
 // side(u, v) = (d × u')·v' = d·(u' × v'), antisymmetric, evaluated from the lower id.
+// Both orders are computed and one is selected (a conditional move, not a branch: which
+// id is lower is a coin toss along a walk); the same expression as sides::ordered, so
+// the value is bit-identical to it. Exact zeros take the tie-breaking path.
 inline double side(const RayFrame& r, const RayVertex& u, const RayVertex& v) {
-  return u.id < v.id ? sides::ordered(r, u, v) : -sides::ordered(r, v, u);
+  const double uv = u.q[0] * v.p[0] + u.q[1] * v.p[1] + u.q[2] * v.p[2];
+  const double vu = v.q[0] * u.p[0] + v.q[1] * u.p[1] + v.q[2] * u.p[2];
+  const bool lower = u.id < v.id;
+  const double s = lower ? uv : -vu;
+  if (s != 0) [[likely]]
+    return s;
+  return lower ? sides::ordered(r, u, v) : -sides::ordered(r, v, u);
 }
 
 }  // namespace volsig::render::detail

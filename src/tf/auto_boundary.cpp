@@ -20,10 +20,10 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // (decision) p(v) is left undefined (so the TF is transparent there) where the bin's mean
-// |∇f| is below this fraction of g_max: in flat regions both g and h are ≈ 0 and their
-// ratio is noise, which would otherwise make the material interiors (v ≈ min, max) look
-// like boundaries, above all in 2D, where p(v, g) = −σ² h(v)/g is then ≈ 0 for every g.
-constexpr double kMinGradientFraction = 0.04;
+// |∇f| is below min_gradient·g_max (default kDefaultMinGradient = 20 %): in flat regions
+// both g and h are ≈ 0 and their ratio is noise, which would otherwise make the material
+// interiors (v ≈ min, max) look like boundaries, above all in 2D, where
+// p(v, g) = −σ² h(v)/g is then ≈ 0 for every g.
 
 void check_volume(const hist::Histogram& v) {
   static constexpr const char* kNames[3] = {"value", "gradmag", "d2"};
@@ -43,7 +43,9 @@ void check_volume(const hist::Histogram& v) {
 
 }  // namespace
 
-BoundaryAnalysis analyse_boundaries(const hist::Histogram& volume) {
+BoundaryAnalysis analyse_boundaries(const hist::Histogram& volume, double min_gradient) {
+  if (!(min_gradient >= 0 && min_gradient < 1))
+    throw Error("", "--min-gradient", "expected a fraction of g_max in [0, 1)");
   check_volume(volume);
   const hist::Axis &av = volume.axes[0], &ag = volume.axes[1], &ah = volume.axes[2];
   const int nv = av.bins, ng = ag.bins, nh = ah.bins;
@@ -80,15 +82,15 @@ BoundaryAnalysis analyse_boundaries(const hist::Histogram& volume) {
   out.sigma = out.g_max / (std::sqrt(std::exp(1.0)) * out.h_max);
   const double s2 = out.sigma * out.sigma;
   for (int i = 0; i < nv; ++i)
-    if (out.count[i] > 0 && out.g[i] >= kMinGradientFraction * out.g_max)
+    if (out.count[i] > 0 && out.g[i] >= min_gradient * out.g_max)
       out.p[i] = -s2 * out.h[i] / out.g[i];
   return out;
 }
 
 Document automatic_boundary_tf(const hist::Histogram& volume, const Emphasis& emphasis, int dims,
-                               const std::string& colour_preset) {
+                               const std::string& colour_preset, double min_gradient) {
   if (dims != 1 && dims != 2) throw Error("", "dims", "expected 1 or 2, got " + std::to_string(dims));
-  const BoundaryAnalysis b = analyse_boundaries(volume);
+  const BoundaryAnalysis b = analyse_boundaries(volume, min_gradient);
   const hist::Axis &av = volume.axes[0], &ag = volume.axes[1];
   const SpaceAxis value_axis{.quantity = Quantity::value, .min = av.min, .max = av.max, .bins = av.bins};
   const SpaceAxis grad_axis{.quantity = Quantity::gradmag, .min = ag.min, .max = ag.max, .bins = ag.bins};
@@ -132,7 +134,9 @@ Document automatic_boundary_tf(const hist::Histogram& volume, const Emphasis& em
     const double g = ag.centre(j);
     for (int i = 0; i < av.bins; ++i) {
       Rgba c = curve.at(b.value[i]);
-      const double p = std::isnan(h_fill[i]) || g == 0 ? kNaN : -s2 * h_fill[i] / g;
+      const double p = std::isnan(h_fill[i]) || g == 0 || g < min_gradient * b.g_max
+                           ? kNaN
+                           : -s2 * h_fill[i] / g;
       c.a = static_cast<float>(std::clamp(emphasis(p / b.sigma), 0.0, 1.0));
       sampled.values.push_back(c);
     }

@@ -140,10 +140,40 @@ TEST(AutoBoundary, OpacityPeaksAtTheBoundaryValue) {
   }
 }
 
+TEST(AutoBoundary, GradientsBelowTheFlatnessThresholdAreTransparent) {
+  const synth::BlurredSphere sphere;
+  const hist::Histogram vol = analytic_volume(sphere);
+  const BoundaryAnalysis a = analyse_boundaries(vol);
+  const Document doc = automatic_boundary_tf(vol, parse_emphasis("gaussian:1"), 2);
+  const auto& sampled = std::get<SampledTF>(doc.find_tf("boundary-2d")->body);
+  int below = 0, above = 0;
+  for (int j = 0; j < kGradBins; ++j) {
+    float row_max = 0;
+    for (int i = 0; i < kValueBins; ++i) row_max = std::max(row_max, sampled.values[i + kValueBins * j].a);
+    if (vol.axes[1].centre(j) < kDefaultMinGradient * a.g_max) {
+      EXPECT_EQ(row_max, 0.0f) << "row " << j;
+      ++below;
+    } else if (vol.axes[1].centre(j) > 1.2 * kDefaultMinGradient * a.g_max) {
+      EXPECT_GT(row_max, 0.5f) << "row " << j;
+      ++above;
+    }
+  }
+  EXPECT_GT(below, 0);
+  EXPECT_GT(above, 0);
+  // 1D: value bins whose mean |∇f| is below the threshold carry no opacity either.
+  for (std::size_t i = 0; i < a.g.size(); ++i) {
+    if (a.count[i] > 0 && a.g[i] < kDefaultMinGradient * a.g_max) {
+      EXPECT_TRUE(std::isnan(a.p[i])) << i;
+    }
+  }
+  EXPECT_THROW(analyse_boundaries(vol, 1.0), Error);
+}
+
 TEST(AutoBoundary, TwoDimensionalOpacityPeaksAlongTheBoundaryValue) {
   const synth::BlurredSphere sphere;
   const hist::Histogram vol = analytic_volume(sphere);
-  const Document doc = automatic_boundary_tf(vol, parse_emphasis("gaussian:1"), 2);
+  // A low flatness threshold, so that the rows from 10 % of the range up follow the formula.
+  const Document doc = automatic_boundary_tf(vol, parse_emphasis("gaussian:1"), 2, "grey", 0.04);
   ASSERT_EQ(doc.output, "boundary-2d");
   const Space* s = doc.find_space("value-gradmag");
   ASSERT_NE(s, nullptr);
