@@ -27,17 +27,6 @@ std::string extension(const std::string& path) {
   return e;
 }
 
-void write_text_atomically(const std::string& path, const std::string& text) {
-  AtomicFile f(path);
-  {
-    std::ofstream out(f.temporary(), std::ios::binary);
-    out << text;
-    out.flush();
-    if (!out) throw Error(path, "", "cannot write the file");
-  }
-  f.commit();
-}
-
 // The histograms a node's reductions need, from --histogram-of FILE; a clear error when
 // they are needed and no file was given.
 std::map<std::string, hist::Histogram> histograms_for(const tf::Document& doc, const std::string& node,
@@ -149,7 +138,7 @@ void run_export(const ExportState& st, bool quiet) {
   const std::string name = !st.name.empty() ? st.name
                            : !doc.name.empty() ? doc.name
                                                : std::filesystem::path(st.input).stem().string();
-  write_text_atomically(st.output, tf::export_paraview_preset(doc, node, name, st.samples, st.time));
+  write_file_atomically(st.output, tf::export_paraview_preset(doc, node, name, st.samples, st.time));
   report_written(st.output, "ParaView preset '" + name + "'", quiet);
 }
 

@@ -3,6 +3,7 @@
 // Output files are written to a temporary name beside the target and renamed into place
 // only when complete, so a failure or Ctrl-C never leaves a partial file at the target.
 #include <filesystem>
+#include <string>
 
 namespace volsig {
 
@@ -25,6 +26,10 @@ class AtomicFile {
   bool committed_ = false;
   int slot_ = -1;
 };
+
+// Writes a whole text (or byte) file through an AtomicFile; volsig::Error naming the path
+// when it cannot be written.
+void write_file_atomically(const std::filesystem::path& path, const std::string& contents);
 
 // Deletes every temporary that is still being written. Async-signal-safe: the CLI calls
 // it from its SIGINT/SIGTERM handler. (The only process-wide state in the library: a

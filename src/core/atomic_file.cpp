@@ -6,6 +6,7 @@
 #include <array>
 #include <atomic>
 #include <cstring>
+#include <fstream>
 #include <system_error>
 
 #include "volsig/error.hpp"
@@ -80,6 +81,17 @@ void AtomicFile::commit() {
 void remove_pending_temporaries() noexcept {
   for (auto& s : g_slots)
     if (s.state.load() == 2) ::unlink(s.path);
+}
+
+void write_file_atomically(const std::filesystem::path& path, const std::string& contents) {
+  AtomicFile file(path);
+  {
+    std::ofstream out(file.temporary(), std::ios::binary);
+    out << contents;
+    out.close();
+    if (!out) throw Error(path.string(), "", "cannot write the file");
+  }
+  file.commit();
 }
 
 }  // namespace volsig

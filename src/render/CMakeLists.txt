@@ -10,6 +10,7 @@ add_library(volsig_render STATIC
   macro_cells.cpp
   mesh_renderer.cpp
   boundary_bvh.cpp
+  mesh_skip.cpp
   channels.cpp
   highlight.cpp
   scene.cpp

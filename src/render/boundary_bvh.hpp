@@ -18,6 +18,7 @@ namespace volsig::render::detail {
 struct BoundaryFace {
   std::uint32_t v[3];
   std::uint32_t tet;
+  bool outer = true;  // a face of the mesh's boundary, not only of a skip region's (mesh_skip.hpp)
 };
 
 struct BoundaryHit {

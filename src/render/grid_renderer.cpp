@@ -133,6 +133,9 @@ Image GridRenderer::render(const tf::Table& table, const RenderOptions& options,
   k.origin = impl_->grid.origin;
   k.to_index = impl_->to_index;
   k.finish();
+#if VOLSIG_GRID_AVX2
+  k.avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+#endif
   // α' for the full step baked into the table once (grid_tables.hpp); the TF itself for
   // the partial step.
   const detail::BakedTable baked = detail::bake_table(table, options.step / options.reference_step);

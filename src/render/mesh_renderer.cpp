@@ -3,7 +3,8 @@
 // their face neighbours (compute_face_adjacency) and builds the BVH over the boundary
 // faces; a render packs the channels it needs per vertex (the table's axes, then the
 // gradient when shading) so the walk reads one short run of floats per vertex, and picks
-// the kernel for the table's dimension × shading once (tet_walk.hpp).
+// the kernel for the table's dimension × shading once (tet_walk.hpp), and skips the tets
+// the table makes empty (mesh_skip.hpp).
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
@@ -18,6 +19,7 @@
 #include <string>
 
 #include "boundary_bvh.hpp"
+#include "mesh_skip.hpp"
 #include "sampling.hpp"
 #include "tet_walk.hpp"
 #include "volsig/error.hpp"
@@ -26,7 +28,7 @@ namespace volsig::render {
 
 struct MeshRenderer::Impl {
   std::vector<Vec3> points;
-  std::vector<detail::TetRecord> tets;
+  std::vector<detail::TetRecord> tets;  // in Morton order (see the constructor)
   std::vector<std::uint8_t> kind;  // detail::TetKind per tet
   detail::BoundaryBvh bvh;
   SampleChannels channels;
@@ -66,26 +68,6 @@ void check_input(const TetMesh& mesh, const SampleChannels& c) {
     throw Error("", "gradient", "needs all of gx, gy, gz or none");
 }
 
-double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-Vec3 cross(const Vec3& a, const Vec3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-
-// Boundary face f of tet t (opposite vertex f), ordered so its normal points into the tet.
-detail::BoundaryFace boundary_face(const TetMesh& mesh, std::size_t t, int f) {
-  const Tet& tet = mesh.tets[t];
-  detail::BoundaryFace face{};
-  int m = 0;
-  for (int i = 0; i < 4; ++i)
-    if (i != f) face.v[m++] = tet[static_cast<std::size_t>(i)];
-  face.tet = static_cast<std::uint32_t>(t);
-  const Vec3& a = mesh.points[face.v[0]];
-  const Vec3 n = cross(sub(mesh.points[face.v[1]], a), sub(mesh.points[face.v[2]], a));
-  if (dot(n, sub(mesh.points[tet[static_cast<std::size_t>(f)]], a)) < 0) std::swap(face.v[1], face.v[2]);
-  return face;
-}
-
 // Per vertex: the table axes' channels, then gx, gy, gz when shading.
 std::vector<float> pack_channels(const detail::AxisChannels& axes, const SampleChannels& ch,
                                  bool shade, std::size_t points) {
@@ -93,18 +75,21 @@ std::vector<float> pack_channels(const detail::AxisChannels& axes, const SampleC
   std::vector<float> out(k * points);
   for (std::size_t p = 0; p < points; ++p) {
     float* dst = &out[k * p];
-    for (int a = 0; a < axes.dims; ++a) *dst++ = (*axes.channel[static_cast<std::size_t>(a)])[p];
+    const std::size_t i = p;
+    for (int a = 0; a < axes.dims; ++a) *dst++ = (*axes.channel[static_cast<std::size_t>(a)])[i];
     if (shade) {
-      *dst++ = ch.gx[p];
-      *dst++ = ch.gy[p];
-      *dst++ = ch.gz[p];
+      *dst++ = ch.gx[i];
+      *dst++ = ch.gy[i];
+      *dst++ = ch.gz[i];
     }
   }
   return out;
 }
 
-// Traces every pixel the tile loop will ask for, tile by tile in parallel, kLanes rays at
-// a time (tet_walk.hpp), into `rgba`; `done` marks them. Which pixels are traced follows
+// Traces every pixel the tile loop will ask for, tile by tile in parallel (the caller's
+// arena), into `rgba`; `done` marks them. Done here rather than inside for_each_tile's
+// per-pixel callback so the skip region (mesh_skip.hpp) is built once per render first
+// and each tile's rays go through one walker. Which pixels are traced follows
 // for_each_tile (every subsample-th column and row, and the last); any other pixel it
 // asks for is traced on the spot, so the image never depends on this guess.
 template <int kDims, bool kShade>
@@ -115,8 +100,7 @@ void trace_all(const detail::MeshKernel& k, const View& view, const RenderOption
   const auto traced = [n](int i, int size) { return i % n == 0 || i == size - 1; };
   const int tiles_x = (w + tile - 1) / tile, tiles_y = (h + tile - 1) / tile;
   const auto ray_of = [&view](int x, int y) { return view.ray(x + 0.5, y + 0.5); };
-  const auto run = [&] {
-    tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y), [&](const tbb::blocked_range<int>& r) {
+  tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y), [&](const tbb::blocked_range<int>& r) {
       std::vector<std::array<int, 2>> pixels;
       std::vector<std::array<float, 4>> out;
       detail::WalkCounts& c = counts.local();
@@ -137,13 +121,6 @@ void trace_all(const detail::MeshKernel& k, const View& view, const RenderOption
         }
       }
     });
-  };
-  if (o.threads > 0) {
-    tbb::task_arena arena(o.threads);
-    arena.execute(run);
-  } else {
-    run();
-  }
 }
 
 template <int kDims>
@@ -166,6 +143,41 @@ std::array<float, 4> trace_one(const detail::MeshKernel& k, const View& view, in
   return out;
 }
 
+// Spreads the low 10 bits of x to every third bit.
+std::uint32_t spread3(std::uint32_t x) {
+  x &= 0x3ff;
+  x = (x | (x << 16)) & 0x030000ff;
+  x = (x | (x << 8)) & 0x0300f00f;
+  x = (x | (x << 4)) & 0x030c30c3;
+  x = (x | (x << 2)) & 0x09249249;
+  return x;
+}
+
+// Items sorted by the Morton code of their positions (centre(i, a): coordinate a of item
+// i) on a 1024³ lattice over the bounds; ties by index: the same order on every run.
+template <class Centre>
+std::vector<std::uint32_t> morton_order(const TetMesh& mesh, std::size_t n, Centre centre) {
+  const std::array<double, 6> b = mesh.bounds();
+  double scale[3];
+  for (int a = 0; a < 3; ++a) {
+    const double span = b[2 * a + 1] - b[2 * a];
+    scale[a] = span > 0 ? 1023.0 / span : 0.0;
+  }
+  std::vector<std::uint64_t> key(n);
+  for (std::size_t t = 0; t < n; ++t) {
+    std::uint32_t code = 0;
+    for (int a = 0; a < 3; ++a) {
+      const double q = std::clamp((centre(t, a) - b[2 * a]) * scale[a], 0.0, 1023.0);
+      code |= spread3(static_cast<std::uint32_t>(q)) << a;
+    }
+    key[t] = static_cast<std::uint64_t>(code) << 32 | t;
+  }
+  std::sort(key.begin(), key.end());
+  std::vector<std::uint32_t> order(key.size());
+  for (std::size_t t = 0; t < key.size(); ++t) order[t] = static_cast<std::uint32_t>(key[t]);
+  return order;
+}
+
 }  // namespace
 
 MeshRenderer::MeshRenderer(const TetMesh& mesh, SampleChannels channels)
@@ -184,15 +196,27 @@ MeshRenderer::MeshRenderer(const TetMesh& mesh, SampleChannels channels)
   std::vector<detail::BoundaryFace> faces;
   faces.reserve(adj.boundary_faces + adj.nonmanifold_faces);
   const double flat_volume = kFlatVolume * m.mean_edge * m.mean_edge * m.mean_edge;
+  // The records are kept in Morton order of the tets' centroids: neighbours along any
+  // ray direction then sit close in memory, where the input order (often a grid's, x
+  // fastest) puts a step along z a page or more away, and the walk waits on each load.
+  const std::vector<std::uint32_t> order = morton_order(mesh, nt, [&](std::size_t t, int a) {
+    double c = 0;
+    for (std::uint32_t v : mesh.tets[t]) c += mesh.points[v][static_cast<std::size_t>(a)];
+    return c / 4;
+  });
+  std::vector<std::uint32_t> rank(nt);
+  for (std::size_t t = 0; t < nt; ++t) rank[order[t]] = static_cast<std::uint32_t>(t);
   for (std::size_t t = 0; t < nt; ++t) {
+    const std::size_t old = order[t];
     detail::TetRecord& r = m.tets[t];
+    for (int f = 0; f < 4; ++f) r.v[f] = mesh.tets[old][static_cast<std::size_t>(f)];
     for (int f = 0; f < 4; ++f) {
-      r.v[f] = mesh.tets[t][static_cast<std::size_t>(f)];
-      r.nb[f] = static_cast<std::int32_t>(adj.neighbour[4 * t + static_cast<std::size_t>(f)]);
+      const std::int64_t nb = adj.neighbour[4 * old + static_cast<std::size_t>(f)];
+      r.nb[f] = nb < 0 ? -1 : static_cast<std::int32_t>(rank[static_cast<std::size_t>(nb)]);
       // Unpaired faces (boundary or non-manifold) are where rays enter and leave.
-      if (r.nb[f] < 0) faces.push_back(boundary_face(mesh, t, f));
+      if (r.nb[f] < 0) faces.push_back(detail::inward_face(m.points, r, static_cast<std::uint32_t>(t), f));
     }
-    const Tet& v = mesh.tets[t];
+    const Tet& v = mesh.tets[old];
     const bool repeated = v[0] == v[1] || v[0] == v[2] || v[0] == v[3] || v[1] == v[2] || v[1] == v[3] || v[2] == v[3];
     m.kind[t] = repeated ? detail::kRepeated
                 : std::abs(signed_volume(mesh, v)) <= flat_volume ? detail::kFlat
@@ -224,7 +248,7 @@ Image MeshRenderer::render(const tf::Table& table, const RenderOptions& options,
   k.tets = impl_->tets.data();
   k.points = &impl_->points;
   k.kind = impl_->kind.data();
-  k.bvh = &impl_->bvh;
+  k.bvh = k.mesh_bvh = &impl_->bvh;
   k.channels = packed.data();
   k.lighting = options.lighting;
   k.step = options.step * reference_length();
@@ -239,10 +263,27 @@ Image MeshRenderer::render(const tf::Table& table, const RenderOptions& options,
   const std::size_t pixels = static_cast<std::size_t>(options.camera.width) * static_cast<std::size_t>(options.camera.height);
   std::vector<std::array<float, 4>> rgba(pixels);
   std::vector<std::uint8_t> done(pixels, 0);
-  switch (axes.dims) {
-    case 1: trace_dims<1>(k, shade, view, options, rgba, done, counts); break;
-    case 2: trace_dims<2>(k, shade, view, options, rgba, done, counts); break;
-    default: trace_dims<3>(k, shade, view, options, rgba, done, counts); break;
+  detail::SkipRegion region;
+  const auto run = [&] {
+    if (options.empty_space_skipping) {
+      region = detail::skip_region(impl_->points, impl_->tets, impl_->kind, k.lookup, table, axes.dims,
+                                   packed.data(), axes.dims + (shade ? 3 : 0));
+      if (!region.all) {
+        k.kind = region.kind.data();
+        k.bvh = &region.bvh;
+      }
+    }
+    switch (axes.dims) {
+      case 1: trace_dims<1>(k, shade, view, options, rgba, done, counts); break;
+      case 2: trace_dims<2>(k, shade, view, options, rgba, done, counts); break;
+      default: trace_dims<3>(k, shade, view, options, rgba, done, counts); break;
+    }
+  };
+  if (options.threads > 0) {
+    tbb::task_arena arena(options.threads);
+    arena.execute(run);
+  } else {
+    run();
   }
   Image img;
   detail::for_each_tile(options, img, [&](int px, int py) {
@@ -263,7 +304,6 @@ Image MeshRenderer::render(const tf::Table& table, const RenderOptions& options,
       stats->samples += c.samples;
       stats->reentries += c.reentries;
       stats->degenerate += c.degenerate;
-      stats->skipped += c.steps;  // I-TEMP
     }
     stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }

@@ -49,7 +49,7 @@ struct RayFrame {
     out[2] = a[0] * b[1] - a[1] * b[0];
   }
 
-  RayVertex see(std::uint32_t id, const Vec3& x) const {
+  [[gnu::always_inline]] RayVertex see(std::uint32_t id, const Vec3& x) const {
     RayVertex v;
     v.id = id;
     for (int a = 0; a < 3; ++a) v.p[a] = x[a] - origin[a];
@@ -82,7 +82,7 @@ inline double ordered(const RayFrame& r, const RayVertex& u, const RayVertex& v)
 // Both orders are computed and one is selected (a conditional move, not a branch: which
 // id is lower is a coin toss along a walk); the same expression as sides::ordered, so
 // the value is bit-identical to it. Exact zeros take the tie-breaking path.
-inline double side(const RayFrame& r, const RayVertex& u, const RayVertex& v) {
+[[gnu::always_inline]] inline double side(const RayFrame& r, const RayVertex& u, const RayVertex& v) {
   const double uv = u.q[0] * v.p[0] + u.q[1] * v.p[1] + u.q[2] * v.p[2];
   const double vu = v.q[0] * u.p[0] + v.q[1] * u.p[1] + v.q[2] * u.p[2];
   const bool lower = u.id < v.id;

@@ -25,8 +25,17 @@ class TableLookup {
     }
   }
 
+  // The continuous entry coordinate of channel value q on axis a, clamped to [0, n − 1]
+  // (NaN → 0), as at() computes it: the sample reads entries ⌊f⌋ and ⌊f⌋ + 1.
+  float coordinate(int a, float q) const {
+    float f = q * scale_[static_cast<std::size_t>(a)] + offset_[static_cast<std::size_t>(a)];
+    if (!(f > 0)) f = 0;
+    if (f > last_[static_cast<std::size_t>(a)]) f = last_[static_cast<std::size_t>(a)];
+    return f;
+  }
+
   template <int kDims>
-  tf::Rgba at(const float* q) const {
+  [[gnu::always_inline]] tf::Rgba at(const float* q) const {
     int i0[3] = {0, 0, 0}, i1[3] = {0, 0, 0};
     float t[3] = {0, 0, 0};
     for (int a = 0; a < kDims; ++a) {

@@ -30,7 +30,7 @@ struct TetRecord {
 };
 
 struct WalkCounts {
-  std::size_t rays = 0, samples = 0, reentries = 0, degenerate = 0, steps = 0;  // I-TEMP steps
+  std::size_t rays = 0, samples = 0, reentries = 0, degenerate = 0;
 };
 
 // Everything the kernel reads, resolved once per render (STYLE.md habit 2).
@@ -39,13 +39,15 @@ enum TetKind : std::uint8_t {
   kRegular = 0,
   kFlat = 1,      // |volume| ≈ 0: counted in RenderStats::degenerate, walked like any other
   kRepeated = 2,  // a vertex appears twice: no apex to walk to, the walk stops there
+  kEmpty = 4,     // flag, per render: adds nothing under the table (mesh_skip.hpp)
 };
 
 struct MeshKernel {
   const TetRecord* tets = nullptr;
   const std::vector<Vec3>* points = nullptr;
   const std::uint8_t* kind = nullptr;  // per tet: TetKind
-  const BoundaryBvh* bvh = nullptr;
+  const BoundaryBvh* bvh = nullptr;       // where rays enter: the mesh's or the skip region's
+  const BoundaryBvh* mesh_bvh = nullptr;  // the mesh's (RenderStats::rays)
   const float* channels = nullptr;  // per vertex: the table axes' channels, then gx, gy, gz
   TableLookup lookup;
   Lighting lighting;
@@ -72,7 +74,7 @@ constexpr int kMaxSameTEntries = 4;
 // No cancellation for small α (the old 1 − exp(log(·)) lost everything below 1e-16), so
 // the result is within float rounding of the exact value; glibc's exp/log per sample were
 // 20 % of the walk.
-inline float corrected(float alpha, double ratio) {
+[[gnu::always_inline]] inline float corrected(float alpha, double ratio) {
   if (alpha >= 1.0f) return 1.0f;
   const double a = alpha;
   double x;  // ratio · ln(1 − α) ≤ 0
@@ -107,7 +109,7 @@ struct ExitTable {
 };
 inline constexpr ExitTable kExit{};
 
-inline int exit_face(const double x[3]) {
+[[gnu::always_inline]] inline int exit_face(const double x[3]) {
   const int m = (x[0] > 0) | (x[1] > 0) << 1 | (x[2] > 0) << 2 | (x[0] < 0) << 3 | (x[1] < 0) << 4 |
                 (x[2] < 0) << 5;
   return kExit.k[m];
@@ -121,11 +123,10 @@ struct Corner {
 
 }  // namespace walk
 
-// One ray's walk as a resumable state machine: advance() does one boundary query or one
-// tet and returns. A walk step is a chain of dependent loads and arithmetic (tet → apex →
-// sides → exit face → neighbour) that leaves most of the core idle, so trace_pixels
-// below interleaves the steps of several independent rays; each ray's arithmetic is the
-// same as alone, so the image does not depend on how rays are grouped.
+// One ray's walk: advance() does one boundary query or one tet step. A step is a chain of
+// dependent loads and arithmetic (tet → apex → sides → exit face → neighbour); the
+// samples it takes are queued and classified and composited in batches (flush), so their
+// lookups and opacity corrections overlap each other instead of lengthening that chain.
 template <int kDims, bool kShade>
 class RayWalk {
  public:
@@ -135,19 +136,24 @@ class RayWalk {
   bool start(const MeshKernel& k, const Ray& ray) {
     frame_ = RayFrame(ray.origin, ray.direction);
     acc_ = Accumulator{};
+    queued_ = 0;
     inside_ = entered_ = false;
     t_min_ = 0;
     skip_ = -1;
     same_t_entries_ = 0;
     last_entry_t_ = -INFINITY;
     steps_ = 0;
-    if (!k.bvh->hits_bounds(frame_)) return false;
+    if (!k.mesh_bvh->hits_bounds(frame_)) return false;
     ++counts.rays;
-    return true;
+    return k.bvh == k.mesh_bvh || k.bvh->hits_bounds(frame_);
   }
   // One step; false once the ray is finished (opaque, out of boundary faces, or out of
   // steps).
-  bool advance(const MeshKernel& k) { return inside_ ? walk_tet(k) : enter(k); }
+  bool advance(const MeshKernel& k) {
+    if (inside_ ? walk_tet(k) : enter(k)) return true;
+    flush(k);  // finished: composite what is still queued
+    return false;
+  }
   std::array<float, 4> colour() const { return {acc_.r, acc_.g, acc_.b, acc_.a}; }
 
   WalkCounts counts;
@@ -155,7 +161,7 @@ class RayWalk {
  private:
   using Corner = walk::Corner<kK>;
 
-  void load(const MeshKernel& k, std::uint32_t id, Corner& c) const {
+  [[gnu::always_inline]] void load(const MeshKernel& k, std::uint32_t id, Corner& c) const {
     c.v = frame_.see(id, (*k.points)[id]);
     const float* src = k.channels + static_cast<std::size_t>(id) * kK;
     for (int j = 0; j < kK; ++j) c.c[j] = src[j];
@@ -168,7 +174,8 @@ class RayWalk {
     if (steps_ >= k.max_steps ||
         !k.bvh->first_entry(frame_, *k.points, t_min_, same_t_entries_ >= walk::kMaxSameTEntries, skip_, hit))
       return false;
-    if (entered_) ++counts.reentries;
+    // Re-entries through the mesh's own boundary, not through the skipped region's.
+    if (entered_ && k.bvh->face(hit.face).outer) ++counts.reentries;
     entered_ = true;
     same_t_entries_ = hit.t == last_entry_t_ ? same_t_entries_ + 1 : 0;
     last_entry_t_ = hit.t;
@@ -203,12 +210,15 @@ class RayWalk {
   // Crosses tet_ from its entry face to its exit face and integrates the segment.
   bool walk_tet(const MeshKernel& k) {
     if (++steps_ > k.max_steps) return leave();  // enter() then stops the ray
-    ++counts.steps;  // I-TEMP
     const TetRecord& T = k.tets[tet_];
     if (k.kind[tet_] != kRegular) [[unlikely]] {
       ++counts.degenerate;
       if (k.kind[tet_] == kRepeated) return leave();  // nothing to walk through
     }
+    // The walk is a chain of dependent loads (tet → apex → neighbour): fetch the records of
+    // the tets across all faces now, while this step's arithmetic runs (one is the tet we
+    // came from, one the next).
+    for (int f = 0; f < 4; ++f) __builtin_prefetch(k.tets + (T.nb[f] < 0 ? 0 : T.nb[f]));
     int fi[3] = {fi_[0], fi_[1], fi_[2]};
     const int free_slot = free_slot_;
     const std::uint32_t a = slot_[fi[0]].v.id, b = slot_[fi[1]].v.id, c = slot_[fi[2]].v.id;
@@ -260,7 +270,8 @@ class RayWalk {
     t0_ = t1;
     std::copy(c1, c1 + kK, c0_);
     if (opaque) return false;
-    if (next < 0) return leave();  // left the mesh: look for the next boundary face
+    // Left the mesh, or the region worth walking: look for the next boundary face.
+    if (next < 0 || (k.kind[next] & kEmpty)) return leave();
     if (stall_ > walk::kMaxStall) [[unlikely]] {
       ++counts.degenerate;
       return leave();
@@ -270,7 +281,7 @@ class RayWalk {
   }
 
   // The segment [t0, t1] with channels c0_ → c1 (linear), in sub-steps no longer than Δs,
-  // each sampled at its midpoint; true once the ray is opaque.
+  // each sampled at its midpoint, queued for flush(); true once the ray is opaque.
   bool integrate(const MeshKernel& k, double t0, double t1, const float* c1) {
     const double length = t1 - t0;
     if (!(length > 0)) return false;
@@ -283,20 +294,49 @@ class RayWalk {
     const double ratio = (n == 1 ? length : length / n) * inv_reference;
     const float du = 1.0f / static_cast<float>(n);
     for (int i = 0; i < n; ++i) {
+      if (queued_ == kQueue && flush(k)) return true;
       const float u = (static_cast<float>(i) + 0.5f) * du;
-      float c[kK];
-      for (int j = 0; j < kK; ++j) c[j] = c0_[j] + u * (c1[j] - c0_[j]);
-      ++counts.samples;
-      tf::Rgba rgba = k.lookup.at<kDims>(c);
-      if (!(rgba.a > 0)) continue;
-      const float alpha = walk::corrected(rgba.a, ratio);
+      Sample& q = queue_[queued_++];
+      for (int j = 0; j < kK; ++j) q.c[j] = c0_[j] + u * (c1[j] - c0_[j]);
+      q.ratio = ratio;
+    }
+    return false;
+  }
+
+  // Classifies and composites the queued samples in order; true once the ray is opaque
+  // (the rest of the queue is dropped, so the ray stops at the same sample as one that
+  // composited each sample as it was taken). Classification first, for all samples: the
+  // lookup and the opacity correction of different samples are independent, so they
+  // overlap instead of forming one long chain per tet with the walk.
+  bool flush(const MeshKernel& k) {
+    tf::Rgba rgba[kQueue];
+    float alpha[kQueue];
+    const int n = queued_;
+    queued_ = 0;
+    for (int i = 0; i < n; ++i) {
+      const Sample& q = queue_[i];
+      rgba[i] = k.lookup.at<kDims>(q.c);
+      alpha[i] = rgba[i].a > 0 ? walk::corrected(rgba[i].a, q.ratio) : 0.0f;
       if constexpr (kShade)
-        rgba = shade(rgba, c[kDims], c[kDims + 1], c[kDims + 2], frame_.dir, k.lighting);
-      acc_.add(rgba, alpha);
+        rgba[i] = shade(rgba[i], q.c[kDims], q.c[kDims + 1], q.c[kDims + 2], frame_.dir, k.lighting);
+    }
+    for (int i = 0; i < n; ++i) {
+      ++counts.samples;
+      if (!(alpha[i] > 0)) continue;
+      acc_.add(rgba[i], alpha[i]);
       if (acc_.a >= k.termination) return true;
     }
     return false;
   }
+
+  // Samples taken but not yet composited (flush()).
+  static constexpr int kQueue = 16;
+  struct Sample {
+    float c[kK];
+    double ratio;  // sub-step length / Δs₀
+  };
+  Sample queue_[kQueue];
+  int queued_ = 0;
 
   RayFrame frame_;
   Accumulator acc_;
@@ -312,42 +352,24 @@ class RayWalk {
   float c0_[kK]{};
 };
 
-// Rays per thread walked in lockstep (see RayWalk); a finished lane takes the next pixel.
-inline constexpr int kLanes = 2;
-
-// Traces pixels[i] = (x, y) into out[i] (premultiplied RGBA), kLanes rays at a time.
+// Traces pixels[i] = (x, y) into out[i] (premultiplied RGBA), one ray after another.
+// (Walking several rays in lockstep, to overlap their dependent loads, measured slower:
+// their states no longer fit the registers and the core's window.)
 template <int kDims, bool kShade, class RayOf>
 void trace_pixels(const MeshKernel& k, const RayOf& ray_of, const std::array<int, 2>* pixels, int n,
                   std::array<float, 4>* out, WalkCounts& counts) {
-  RayWalk<kDims, kShade> lane[kLanes];
-  int who[kLanes];
-  int next = 0, active = 0;
-  const auto refill = [&](int l) {
-    while (next < n) {
-      const int i = next++;
-      if (lane[l].start(k, ray_of(pixels[i][0], pixels[i][1]))) {
-        who[l] = i;
-        return true;
-      }
-      out[i] = {0, 0, 0, 0};
+  RayWalk<kDims, kShade> walk;
+  for (int i = 0; i < n; ++i) {
+    out[i] = {0, 0, 0, 0};
+    if (!walk.start(k, ray_of(pixels[i][0], pixels[i][1]))) continue;
+    while (walk.advance(k)) {
     }
-    who[l] = -1;
-    return false;
-  };
-  for (int l = 0; l < kLanes; ++l) active += refill(l) ? 1 : 0;
-  while (active > 0)
-    for (int l = 0; l < kLanes; ++l) {
-      if (who[l] < 0 || lane[l].advance(k)) continue;
-      out[who[l]] = lane[l].colour();
-      if (!refill(l)) --active;
-    }
-  for (const auto& w : lane) {
-    counts.rays += w.counts.rays;
-    counts.samples += w.counts.samples;
-    counts.reentries += w.counts.reentries;
-    counts.degenerate += w.counts.degenerate;
-    counts.steps += w.counts.steps;  // I-TEMP
+    out[i] = walk.colour();
   }
+  counts.rays += walk.counts.rays;
+  counts.samples += walk.counts.samples;
+  counts.reentries += walk.counts.reentries;
+  counts.degenerate += walk.counts.degenerate;
 }
 
 }  // namespace volsig::render::detail

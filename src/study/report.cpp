@@ -297,17 +297,6 @@ std::string index_html(const StudyResult& r) {
   return o.str();
 }
 
-void write_text_atomically(const fs::path& path, const std::string& text) {
-  AtomicFile file(path);
-  {
-    std::ofstream out(file.temporary(), std::ios::binary);
-    out << text;
-    out.close();
-    if (!out) throw Error(path.string(), "", "cannot write the file");
-  }
-  file.commit();
-}
-
 }  // namespace
 
 std::string summary_json(const StudyResult& r) {
@@ -375,8 +364,8 @@ void write_report(const StudyResult& result, const fs::path& dir) {
     for (const auto& f : s.figures)
       picture::write_png(picture::render_histogram(f.histogram, {.title = ascii_title(f.title)}),
                          dir / figure_file(f));
-  write_text_atomically(dir / "summary.json", summary_json(result));
-  write_text_atomically(dir / "index.html", index_html(result));  // last: the report is whole
+  write_file_atomically(dir / "summary.json", summary_json(result));
+  write_file_atomically(dir / "index.html", index_html(result));  // last: the report is whole
 }
 
 }  // namespace volsig::study

@@ -40,17 +40,6 @@ std::string read_all(const fs::path& path) {
   return std::move(text).str();
 }
 
-void write_atomically(const fs::path& path, const std::string& text) {
-  AtomicFile file(path);
-  {
-    std::ofstream out(file.temporary(), std::ios::binary);
-    out << text;
-    out.close();
-    if (!out) throw Error(path.string(), "", "cannot write the file");
-  }
-  file.commit();
-}
-
 }  // namespace
 
 Editor load_document_file(const std::filesystem::path& path) {
@@ -58,7 +47,7 @@ Editor load_document_file(const std::filesystem::path& path) {
 }
 
 void save_document_file(const Editor& editor, const std::filesystem::path& path) {
-  write_atomically(path, editor.save());
+  write_file_atomically(path, editor.save());
 }
 
 // Validated first: a file that cannot be loaded back is worse than no file.
@@ -68,7 +57,7 @@ void save_document_file(const Document& doc, const std::filesystem::path& path) 
   } catch (const Error& e) {
     throw e.with_file(path.string());
   }
-  write_atomically(path, serialise_document(doc));
+  write_file_atomically(path, serialise_document(doc));
 }
 
 }  // namespace volsig::tf

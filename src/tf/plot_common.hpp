@@ -50,6 +50,17 @@ inline std::string format_value(double v) {
 }
 
 // Centre of pixel column c of n spanning [lo, hi] (tf_picture.hpp, PlotGeometry).
+// The value axis under a plot: min at the left, max at the right, the quantity's name
+// centred below them (`gap` pixels lower), starting at row y.
+inline void draw_value_axis_labels(picture::Image& img, int x, int y, int width, double min,
+                                   double max, const std::string& name, int ts, int gap) {
+  const int th = picture::text_height(ts);
+  const std::string lo = format_value(min), hi = format_value(max);
+  picture::draw_text(img, x, y, lo, kInk, ts);
+  picture::draw_text(img, x + width - picture::text_width(hi, ts), y, hi, kInk, ts);
+  picture::draw_text(img, x + (width - picture::text_width(name, ts)) / 2, y + th + gap, name, kInk, ts);
+}
+
 inline double pixel_centre(int c, int n, double lo, double hi) {
   return lo + (c + 0.5) * (hi - lo) / n;
 }

@@ -148,13 +148,8 @@ Image plot_1d(const Document& doc, const std::string& node, const Space& space,
   }
   picture::draw_text(img, g.x - gap - picture::text_width("1", ts), g.y, "1", kInk, ts);
   picture::draw_text(img, g.x - gap - picture::text_width("0", ts), g.y + g.height - th, "0", kInk, ts);
-  const int ly = g.bar_y + g.bar_height + gap;
-  const std::string lo = format_value(g.x_min), hi = format_value(g.x_max);
-  picture::draw_text(img, g.x, ly, lo, kInk, ts);
-  picture::draw_text(img, g.x + g.width - picture::text_width(hi, ts), ly, hi, kInk, ts);
-  const std::string name = quantity_name(space.axes[0].quantity);
-  picture::draw_text(img, g.x + (g.width - picture::text_width(name, ts)) / 2, ly + th + gap, name,
-                     kInk, ts);
+  draw_value_axis_labels(img, g.x, g.bar_y + g.bar_height + gap, g.width, g.x_min, g.x_max,
+                         quantity_name(space.axes[0].quantity), ts, gap);
   return img;
 }
 

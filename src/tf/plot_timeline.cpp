@@ -132,13 +132,8 @@ picture::Image plot_timeline(const Document& doc, int steps, int width,
     picture::draw_text(img, g.x - 1 - L.tick - gap - picture::text_width(label, ts), ty, label, kInk, ts);
     free_from = ty + th + ts;
   }
-  const int ly = g.y + g.height + gap;
-  const std::string lo = format_value(g.x_min), hi = format_value(g.x_max);
-  picture::draw_text(img, g.x, ly, lo, kInk, ts);
-  picture::draw_text(img, g.x + g.width - picture::text_width(hi, ts), ly, hi, kInk, ts);
-  const std::string name = quantity_name(space.axes[0].quantity);
-  picture::draw_text(img, g.x + (g.width - picture::text_width(name, ts)) / 2, ly + th + gap, name,
-                     kInk, ts);
+  draw_value_axis_labels(img, g.x, g.y + g.height + gap, g.width, g.x_min, g.x_max,
+                         quantity_name(space.axes[0].quantity), ts, gap);
   return img;
 }
 

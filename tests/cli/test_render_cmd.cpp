@@ -88,6 +88,37 @@ TEST(RenderCommand, AnimateWritesOneFramePerStep) {
   EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(frames) / "frame_0000.png"));
 }
 
+// A real series: Hurricane Isabel's 12 steps, with a timeline from the grey ramp to
+// inferno over its range, one frame per step.
+TEST(RenderCommand, AnimatesTheIsabelSeries) {
+  VOLSIG_REQUIRE_SHARED_DATA();
+  TempDir dir;
+  std::vector<std::string> series;
+  for (const test::Expected& e : test::manifest())
+    if (std::string(e.name) == "isabel") series = test::input_args(e, test::shared_data());
+  ASSERT_EQ(series.size(), 12u);
+  const std::string a = (dir / "a.json").string(), b = (dir / "b.json").string();
+  const std::string timeline = (dir / "t.json").string(), frames = (dir / "frames").string();
+  std::vector<std::string> na{"tf", "new", "--from", series[0], "-o", a, "-q"};
+  std::vector<std::string> nb{"tf", "new", "--from", series[0], "--preset", "inferno", "-o", b, "-q"};
+  ok(na);
+  ok(nb);
+  ok({"tf", "keyframe", "--key", "0:" + a, "--key", "11:" + b, "-o", timeline, "-q"});
+  std::vector<std::string> anim{"animate"};
+  anim.insert(anim.end(), series.begin(), series.end());
+  for (const std::string& s : {std::string("--tf"), timeline, std::string("--size"), std::string("40x30"),
+                               std::string("-o"), frames, std::string("-q")})
+    anim.push_back(s);
+  ok(anim);
+  int n = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(frames)) {
+    EXPECT_EQ(png_size(test::read_text(entry.path())), std::make_pair(40, 30)) << entry.path();
+    ++n;
+  }
+  EXPECT_EQ(n, 12);
+  EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(frames) / "frame_0011.png"));
+}
+
 // Every dataset of ../shared/data renders, with the default TF over its range (`tf new
 // --from`: a grey ramp) and with its automatic boundary TF, to pictures that are not
 // empty: some pixel differs from the black background. One automatic TF is known to show

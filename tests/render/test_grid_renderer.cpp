@@ -325,21 +325,5 @@ TEST(GridRenderer, RejectsMissingChannelsAndBadGrids) {
 }
 
 // Timing for the report (not a check): a 256² image of a 256³ grid, 1D TF, shading on.
-TEST(GridRenderer, DISABLED_Timing256) {
-  const Scene s = sphere_scene(256);
-  const GridRenderer r(s.grid, s.channels);
-  const tf::Table table = boundary_tf();
-  for (int threads : {1, 0})
-    for (int sub : {1, 4}) {
-      RenderOptions o = options(256, false);
-      o.threads = threads, o.subsample = sub;
-      RenderStats st;
-      r.render(table, o, &st);  // warm
-      r.render(table, o, &st);
-      std::cout << "[ timing ] 256² of 256³, threads " << threads << ", subsample " << sub << ": "
-                << st.seconds * 1e3 << " ms, " << st.samples << " samples\n";
-    }
-}
-
 }  // namespace
 }  // namespace volsig::render

@@ -283,6 +283,45 @@ TEST(MeshRenderer, StatsAndEarlyTermination) {
   EXPECT_GT(full.seconds, 0);
 }
 
+// Empty-space skipping (mesh_skip.hpp) must not change the image: a radial field on a
+// cube of tets with a TF transparent below 0.9, so the tets within 0.45 of the centre are empty
+// and rays enter and leave the rest through the skip region's boundary. Skipping on and
+// off give the same pixels (to float rounding), and skipping takes fewer TF lookups.
+TEST(MeshRenderer, EmptySpaceSkippingKeepsTheImage) {
+  const TetMesh mesh = test::cube_tets(17);
+  SampleChannels ch;
+  ch.value = test::sampled(mesh, [](const Vec3& p) {
+    const double dx = p[0] - 0.5, dy = p[1] - 0.5, dz = p[2] - 0.5;
+    return std::min(1.0, 2.0 * std::sqrt(dx * dx + dy * dy + dz * dz));
+  });
+  std::vector<tf::Rgba> e;
+  for (int i = 0; i < 64; ++i) {
+    const double v = (i + 0.5) / 64;
+    e.push_back({static_cast<float>(v), 0.5f, static_cast<float>(1 - v), v < 0.9 ? 0.0f : 0.3f});
+  }
+  const tf::Table table = test::table_1d(std::move(e));
+  const MeshRenderer r(mesh, ch);
+  for (const bool ortho : {true, false}) {
+    RenderOptions o = test::plain_options(35, 25, 48);
+    o.camera.orthographic = ortho;
+    RenderStats with{}, without{};
+    o.empty_space_skipping = true;
+    const Image a = r.render(table, o, &with);
+    o.empty_space_skipping = false;
+    const Image b = r.render(table, o, &without);
+    double d = 0, total = 0;
+    for (std::size_t i = 0; i < a.rgba.size(); ++i) {
+      d = std::max(d, static_cast<double>(std::abs(a.rgba[i] - b.rgba[i])));
+      total += b.rgba[i];
+    }
+    EXPECT_LE(d, 1e-5) << (ortho ? "orthographic" : "perspective");
+    EXPECT_GT(total, 1.0);  // the shell is visible
+    EXPECT_LT(with.samples, without.samples) << (ortho ? "orthographic" : "perspective");
+    std::cout << "mesh skipping: max |diff| " << d << ", samples " << with.samples << " vs "
+              << without.samples << "\n";
+  }
+}
+
 TEST(MeshRenderer, RejectsBadInput) {
   TetMesh mesh = cube_tets(3);
   EXPECT_THROW(MeshRenderer(mesh, SampleChannels{}), Error);  // no value channel
