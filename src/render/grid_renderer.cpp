@@ -54,17 +54,7 @@ void check_channels(const GridGeometry& g, const SampleChannels& c) {
   for (int a = 0; a < 3; ++a)
     if (!(g.spacing[a] > 0)) throw Error("", "spacing", "must be > 0");
   const std::size_t n = g.node_count();
-  const std::pair<const char*, const std::vector<float>*> all[] = {
-      {"value", &c.value}, {"gradmag", &c.gradmag}, {"d2", &c.d2}, {"cov", &c.cov},
-      {"gx", &c.gx},       {"gy", &c.gy},           {"gz", &c.gz}};
-  if (c.value.empty()) throw Error("", "value", "the renderer needs the value channel");
-  for (const auto& [name, v] : all)
-    if (!v->empty() && v->size() != n)
-      throw Error("", name,
-                  "has " + std::to_string(v->size()) + " values for " + std::to_string(n) + " nodes");
-  const bool any_g = !c.gx.empty() || !c.gy.empty() || !c.gz.empty();
-  if (any_g && (c.gx.empty() || c.gy.empty() || c.gz.empty()))
-    throw Error("", "gradient", "needs all of gx, gy, gz or none");
+  detail::check_channels(c, n, "nodes");
 }
 
 detail::AxisMap axis_map(const tf::SpaceAxis& a) {

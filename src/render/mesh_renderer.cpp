@@ -55,17 +55,7 @@ void check_input(const TetMesh& mesh, const SampleChannels& c) {
   for (const Vec3& p : mesh.points)
     if (!(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2])))
       throw Error("", "points", "the mesh has a non-finite point");
-  const std::pair<const char*, const std::vector<float>*> all[] = {
-      {"value", &c.value}, {"gradmag", &c.gradmag}, {"d2", &c.d2}, {"cov", &c.cov},
-      {"gx", &c.gx},       {"gy", &c.gy},           {"gz", &c.gz}};
-  if (c.value.empty()) throw Error("", "value", "the renderer needs the value channel");
-  for (const auto& [name, v] : all)
-    if (!v->empty() && v->size() != n)
-      throw Error("", name,
-                  "has " + std::to_string(v->size()) + " values for " + std::to_string(n) + " points");
-  const bool any_g = !c.gx.empty() || !c.gy.empty() || !c.gz.empty();
-  if (any_g && (c.gx.empty() || c.gy.empty() || c.gz.empty()))
-    throw Error("", "gradient", "needs all of gx, gy, gz or none");
+  detail::check_channels(c, n, "points");
 }
 
 // Per vertex: the table axes' channels, then gx, gy, gz when shading.

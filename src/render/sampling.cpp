@@ -3,6 +3,7 @@
 // TF table axis, and whether the options make sense.
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include "sampling.hpp"
 #include "volsig/error.hpp"
@@ -57,6 +58,26 @@ void check_options(const RenderOptions& o) {
   for (double v : {l.ambient, l.diffuse, l.specular, l.shininess})
     if (!(v >= 0) || !std::isfinite(v))
       throw Error("", "lighting", "ambient, diffuse, specular and shininess must be finite and ≥ 0");
+}
+
+void check_channels(const SampleChannels& c, std::size_t samples, const char* unit) {
+  const std::pair<const char*, const std::vector<float>*> all[] = {
+      {"value", &c.value}, {"gradmag", &c.gradmag}, {"d2", &c.d2}, {"cov", &c.cov},
+      {"gx", &c.gx},       {"gy", &c.gy},           {"gz", &c.gz}};
+  if (c.value.empty()) throw Error("", "value", "the renderer needs the value channel");
+  for (const auto& [name, v] : all)
+    if (!v->empty() && v->size() != samples) {
+      std::string what = "has ";  // appended, not chained: GCC 12 warns falsely on chains
+      what += std::to_string(v->size());
+      what += " values for ";
+      what += std::to_string(samples);
+      what += ' ';
+      what += unit;
+      throw Error("", name, what);
+    }
+  const bool any_g = !c.gx.empty() || !c.gy.empty() || !c.gz.empty();
+  if (any_g && (c.gx.empty() || c.gy.empty() || c.gz.empty()))
+    throw Error("", "gradient", "needs all of gx, gy, gz or none");
 }
 
 }  // namespace detail

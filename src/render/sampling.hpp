@@ -26,6 +26,10 @@ AxisChannels resolve_axes(const tf::Table& table, const SampleChannels& channels
 // termination > 0, lighting terms finite and ≥ 0. The camera is checked by View.
 // for_each_tile calls it; renderers call it before any precomputation.
 void check_options(const RenderOptions& options);
+// Every non-empty channel has one value per sample (`samples` of them, called `unit`:
+// "nodes", "points"), value is present, and the gradient has all three components or
+// none. Throws volsig::Error naming the channel.
+void check_channels(const SampleChannels& channels, std::size_t samples, const char* unit);
 
 // α' = 1 − (1 − α)^(Δs/Δs₀) (METHODS.md §8).
 inline float correct_opacity(float alpha, double step_ratio) {
