@@ -2,7 +2,6 @@
 // `volsig render` and `volsig animate` end to end: the synthetic fields with their
 // automatic TFs, the highlight on grids and meshes, a time series with a key-framed TF,
 // and every dataset of ../shared/data.
-#include <regex>
 #include <sstream>
 
 #include "cli/manifest.hpp"
@@ -43,9 +42,11 @@ TEST(RenderCommand, SphereGridAndMeshWithAutomaticTfAndHighlight) {
                             "value=0.4:0.6,gradmag=1:inf", "-o", out});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_EQ(png_size(test::read_text(out)), std::make_pair(80, 60));
-    std::smatch m;
-    ASSERT_TRUE(std::regex_search(r.err, m, std::regex("([0-9]+) samples highlighted"))) << r.err;
-    EXPECT_GT(std::stoul(m[1]), 0u) << r.err;
+    // "…, N samples highlighted)": the number before the words.
+    const auto at = r.err.find(" samples highlighted");
+    ASSERT_NE(at, std::string::npos) << r.err;
+    const auto start = r.err.find_last_of(' ', at - 1) + 1;
+    EXPECT_GT(std::stoul(r.err.substr(start, at - start)), 0u) << r.err;
     std::filesystem::remove(out);
   }
 }
