@@ -49,15 +49,7 @@ void write_info(const Dataset& data, const std::filesystem::path& file,
 void auto_tf_and_render(const Dataset& data, const std::filesystem::path& tf_path,
                         const std::filesystem::path& png_path, const std::string& colour, bool quiet) {
   Progress p("designing an automatic TF and rendering " + png_path.filename().string(), quiet);
-  stats::HistogramRequest r;
-  r.x = stats::Measure::value;
-  r.y = stats::Measure::gradmag;
-  r.z = stats::Measure::d2;
-  r.bins_x = 256;
-  r.bins_y = 256;
-  r.bins_z = 64;
-  r.range_z = {.kind = hist::RangeSpec::Kind::percentile, .a = 0.5, .b = 99.5};
-  const hist::Histogram volume = stats::compute_histogram(data, r).histogram;
+  const hist::Histogram volume = stats::compute_histogram(data, tf::histogram_volume_request()).histogram;
   const tf::Document doc = tf::automatic_boundary_tf(volume, tf::parse_emphasis("tent:1"), 1, colour);
   tf::save_document_file(doc, tf_path);
   const tf::Table table = tf::bake(doc, {});

@@ -105,15 +105,8 @@ void run_auto(const AutoState& st, bool quiet) {
   const std::vector<int> bins = parse_sizes(st.bins, "--bins");
   if (bins.size() != 3) throw Error("", "--bins", "expected value x gradmag x d2 bins, e.g. 256x256x64");
   const Dataset data = read_input(st.inputs, st.data.in, quiet);
-  stats::HistogramRequest r = base_request(st.data);
-  r.x = stats::Measure::value;
-  r.y = stats::Measure::gradmag;
-  r.z = stats::Measure::d2;
-  r.bins_x = bins[0];
-  r.bins_y = bins[1];
-  r.bins_z = bins[2];
-  // f'' has long tails at sharp edges: a robust range keeps the bins on the boundary arcs.
-  r.range_z = {.kind = hist::RangeSpec::Kind::percentile, .a = 0.5, .b = 99.5};
+  const stats::HistogramRequest r =
+      tf::histogram_volume_request(bins[0], bins[1], bins[2], base_request(st.data));
   hist::Histogram volume;
   {
     Progress p("computing the histogram volume", quiet);
@@ -171,17 +164,7 @@ void run_keyframe(const KeyframeState& st, bool quiet) {
     const auto colon = k.find(':');
     if (colon == std::string::npos || colon == 0 || colon + 1 == k.size())
       throw Error("", "--key", "expected TIME:FILE, got '" + k + "'");
-    const std::string time_text = k.substr(0, colon);
-    std::size_t used = 0;
-    double t = 0;
-    try {
-      t = std::stod(time_text, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != time_text.size() || !std::isfinite(t))
-      throw Error("", "--key", "expected a time before ':', got '" + k + "'");
-    keys.emplace_back(t, load_tf(k.substr(colon + 1)));
+    keys.emplace_back(parse_number(k.substr(0, colon), "--key"), load_tf(k.substr(colon + 1)));
   }
   std::vector<tf::TransitionCurve> curves;
   for (const std::string& c : st.curves) curves.push_back(parse_curve(c, "--curve"));

@@ -55,6 +55,10 @@ double number(const std::string& text, const std::string& option, const std::str
 
 }  // namespace
 
+double parse_number(const std::string& text, const std::string& option) {
+  return number(text, option, text);
+}
+
 std::vector<int> parse_sizes(const std::string& text, const std::string& option) {
   std::vector<int> out;
   for (const std::string& part : split(text, 'x')) {

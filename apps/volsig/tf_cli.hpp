@@ -28,6 +28,8 @@ stats::HistogramRequest base_request(const DataOptions& o);
 
 // "256", "256x128", "128x128x64" → sizes (each 1 … 4096); throws Error(option).
 std::vector<int> parse_sizes(const std::string& text, const std::string& option);
+// One finite number, the whole text; throws Error(option).
+double parse_number(const std::string& text, const std::string& option);
 // "1,0.5,2" → numbers; throws Error(option).
 std::vector<double> parse_numbers(const std::string& text, const std::string& option);
 // "0:0,0.5:0.8,1:1" → (x, y) pairs; throws Error(option).

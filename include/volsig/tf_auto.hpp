@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "volsig/histogram.hpp"
+#include "volsig/statistics.hpp"
 #include "volsig/tf.hpp"
 
 namespace volsig::tf {
@@ -25,6 +26,13 @@ struct Emphasis {
 // "tent:W", "box:W", "gaussian:W", each optionally ":O" (offset) and ":P" (peak), e.g.
 // "tent:1.5:0:0.8". Throws volsig::Error(field = option) on bad text or W ≤ 0.
 Emphasis parse_emphasis(const std::string& text, const std::string& option = "--emphasis");
+
+// The request for the histogram volume the analysis reads: value × |∇f| × f'' at the given
+// bins, with `base`'s derivative options. f'' has long tails at sharp edges, so its axis
+// spans the 0.5–99.5 percentiles, which keeps the bins on the boundary arcs.
+stats::HistogramRequest histogram_volume_request(int bins_value = 256, int bins_gradmag = 256,
+                                                 int bins_d2 = 64,
+                                                 const stats::HistogramRequest& base = {});
 
 // Per value bin of the histogram volume (axes value, gradmag, d2).
 struct BoundaryAnalysis {

@@ -43,6 +43,20 @@ void check_volume(const hist::Histogram& v) {
 
 }  // namespace
 
+stats::HistogramRequest histogram_volume_request(int bins_value, int bins_gradmag, int bins_d2,
+                                                 const stats::HistogramRequest& base) {
+  stats::HistogramRequest r = base;
+  r.x = stats::Measure::value;
+  r.y = stats::Measure::gradmag;
+  r.z = stats::Measure::d2;
+  r.bins_x = bins_value;
+  r.bins_y = bins_gradmag;
+  r.bins_z = bins_d2;
+  r.range_x = r.range_y = {};
+  r.range_z = {.kind = hist::RangeSpec::Kind::percentile, .a = 0.5, .b = 99.5};
+  return r;
+}
+
 BoundaryAnalysis analyse_boundaries(const hist::Histogram& volume, double min_gradient) {
   if (!(min_gradient >= 0 && min_gradient < 1))
     throw Error("", "--min-gradient", "expected a fraction of g_max in [0, 1)");
