@@ -2,8 +2,9 @@
 # The two set-up commands of README.md: `make run` and `make test`.
 BUILD      ?= build
 SAN_BUILD  ?= build-sanitize
-# Warnings are errors in CI (CI=true), warnings elsewhere.
-WERROR     ?= $(if $(CI),ON,OFF)
+# Warnings are errors everywhere: one set of compiler flags for local builds and CI, so
+# ccache hits across clones (a flag that differs misses the cache for every file).
+WERROR     ?= ON
 CTEST_JOBS ?= 2
 # ccache keys on absolute paths unless told the tree's root: with it, a fresh clone in
 # another folder (CI) reuses the objects of the last build.

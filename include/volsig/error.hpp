@@ -26,4 +26,11 @@ class Error : public std::runtime_error {
   std::string file_, field_, detail_;
 };
 
+// Thrown by work that was cancelled (a render superseded by a newer one, a cancelled
+// background job). Not an Error: nothing was wrong with the input.
+class Cancelled : public std::exception {
+ public:
+  const char* what() const noexcept override;
+};
+
 }  // namespace volsig
