@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <random>
 #include <string>
+#include <unordered_set>
 #include <vector>
 
 #include "study/sections.hpp"
@@ -72,6 +73,22 @@ std::vector<Vec3> uniform_points(std::mt19937_64& rng, std::size_t n) {
   return p;
 }
 
+// k distinct indices below n, uniformly (every k-subset equally likely): Floyd's
+// algorithm, so no array of n indices is allocated (n is 512³ here).
+std::vector<std::uint64_t> distinct_indices(std::mt19937_64& rng, std::uint64_t n, std::size_t k) {
+  std::vector<std::uint64_t> out;
+  std::unordered_set<std::uint64_t> taken;
+  out.reserve(k);
+  taken.reserve(2 * k);
+  for (std::uint64_t j = n - k; j < n; ++j) {
+    const std::uint64_t t = std::uniform_int_distribution<std::uint64_t>(0, j)(rng);
+    const std::uint64_t pick = taken.insert(t).second ? t : j;
+    if (pick == j) taken.insert(j);
+    out.push_back(pick);
+  }
+  return out;
+}
+
 }  // namespace
 
 Section section_sampling(const Context& ctx) {
@@ -94,19 +111,20 @@ Section section_sampling(const Context& ctx) {
 Section section_grids(const Context& ctx) {
   Section s = make_section(2, "grids", "Structured grids: random nodes");
   s.text =
-      "10⁵ nodes drawn at random (with replacement) from the 128³ and 512³ lattices on "
+      "A random subset of 10⁵ distinct nodes of the 128³ and 512³ lattices on "
       "[0,1]³ (spacing 1/(n−1)), analytic values at the nodes; no grid array is "
       "allocated.";
   const synth::BlurredSphere sphere;
   std::mt19937_64 rng(ctx.seed(2));
   for (const std::int64_t n : {std::int64_t{128}, std::int64_t{512}}) {
     ctx.report("grid " + std::to_string(n) + "³ nodes", n == 128 ? 0.0 : 0.5);
-    std::vector<Vec3> p(100000);
     const double h = 1.0 / static_cast<double>(n - 1);
     const auto un = static_cast<std::uint64_t>(n);
-    for (Vec3& q : p)
-      q = {static_cast<double>(rng() % un) * h, static_cast<double>(rng() % un) * h,
-           static_cast<double>(rng() % un) * h};
+    std::vector<Vec3> p;
+    p.reserve(100000);
+    for (const std::uint64_t node : distinct_indices(rng, un * un * un, 100000))
+      p.push_back({static_cast<double>(node % un) * h, static_cast<double>(node / un % un) * h,
+                   static_cast<double>(node / (un * un)) * h});
     const std::string ns = std::to_string(n);
     add_set(s, ctx, sphere, p, "grid" + ns, "grid " + ns + "³, 10⁵ nodes", true);
   }
