@@ -84,6 +84,8 @@ struct Reconstruction {
 
 Section section_sampling(const Context& ctx);            // 1
 Section section_grids(const Context& ctx);               // 2
+// k distinct indices below n, every k-subset equally likely (section 2's grid nodes).
+std::vector<std::uint64_t> distinct_indices(std::mt19937_64& rng, std::uint64_t n, std::size_t k);
 Section section_unstructured(const Context& ctx);        // 3
 Section section_width(const Context& ctx);               // 4
 Reconstruction grid_reconstruction(const Context& ctx);  // 5

@@ -73,6 +73,8 @@ std::vector<Vec3> uniform_points(std::mt19937_64& rng, std::size_t n) {
   return p;
 }
 
+}  // namespace
+
 // k distinct indices below n, uniformly (every k-subset equally likely): Floyd's
 // algorithm, so no array of n indices is allocated (n is 512³ here).
 std::vector<std::uint64_t> distinct_indices(std::mt19937_64& rng, std::uint64_t n, std::size_t k) {
@@ -88,8 +90,6 @@ std::vector<std::uint64_t> distinct_indices(std::mt19937_64& rng, std::uint64_t 
   }
   return out;
 }
-
-}  // namespace
 
 Section section_sampling(const Context& ctx) {
   Section s = make_section(1, "sampling", "Sampling with analytic values: Monte Carlo");
