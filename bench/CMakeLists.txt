@@ -8,5 +8,7 @@ add_executable(volsig_bench_mesh bench_mesh.cpp)
 target_link_libraries(volsig_bench_mesh PRIVATE volsig_deriv benchmark::benchmark volsig_warnings)
 add_executable(volsig_bench_grid_hist bench_grid_hist.cpp)
 target_link_libraries(volsig_bench_grid_hist PRIVATE volsig benchmark::benchmark volsig_warnings)
+# The fused histogram is private to the library (src/deriv/fused_histogram.hpp).
+target_include_directories(volsig_bench_grid_hist PRIVATE ${PROJECT_SOURCE_DIR}/src)
 add_executable(volsig_bench_render bench_render.cpp)
 target_link_libraries(volsig_bench_render PRIVATE volsig_render volsig_synth volsig_io volsig_warnings)

@@ -13,8 +13,8 @@
 #include <map>
 #include <vector>
 
+#include "deriv/fused_histogram.hpp"  // private: bench/CMakeLists.txt adds src/
 #include "volsig/derivatives.hpp"
-#include "volsig/fused_histogram.hpp"
 #include "volsig/synth.hpp"
 
 namespace {

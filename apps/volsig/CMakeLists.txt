@@ -16,6 +16,7 @@ add_executable(volsig_cli
   tf_cli.cpp
   cmd_render.cpp
   stats_options.cpp
+  field_flags.cpp
 )
 set_target_properties(volsig_cli PROPERTIES OUTPUT_NAME volsig)
 target_compile_definitions(volsig_cli PRIVATE VOLSIG_VERSION="${PROJECT_VERSION}")

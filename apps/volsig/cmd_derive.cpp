@@ -57,11 +57,7 @@ void register_derive(CLI::App& app, const GlobalOptions& global) {
     const auto ext = std::filesystem::path(st->output).extension();
     if (ext != ".vti" && ext != ".vtu")
       throw Error("", "--output", "expected a .vti or .vtu file, which hold several arrays");
-    stats::DeriveRequest r;
-    int smooth = 0;
-    apply_stats_options(st->stats, r.gradient, r.second, r.k, r.neighbourhood, smooth);
-    r.smooth_levels = smooth;
-    r.time_step = st->time;
+    const stats::DeriveRequest r{.estimator = to_estimator(st->stats), .time_step = st->time};
     auto t0 = std::chrono::steady_clock::now();
     Dataset data = read_input(st->inputs, st->in, global.quiet);
     const double read_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

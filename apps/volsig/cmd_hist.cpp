@@ -23,7 +23,6 @@ struct HistState {
   std::string x = "value", y = "gradmag", z = "none";
   std::string bins = "512x512";
   std::string range_x, range_y, range_z;
-  std::optional<double> outlier;
   std::optional<std::size_t> time;
   bool all_steps = false;
   std::string output, counts;
@@ -31,17 +30,21 @@ struct HistState {
   bool linear = false;
 };
 
-stats::Measure measure(const std::string& name, const std::string& option) {
-  const auto m = stats::parse_measure(name);
-  if (!m) throw Error("", option, "unknown measure '" + name + "'");
-  return *m;
+// A quantity, or nothing for "none" (y: a 1D histogram, z: no third axis).
+std::optional<Quantity> quantity(const std::string& name, const std::string& option) {
+  if (name == "none") return std::nullopt;
+  const auto q = parse_quantity(name);
+  if (!q) throw Error("", option, "unknown quantity '" + name + "'");
+  return q;
 }
 
 stats::HistogramRequest make_request(const HistState& st) {
   stats::HistogramRequest r;
-  r.x = measure(st.x, "--x");
-  r.y = measure(st.y, "--y");
-  r.z = measure(st.z, "--z");
+  const auto x = quantity(st.x, "--x");
+  if (!x) throw Error("", "--x", "expected value, gradmag, d2 or cov");
+  r.x = *x;
+  r.y = quantity(st.y, "--y");
+  r.z = quantity(st.z, "--z");
   std::string b = st.bins;
   for (char& c : b)
     if (c == 'x' || c == 'X' || c == ',') c = ' ';
@@ -56,8 +59,7 @@ stats::HistogramRequest make_request(const HistState& st) {
   r.range_x = hist::parse_range(st.range_x, "--range-x");
   r.range_y = hist::parse_range(st.range_y, "--range-y");
   r.range_z = hist::parse_range(st.range_z, "--range-z");
-  apply_stats_options(st.stats, r.gradient, r.second, r.k, r.neighbourhood, r.smooth_levels);
-  r.outlier_sigmas = st.outlier;
+  r.estimator = to_estimator(st.stats);
   r.time_step = st.time;
   r.all_steps = st.all_steps;
   return r;
@@ -65,19 +67,22 @@ stats::HistogramRequest make_request(const HistState& st) {
 
 std::string title_of(const stats::HistogramRequest& r, const stats::HistogramResult& res,
                      const std::string& file) {
-  std::string t = std::filesystem::path(file).filename().string() + ": " +
-                  res.histogram.axes[0].name;
-  for (std::size_t a = 1; a < res.histogram.axes.size(); ++a) t += " x " + res.histogram.axes[a].name;
+  const stats::EstimatorOptions& e = r.estimator;
+  std::string t = std::filesystem::path(file).filename().string() + ": ";
+  for (std::size_t a = 0; a < res.histogram.axes.size(); ++a)
+    t += (a ? " x " : "") + std::string(quantity_name(res.histogram.axes[a].quantity));
+  // value × cov: x is each sample's mean over time (METHODS.md §6).
+  if (r.y == Quantity::cov) t += " (value: mean over time)";
   if (!res.gradient.empty()) {
     t += " (" + res.gradient;
-    if (r.neighbourhood != deriv::NeighbourhoodKind::knn && res.gradient.rfind("knn", 0) == 0)
-      t += r.neighbourhood == deriv::NeighbourhoodKind::ring1 ? ", 1-ring" : ", 2-ring";
-    if (r.x == stats::Measure::d2 || r.y == stats::Measure::d2 || r.z == stats::Measure::d2)
+    if (e.neighbourhood != deriv::NeighbourhoodKind::knn && res.gradient.rfind("knn", 0) == 0)
+      t += e.neighbourhood == deriv::NeighbourhoodKind::ring1 ? ", 1-ring" : ", 2-ring";
+    if (r.x == Quantity::d2 || r.y == Quantity::d2 || r.z == Quantity::d2)
       for (const auto& d : deriv::second_derivative_registry())
-        if (d.id == r.second) t += ", f'' " + std::string(d.name);
+        if (d.id == e.second) t += ", f'' " + std::string(d.name);
     t += ")";
   }
-  if (r.smooth_levels > 0) t += ", smoothed " + std::to_string(r.smooth_levels) + "x";
+  if (e.smooth_levels > 0) t += ", smoothed " + std::to_string(e.smooth_levels) + "x";
   if (res.outliers > 0) t += ", " + std::to_string(res.outliers) + " outliers dropped";
   return t;
 }
@@ -94,7 +99,7 @@ nlohmann::json summary(const stats::HistogramResult& res, double read_s, double 
   j["axes"] = nlohmann::json::array();
   j["bins"] = nlohmann::json::array();
   for (const auto& a : h.axes) {
-    j["axes"].push_back(a.name);
+    j["axes"].push_back(quantity_name(a.quantity));
     j["bins"].push_back(a.bins);
   }
   j["range_x"] = {h.axes[0].min, h.axes[0].max};
@@ -131,7 +136,8 @@ void register_hist(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("--range-y", st->range_y, "y range: a:b, pLO:pHI (percentiles) or auto");
   cmd->add_option("--range-z", st->range_z, "z range: a:b, pLO:pHI (percentiles) or auto");
   add_stats_options(cmd, st->stats);
-  cmd->add_option("--outlier", st->outlier, "Drop samples with | |∇f| − mean | > N standard deviations (e.g. 10)");
+  cmd->add_option("--outlier", st->stats.outlier,
+                  "Drop samples with | |∇f| − mean | > N standard deviations (e.g. 10)");
   auto* t = cmd->add_option("--time", st->time, "Time step index (default 0)");
   cmd->add_flag("--all-steps", st->all_steps, "Pool the samples of every time step")->excludes(t);
   cmd->add_flag("--linear", st->linear, "Linear counts in the picture (default log(1 + count))");

@@ -113,15 +113,9 @@ Frame prepare(const Dataset& data, std::size_t step, const tf::Document& doc, co
   f.table = tf::bake(doc, bake);
   render::ChannelNeeds needs = render::needs_for(f.table, o.shading == "on");
   if (!o.highlight.empty()) needs.gradient = true;  // regions are over value × |∇f|
-  stats::DeriveRequest dr;
-  dr.gradient = base.gradient;
-  dr.second = base.second;
-  dr.k = base.k;
-  dr.neighbourhood = base.neighbourhood;
-  dr.smooth_levels = base.smooth_levels;
-  dr.time_step = step;
   Progress p("computing the channels", quiet);
-  f.renderer = std::make_unique<render::VolumeRenderer>(data, render::make_channels(data, step, needs, dr));
+  f.renderer = std::make_unique<render::VolumeRenderer>(
+      data, render::make_channels(data, step, needs, base.estimator));
   return f;
 }
 

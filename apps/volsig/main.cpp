@@ -8,6 +8,7 @@
 #include <iostream>
 
 #include "cli_common.hpp"
+#include "field_flags.hpp"
 #include "volsig/atomic_file.hpp"
 #include "volsig/error.hpp"
 
@@ -64,7 +65,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return fail(2, e.what() + std::string(" (see volsig --help)"));
   } catch (const volsig::Error& e) {
-    return fail(2, e.what());
+    return fail(2, volsig::cli::with_flag(e).what());  // library fields → this CLI's flags
   } catch (const std::bad_alloc&) {
     return fail(1, "out of memory");
   } catch (const std::exception& e) {

@@ -17,22 +17,23 @@ void add_stats_options(CLI::App* cmd, StatsOptions& o) {
   cmd->add_option("--smooth", o.smooth, "Levels of Gaussian smoothing first (METHODS.md §3)");
 }
 
-void apply_stats_options(const StatsOptions& o, std::optional<deriv::Gradient>& gradient,
-                         deriv::SecondDerivative& second, std::size_t& k,
-                         deriv::NeighbourhoodKind& neighbourhood, int& smooth_levels) {
+stats::EstimatorOptions to_estimator(const StatsOptions& o) {
+  stats::EstimatorOptions e;
   if (!o.gradient.empty()) {
-    gradient = deriv::parse_gradient(o.gradient);
-    if (!gradient) throw Error("", "--gradient", "unknown estimator '" + o.gradient + "'");
+    e.gradient = deriv::parse_gradient(o.gradient);
+    if (!e.gradient) throw Error("", "--gradient", "unknown estimator '" + o.gradient + "'");
   }
   const auto d2 = deriv::parse_second_derivative(o.d2);
   if (!d2) throw Error("", "--d2", "expected laplacian, twice or hessian, got '" + o.d2 + "'");
-  second = *d2;
-  k = o.k;
-  if (o.neighbourhood == "knn") neighbourhood = deriv::NeighbourhoodKind::knn;
-  else if (o.neighbourhood == "ring1") neighbourhood = deriv::NeighbourhoodKind::ring1;
-  else if (o.neighbourhood == "ring2") neighbourhood = deriv::NeighbourhoodKind::ring2;
+  e.second = *d2;
+  e.k = o.k;
+  if (o.neighbourhood == "knn") e.neighbourhood = deriv::NeighbourhoodKind::knn;
+  else if (o.neighbourhood == "ring1") e.neighbourhood = deriv::NeighbourhoodKind::ring1;
+  else if (o.neighbourhood == "ring2") e.neighbourhood = deriv::NeighbourhoodKind::ring2;
   else throw Error("", "--neighbourhood", "expected knn, ring1 or ring2, got '" + o.neighbourhood + "'");
-  smooth_levels = o.smooth;
+  e.smooth_levels = o.smooth;
+  e.outlier_sigmas = o.outlier;
+  return e;
 }
 
 }  // namespace volsig::cli

@@ -1,13 +1,13 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-// The derivative options shared by hist, derive and smooth: names come from the one
-// registry in the library (deriv::gradient_registry).
+// The estimator options shared by hist, derive, render and the tf commands: names come
+// from the one registry in the library (deriv::gradient_registry).
 #include <CLI/CLI.hpp>
 
 #include <optional>
 #include <string>
 
-#include "volsig/derivatives.hpp"
+#include "volsig/statistics.hpp"
 
 namespace volsig::cli {
 
@@ -17,10 +17,12 @@ struct StatsOptions {
   std::size_t k = 32;
   std::string neighbourhood = "knn";
   int smooth = 0;
+  std::optional<double> outlier;  // `hist --outlier` (registered by that command)
 };
+// --gradient, --d2, --k, --neighbourhood, --smooth.
 void add_stats_options(CLI::App* cmd, StatsOptions& o);
-void apply_stats_options(const StatsOptions& o, std::optional<deriv::Gradient>& gradient,
-                         deriv::SecondDerivative& second, std::size_t& k,
-                         deriv::NeighbourhoodKind& neighbourhood, int& smooth_levels);
+// The names parsed (throws volsig::Error for an unknown one); the rest is checked by
+// stats::EstimatorOptions::validate once the data is known.
+stats::EstimatorOptions to_estimator(const StatsOptions& o);
 
 }  // namespace volsig::cli

@@ -18,7 +18,7 @@ void add_data_options(CLI::App* cmd, DataOptions& o) {
 
 stats::HistogramRequest base_request(const DataOptions& o) {
   stats::HistogramRequest r;
-  apply_stats_options(o.stats, r.gradient, r.second, r.k, r.neighbourhood, r.smooth_levels);
+  r.estimator = to_estimator(o.stats);
   r.time_step = o.step;
   return r;
 }

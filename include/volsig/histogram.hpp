@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "volsig/quantity.hpp"
+
 namespace volsig::hist {
 
 constexpr int kMaxBins = 1024;  // per axis
@@ -25,7 +27,7 @@ struct RangeSpec {
 RangeSpec parse_range(const std::string& text, const std::string& option);
 
 struct Axis {
-  std::string name;  // "value", "gradmag", "d2", "cov", "time"
+  Quantity quantity = Quantity::value;  // labels pictures, CSV and NRRD (quantity_name)
   int bins = 256;
   double min = 0, max = 1;
 
@@ -36,7 +38,7 @@ struct Axis {
 
 // Resolves a RangeSpec over data (finite values only, mask[i] != 0 excluded).
 // A degenerate range (min == max) is widened by ±0.5 so every sample lands in a bin.
-Axis make_axis(std::string name, int bins, const RangeSpec& range, std::span<const float> data,
+Axis make_axis(Quantity quantity, int bins, const RangeSpec& range, std::span<const float> data,
                std::span<const std::uint8_t> excluded = {});
 
 // Counts over 1–3 axes, x fastest: counts[x + bins_x·(y + bins_y·z)].

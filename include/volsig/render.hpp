@@ -37,9 +37,10 @@ struct ChannelNeeds {
   bool cov = false;      // a time series' coefficient of variation (value then stays the step's value)
 };
 // The channels of one step of `data`, derivatives by the statistics pipeline's estimators
-// (`base`: estimator, smoothing, k…; grids prewitt, meshes knn-wls by default).
+// (`estimator`: gradient, smoothing, k…; grids prewitt, meshes knn-wls by default; the
+// outlier filter does not apply to channels). Errors name fields ("render/time_step").
 SampleChannels make_channels(const Dataset& data, std::size_t step, const ChannelNeeds& needs,
-                             const stats::DeriveRequest& base = {});
+                             const stats::EstimatorOptions& estimator = {});
 // What a table needs (plus the gradient when shading).
 ChannelNeeds needs_for(const tf::Table& table, bool shading);
 

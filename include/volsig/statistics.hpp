@@ -2,42 +2,50 @@
 #pragma once
 // The function-statistics pipeline behind `volsig hist` (and later the server): smoothing
 // → derivatives → outlier filter → histogram, with the estimator chosen per data kind
-// (grids: prewitt; meshes: knn-wls) and timings per stage. One options struct, shared by
-// the CLI and the JSON API; validation happens once, in validate().
+// (grids: prewitt; meshes: knn-wls) and timings per stage. One estimator options struct,
+// shared by the CLI and the live session; validation happens once, in validate(), and its
+// errors name fields ("estimator/k"), which the CLI maps to its flags.
 #include <optional>
+#include <span>
 #include <string>
 
 #include "volsig/dataset.hpp"
 #include "volsig/derivatives.hpp"
 #include "volsig/histogram.hpp"
+#include "volsig/quantity.hpp"
 #include "volsig/time_stats.hpp"
 
 namespace volsig::stats {
 
-// What a histogram axis measures. value: f; gradmag: |∇f|; d2: f''; cov: coefficient of
-// variation over time (x then shows the per-sample mean over time, METHODS.md §6);
-// time: one row per time step (the time histogram).
-enum class Measure { value, gradmag, d2, cov, time, none };
-std::optional<Measure> parse_measure(const std::string& name);
-const char* measure_name(Measure m);
+// How the per-sample statistics are estimated (METHODS.md §2–§4): shared by histograms,
+// derivative arrays, render channels and the CLI, so each path reads the same options.
+struct EstimatorOptions {
+  std::optional<deriv::Gradient> gradient;  // empty: prewitt on grids, knn-wls on meshes
+  deriv::SecondDerivative second = deriv::SecondDerivative::hessian;
+  std::size_t k = 32;                       // mesh neighbourhood size (and mesh smoothing)
+  deriv::NeighbourhoodKind neighbourhood = deriv::NeighbourhoodKind::knn;
+  int smooth_levels = 0;                    // METHODS.md §3
+  std::optional<double> outlier_sigmas;     // METHODS.md §4; off unless given
 
+  deriv::Gradient gradient_for(const Dataset& data) const;  // the estimator actually used
+  // Throws volsig::Error with the field path, e.g. "estimator/gradient".
+  void validate(const Dataset& data) const;
+  friend bool operator==(const EstimatorOptions&, const EstimatorOptions&) = default;
+};
+
+// x, y, z: what the axes measure (Quantity::time only as y: the time histogram; cov: x of a
+// 1D histogram, or y over x = value, the per-sample mean over time, METHODS.md §6).
 struct HistogramRequest {
-  Measure x = Measure::value;
-  Measure y = Measure::gradmag;  // none: a 1D histogram of x
-  Measure z = Measure::none;     // d2 with y = gradmag: the 3D histogram volume
+  Quantity x = Quantity::value;
+  std::optional<Quantity> y = Quantity::gradmag;  // empty: 1D
+  std::optional<Quantity> z;                      // d2 with y = gradmag: histogram volume
   int bins_x = 512, bins_y = 512, bins_z = 128;
   hist::RangeSpec range_x, range_y, range_z;
-  std::optional<deriv::Gradient> gradient;  // default: prewitt on grids, knn-wls on meshes
-  deriv::SecondDerivative second = deriv::SecondDerivative::hessian;
-  std::size_t k = 32;                        // mesh neighbourhood size
-  deriv::NeighbourhoodKind neighbourhood = deriv::NeighbourhoodKind::knn;
-  int smooth_levels = 0;
-  std::optional<double> outlier_sigmas;      // METHODS.md §4; off unless given
-  std::optional<std::size_t> time_step;      // which step (default 0)
-  bool all_steps = false;                    // pool the samples of every step
-  bool allow_fused = true;                   // grids: one-pass stencil + histogram
+  EstimatorOptions estimator;
+  std::optional<std::size_t> time_step;  // which step (default 0)
+  bool all_steps = false;                // pool the samples of every step
 
-  // Throws volsig::Error naming the option (e.g. "--y: cov needs a time series").
+  // Throws volsig::Error with the field path ("histogram/y", "estimator/k", …).
   void validate(const Dataset& data) const;
 };
 
@@ -52,7 +60,8 @@ struct HistogramResult {
   std::uint64_t degenerate = 0;  // mesh neighbourhoods solved by pseudo-inverse
   std::uint64_t undefined_cov = 0;
   std::string gradient;          // estimator used (registry name), empty if none
-  bool fused = false;            // the one-pass grid path was used
+  bool fused = false;            // the one-pass grid path was used (an optimisation for grid
+                                 // value × |∇f| without outlier filter or percentiles)
   // Time histograms: statistically static or dynamic, and the measure (METHODS.md §6).
   std::optional<hist::Dynamics> dynamics;
   StageTimings timings;
@@ -60,13 +69,16 @@ struct HistogramResult {
 
 HistogramResult compute_histogram(const Dataset& data, const HistogramRequest& request);
 
-// Per-sample derivative arrays of one step (for `volsig derive`), smoothing applied first.
+// The histogram of given per-sample arrays (value, and gradmag/d2 where the request's axes
+// need them; cov/time requests are not accepted here), with the request's bins, ranges
+// and outlier filter, with exactly the same axis rules as compute_histogram.
+HistogramResult histogram_of_arrays(const HistogramRequest& request, std::span<const float> value,
+                                    std::span<const float> gradmag, std::span<const float> d2);
+
+// Per-sample derivative arrays of one step (for `volsig derive`), smoothing applied first
+// (the outlier filter does not apply: arrays keep every sample).
 struct DeriveRequest {
-  std::optional<deriv::Gradient> gradient;
-  deriv::SecondDerivative second = deriv::SecondDerivative::hessian;
-  std::size_t k = 32;
-  deriv::NeighbourhoodKind neighbourhood = deriv::NeighbourhoodKind::knn;
-  int smooth_levels = 0;
+  EstimatorOptions estimator;
   std::size_t time_step = 0;
 };
 struct DeriveResult {

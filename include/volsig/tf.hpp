@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "volsig/histogram.hpp"
+#include "volsig/quantity.hpp"
 
 namespace volsig::tf {
 
@@ -24,10 +25,11 @@ struct Rgba {
   friend bool operator==(const Rgba&, const Rgba&) = default;
 };
 
-// What an axis of a TF space measures: the histogram measures a TF can live over.
-enum class Quantity { value, gradmag, d2, cov };
-const char* quantity_name(Quantity q);  // "value", "gradmag", "d2", "cov"
-std::optional<Quantity> parse_quantity(std::string_view name);
+// What an axis of a TF space measures (volsig/quantity.hpp): value, gradmag, d2 or cov;
+// no TF space is over time (validate() and the readers refuse it).
+using volsig::Quantity;
+using volsig::quantity_name;
+using volsig::parse_quantity;
 
 struct SpaceAxis {
   Quantity quantity = Quantity::value;

@@ -13,11 +13,9 @@
 
 namespace volsig::tf {
 
-stats::Measure measure_of(Quantity q);
-
 // The histogram of `data` over `space`: its quantities, bins and given ranges, with the
-// derivative options (estimator, smoothing, time step …) of `base`. The histogram's axes
-// equal the space's, so bake() accepts it for reductions.
+// estimator options and the time step of `base` (its axes, bins and ranges are replaced).
+// The histogram's axes equal the space's, so bake() accepts it for reductions.
 hist::Histogram histogram_over(const Dataset& data, const Space& space,
                                const stats::HistogramRequest& base = {});
 

@@ -43,9 +43,9 @@ void Range::add(const float* x, const std::uint8_t* m, std::int64_t n) {
 
 void Range::merge(const Range& o) { lo = std::min(lo, o.lo), hi = std::max(hi, o.hi); }
 
-hist::Axis Range::axis(std::string name, int bins) const {
+hist::Axis Range::axis(Quantity quantity, int bins) const {
   const float ends[2] = {lo <= hi ? lo : 0.0f, lo <= hi ? hi : 0.0f};
-  return hist::make_axis(std::move(name), bins, {}, ends);
+  return hist::make_axis(quantity, bins, {}, ends);
 }
 
 namespace {

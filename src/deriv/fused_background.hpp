@@ -25,7 +25,7 @@ struct Range {
   void add(const float* x, const std::uint8_t* m, std::int64_t n);  // m may be null
   void merge(const Range& o);
   // make_axis's automatic rule applied to this range (no finite value: a range around 0).
-  hist::Axis axis(std::string name, int bins) const;
+  hist::Axis axis(Quantity quantity, int bins) const;
 };
 
 struct RowEnds {

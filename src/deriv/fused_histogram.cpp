@@ -7,7 +7,7 @@
 // max |∇f| with the same kernel, which also records the constant stretches at each row's
 // ends and the value range; then the histogram, into per-thread counts merged at the end
 // (integer sums: exact for any thread count). See docs/DERIVATIVES.md.
-#include "volsig/fused_histogram.hpp"
+#include "fused_histogram.hpp"
 
 #include <tbb/enumerable_thread_specific.h>
 
@@ -206,15 +206,15 @@ hist::Histogram grid_value_gradient_histogram(const GridGeometry& grid,
   h.axes.resize(2);
   if (options.gradmag_range.kind == Kind::automatic) {
     const Range g = gradmag_range(v, st, bg, mask);  // fills the background on the way
-    h.axes[1] =
-        Range{.lo = 0.0f, .hi = g.lo <= g.hi ? g.hi : 0.0f}.axis("gradmag", options.bins_gradmag);
+    h.axes[1] = Range{.lo = 0.0f, .hi = g.lo <= g.hi ? g.hi : 0.0f}.axis(Quantity::gradmag,
+                                                                        options.bins_gradmag);
   } else {
     if (auto_value) bg.fill();  // the value axis is needed before the histogram pass
-    h.axes[1] = hist::make_axis("gradmag", options.bins_gradmag, options.gradmag_range, {});
+    h.axes[1] = hist::make_axis(Quantity::gradmag, options.bins_gradmag, options.gradmag_range, {});
   }
-  h.axes[0] = auto_value ? bg.values().axis("value", options.bins_value)
-                         : hist::make_axis("value", options.bins_value, options.value_range, values,
-                                           options.excluded);
+  h.axes[0] = auto_value ? bg.values().axis(Quantity::value, options.bins_value)
+                         : hist::make_axis(Quantity::value, options.bins_value,
+                                           options.value_range, values, options.excluded);
   const FastBin bin_value(h.axes[0]), bin_grad(h.axes[1]);
   const std::size_t bins_x = static_cast<std::size_t>(h.axes[0].bins);
   const std::size_t nbins = bins_x * static_cast<std::size_t>(h.axes[1].bins);

@@ -163,11 +163,11 @@ void validate(const std::vector<Axis>& axes, const std::vector<std::span<const f
   for (std::size_t a = 0; a < axes.size(); ++a) {
     const Axis& ax = axes[a];
     if (ax.bins < 1 || ax.bins > kMaxBins)
-      throw Error("", ax.name, "bins must be in 1.." + std::to_string(kMaxBins));
+      throw Error("", quantity_name(ax.quantity), "bins must be in 1.." + std::to_string(kMaxBins));
     if (!(std::isfinite(ax.min) && std::isfinite(ax.max) && ax.min < ax.max))
-      throw Error("", ax.name, "axis range needs finite min < max");
+      throw Error("", quantity_name(ax.quantity), "axis range needs finite min < max");
     if (data[a].size() != data[0].size())
-      throw Error("", ax.name, "data arrays differ in length");
+      throw Error("", quantity_name(ax.quantity), "data arrays differ in length");
   }
   if (!excluded.empty() && excluded.size() != data[0].size())
     throw Error("", "histogram", "exclusion mask length differs from the data's");

@@ -126,19 +126,20 @@ RangeSpec parse_range(const std::string& text, const std::string& option) {
   return {.kind = pct ? RangeSpec::Kind::percentile : RangeSpec::Kind::given, .a = *a, .b = *b};
 }
 
-Axis make_axis(std::string name, int bins, const RangeSpec& range, std::span<const float> data,
+Axis make_axis(Quantity quantity, int bins, const RangeSpec& range, std::span<const float> data,
                std::span<const std::uint8_t> excluded) {
+  const char* name = quantity_name(quantity);
   if (bins < 1 || bins > kMaxBins)
     throw Error("", name, "bins must be in 1.." + std::to_string(kMaxBins) + ", got " +
                               std::to_string(bins));
   if (!excluded.empty() && excluded.size() != data.size())
     throw Error("", name, "exclusion mask length differs from the data's");
-  Axis axis{.name = std::move(name), .bins = bins};
+  Axis axis{.quantity = quantity, .bins = bins};
   double lo = 0, hi = 0;
   switch (range.kind) {
     case RangeSpec::Kind::given:
       if (!(std::isfinite(range.a) && std::isfinite(range.b) && range.a < range.b))
-        throw Error("", axis.name, "a given range needs finite a < b");
+        throw Error("", name, "a given range needs finite a < b");
       lo = range.a;
       hi = range.b;
       break;
@@ -149,7 +150,7 @@ Axis make_axis(std::string name, int bins, const RangeSpec& range, std::span<con
     }
     case RangeSpec::Kind::percentile: {
       if (!(range.a >= 0 && range.b <= 100 && range.a < range.b))
-        throw Error("", axis.name, "percentiles need 0 <= lo < hi <= 100");
+        throw Error("", name, "percentiles need 0 <= lo < hi <= 100");
       std::vector<float> v;
       v.reserve(data.size());
       for (std::size_t i = 0; i < data.size(); ++i)

@@ -29,12 +29,12 @@ void check_steps(const std::vector<ScalarField>& steps) {
 // The value axis over all steps: automatic ranges combine the per-step ranges, percentiles
 // need every value at once.
 Axis value_axis(const std::vector<ScalarField>& steps, int bins, const RangeSpec& range) {
-  if (range.kind == RangeSpec::Kind::given) return make_axis("value", bins, range, {});
+  if (range.kind == RangeSpec::Kind::given) return make_axis(Quantity::value, bins, range, {});
   if (range.kind == RangeSpec::Kind::percentile) {
     std::vector<float> all;
     all.reserve(steps.size() * steps[0].values.size());
     for (const auto& s : steps) all.insert(all.end(), s.values.begin(), s.values.end());
-    return make_axis("value", bins, range, all);
+    return make_axis(Quantity::value, bins, range, all);
   }
   std::vector<float> ends;  // each step's finite min and max (exact: they were floats)
   for (const auto& s : steps) {
@@ -43,7 +43,7 @@ Axis value_axis(const std::vector<ScalarField>& steps, int bins, const RangeSpec
     ends.push_back(static_cast<float>(st.min));
     ends.push_back(static_cast<float>(st.max));
   }
-  return make_axis("value", bins, {}, ends);
+  return make_axis(Quantity::value, bins, {}, ends);
 }
 
 }  // namespace
@@ -99,7 +99,7 @@ Histogram time_histogram(const std::vector<ScalarField>& steps, int bins, const 
     throw Error("", "time", "at most " + std::to_string(kMaxBins) + " steps fit a time histogram");
   Histogram h;
   h.axes = {value_axis(steps, bins, range),
-            Axis{.name = "time", .bins = nt, .min = -0.5, .max = nt - 0.5}};
+            Axis{.quantity = Quantity::time, .bins = nt, .min = -0.5, .max = nt - 0.5}};
   h.counts.assign(static_cast<std::size_t>(bins) * static_cast<std::size_t>(nt), 0);
   // Row by row: no concatenated copy of the series is needed.
   for (int t = 0; t < nt; ++t) {

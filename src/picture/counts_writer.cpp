@@ -37,8 +37,8 @@ std::string csv_header(const hist::Histogram& h) {
   for (std::size_t a = 0; a < h.axes.size(); ++a) {
     const auto& ax = h.axes[a];
     s += (a == 0 ? " " : "; ");
-    s += std::string(1, kNames[a]) + "=" + ax.name + "[" + exact(ax.min) + "," + exact(ax.max) +
-         "] bins=" + std::to_string(ax.bins);
+    s += std::string(1, kNames[a]) + "=" + quantity_name(ax.quantity) + "[" + exact(ax.min) + "," +
+         exact(ax.max) + "] bins=" + std::to_string(ax.bins);
   }
   return s + "\n";
 }
@@ -92,7 +92,7 @@ void write_nrrd(const hist::Histogram& h, const std::filesystem::path& path) {
     mins[a] = h.axes[a].min;
     maxs[a] = h.axes[a].max;
     centers[a] = nrrdCenterCell;
-    labels[a] = h.axes[a].name.c_str();
+    labels[a] = quantity_name(h.axes[a].quantity);
   }
   Nrrd* nrrd = nrrdNew();
   // nrrdWrap takes a non-const pointer, but nrrdSave only reads through it.

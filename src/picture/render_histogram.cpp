@@ -129,7 +129,8 @@ Image render_2d(const hist::Histogram& h, const HistogramPictureOptions& o) {
   const std::uint64_t max = h.max_count();
   const auto [x_lo, x_hi] = axis_labels(ax);
   const auto [y_lo, y_hi] = axis_labels(ay);
-  const Labels l{o.title, ax.name, x_lo, x_hi, ay.name, y_lo, y_hi};
+  const Labels l{o.title, quantity_name(ax.quantity), x_lo, x_hi,
+                 quantity_name(ay.quantity), y_lo, y_hi};
   // Colour bar: a strip right of the plot, labelled with 0, the middle and the max count.
   const int ts = std::max(nx * sx, ny * sy) >= kLargePlot ? 2 : 1;
   const std::uint64_t mid = o.log_counts ? static_cast<std::uint64_t>(std::llround(
@@ -169,7 +170,8 @@ Image render_1d(const hist::Histogram& h, const HistogramPictureOptions& o) {
   if (n * bw < kMinBarPlotWidth) bw = (kMinBarPlotWidth + n - 1) / n;
   const std::uint64_t max = h.max_count();
   const auto [x_lo, x_hi] = axis_labels(ax);
-  const Labels l{o.title, ax.name, x_lo, x_hi, count_label(o.log_counts), "0", std::to_string(max)};
+  const Labels l{o.title, quantity_name(ax.quantity), x_lo, x_hi, count_label(o.log_counts), "0",
+                 std::to_string(max)};
   const Layout L = make_layout(n * bw, kBarPlotHeight, l, 0);
   Image img = draw_frame(L, l);
 
@@ -209,7 +211,7 @@ Image render_histogram(const hist::Histogram& h, const HistogramPictureOptions& 
   if (h.axes.size() == 1) return render_1d(h, options);
   if (h.axes.size() == 2) return render_2d(h, options);
   HistogramPictureOptions o = options;
-  const std::string note = "sum over " + h.axes[2].name;
+  const std::string note = std::string("sum over ") + quantity_name(h.axes[2].quantity);
   o.title = o.title.empty() ? note : o.title + " (" + note + ")";
   return render_2d(project_xy(h), o);
 }

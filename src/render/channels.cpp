@@ -22,7 +22,7 @@ namespace {
 // that node (the histograms exclude such samples; an image has no such choice).
 std::vector<float> cov_channel(const Dataset& data) {
   if (data.steps.size() < 2)
-    throw Error(data.source, "--tf",
+    throw Error(data.source, "render/table",
                 "the TF is over cov, which needs a time series (more than one step)");
   std::vector<float> cov = hist::time_statistics(data.steps).cov;
   for (float& c : cov)
@@ -33,18 +33,19 @@ std::vector<float> cov_channel(const Dataset& data) {
 }  // namespace
 
 SampleChannels make_channels(const Dataset& data, std::size_t step, const ChannelNeeds& needs,
-                             const stats::DeriveRequest& base) {
+                             const stats::EstimatorOptions& estimator) {
   if (step >= data.steps.size())
-    throw Error(data.source, "--time", "expected a step below " + std::to_string(data.steps.size()));
+    throw Error(data.source, "render/time_step",
+                "expected a step below " + std::to_string(data.steps.size()));
   SampleChannels ch;
   if (needs.gradient || needs.d2) {
-    stats::DeriveRequest r = base;
-    r.time_step = step;
+    stats::DeriveRequest r{.estimator = estimator, .time_step = step};
     // f'' costs as much as the gradient again (Hessian path): only when a table axis asks.
     if (!needs.d2) {
-      r.second = deriv::SecondDerivative::none;
-    } else if (r.second == deriv::SecondDerivative::none) {
-      throw Error(data.source, "--d2", "the TF is over d2: choose an f'' estimator, not none");
+      r.estimator.second = deriv::SecondDerivative::none;
+    } else if (r.estimator.second == deriv::SecondDerivative::none) {
+      throw Error(data.source, "estimator/second",
+                  "the TF is over d2: choose an f'' estimator, not none");
     }
     stats::DeriveResult d = stats::derive(data, r);
     ch.value = std::move(d.values);
@@ -57,7 +58,7 @@ SampleChannels make_channels(const Dataset& data, std::size_t step, const Channe
     if (needs.d2) ch.d2 = std::move(d.derivatives.d2);
   } else {
     // No derivative: only the smoothing the histograms applied (a copy when levels = 0).
-    ch.value = stats::smooth(data, step, base.smooth_levels, base.k);
+    ch.value = stats::smooth(data, step, estimator.smooth_levels, estimator.k);
   }
   if (needs.cov) ch.cov = cov_channel(data);
   return ch;
@@ -72,6 +73,7 @@ ChannelNeeds needs_for(const tf::Table& table, bool shading) {
       case tf::Quantity::gradmag: n.gradient = true; break;
       case tf::Quantity::d2: n.d2 = true; break;
       case tf::Quantity::cov: n.cov = true; break;
+      case tf::Quantity::time: break;  // tables are never over time (tf validate); no channel
     }
   }
   return n;

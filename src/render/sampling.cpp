@@ -17,6 +17,7 @@ const std::vector<float>* SampleChannels::channel(tf::Quantity q) const {
     case tf::Quantity::gradmag: c = &gradmag; break;
     case tf::Quantity::d2: c = &d2; break;
     case tf::Quantity::cov: c = &cov; break;
+    case tf::Quantity::time: break;  // no channel: a TF space is never over time
   }
   return c != nullptr && !c->empty() ? c : nullptr;
 }

@@ -5,8 +5,9 @@
 #include <cmath>
 #include <tuple>
 
+#include "deriv/fused_histogram.hpp"
+#include "request_rules.hpp"
 #include "volsig/error.hpp"
-#include "volsig/fused_histogram.hpp"
 #include "volsig/smoothing.hpp"
 #include "volsig/statistics.hpp"
 #include "volsig/time_stats.hpp"
@@ -18,11 +19,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-deriv::Gradient gradient_for(const Dataset& d, const std::optional<deriv::Gradient>& g) {
-  if (g) return *g;
-  return d.structured() ? deriv::Gradient::prewitt : deriv::Gradient::knn_wls;
 }
 
 // Mesh neighbourhoods and the mean edge, built once and shared by smoothing and every
@@ -105,22 +101,25 @@ HistogramResult time_histograms(const Dataset& d, const HistogramRequest& r, Mes
   HistogramResult out;
   auto t0 = Clock::now();
   std::vector<ScalarField> steps = d.steps;
-  if (r.smooth_levels > 0)
+  const int levels = r.estimator.smooth_levels;
+  if (levels > 0)
     for (std::size_t s = 0; s < steps.size(); ++s)
-      steps[s].values = std::move(smoothed(d, s, r.smooth_levels, mesh).owned);
+      steps[s].values = std::move(smoothed(d, s, levels, mesh).owned);
   out.timings.smooth = since(t0);
   t0 = Clock::now();
-  if (r.y == Measure::time) {
+  if (r.y == Quantity::time) {
     out.histogram = hist::time_histogram(steps, r.bins_x, r.range_x);
     out.dynamics = hist::classify_dynamics(out.histogram);
   } else {
     const hist::TimeStatistics ts = hist::time_statistics(steps);
     out.undefined_cov = ts.undefined;
-    if (r.x == Measure::cov) {
-      out.histogram = hist::histogram({hist::make_axis("cov", r.bins_x, r.range_x, ts.cov)}, {ts.cov});
+    if (r.x == Quantity::cov) {
+      out.histogram =
+          hist::histogram({hist::make_axis(Quantity::cov, r.bins_x, r.range_x, ts.cov)}, {ts.cov});
     } else {
-      const hist::Axis ax = hist::make_axis("mean value", r.bins_x, r.range_x, ts.mean);
-      const hist::Axis ay = hist::make_axis("cov", r.bins_y, r.range_y, ts.cov);
+      // x is value: the per-sample mean over time (METHODS.md §6).
+      const hist::Axis ax = hist::make_axis(Quantity::value, r.bins_x, r.range_x, ts.mean);
+      const hist::Axis ay = hist::make_axis(Quantity::cov, r.bins_y, r.range_y, ts.cov);
       out.histogram = hist::histogram({ax, ay}, {ts.mean, ts.cov});
     }
   }
@@ -132,38 +131,87 @@ bool percentile(const hist::RangeSpec& r) { return r.kind == hist::RangeSpec::Ki
 
 // An automatic |∇f| axis starts at 0, where the arcs have their feet: [0, max], as the
 // fused grid path builds it, so both paths give the same histogram for the same request.
-hist::Axis axis_for(Measure m, int bins, const hist::RangeSpec& range, std::span<const float> data,
+hist::Axis axis_for(Quantity q, int bins, const hist::RangeSpec& range, std::span<const float> data,
                     std::span<const std::uint8_t> excluded) {
-  if (m != Measure::gradmag || range.kind != hist::RangeSpec::Kind::automatic)
-    return hist::make_axis(measure_name(m), bins, range, data, excluded);
+  if (q != Quantity::gradmag || range.kind != hist::RangeSpec::Kind::automatic)
+    return hist::make_axis(q, bins, range, data, excluded);
   float hi = 0;
   for (std::size_t i = 0; i < data.size(); ++i)
     if ((excluded.empty() || !excluded[i]) && std::isfinite(data[i])) hi = std::max(hi, data[i]);
   const float ends[2] = {0.0f, hi};
-  return hist::make_axis(measure_name(m), bins, {}, ends);
+  return hist::make_axis(q, bins, {}, ends);
+}
+
+bool needs_d2(const HistogramRequest& r) {
+  return r.x == Quantity::d2 || r.y == Quantity::d2 || r.z == Quantity::d2;
+}
+bool needs_gradmag(const HistogramRequest& r) {
+  return r.x == Quantity::gradmag || r.y == Quantity::gradmag ||
+         r.estimator.outlier_sigmas.has_value();  // the filter works on |∇f|
+}
+
+void check_length(std::span<const float> a, std::size_t n, const char* field) {
+  if (a.size() != n)
+    throw Error("", field, "expected " + std::to_string(n) + " samples (as many as value), got " +
+                               std::to_string(a.size()));
 }
 
 }  // namespace
 
-HistogramResult compute_histogram(const Dataset& data, const HistogramRequest& r) {
-  r.validate(data);
-  MeshContext mesh(data, r.k, r.neighbourhood);
-  if (r.x == Measure::cov || r.y == Measure::cov || r.y == Measure::time)
-    return time_histograms(data, r, mesh);
+HistogramResult histogram_of_arrays(const HistogramRequest& r, std::span<const float> value,
+                                    std::span<const float> gradmag, std::span<const float> d2) {
+  detail::check_axes(r);
+  if (detail::over_time(r))
+    throw Error("", r.x == Quantity::cov ? "histogram/x" : "histogram/y",
+                "cov and time histograms need the steps of a series: use compute_histogram");
+  if (r.estimator.outlier_sigmas && !(*r.estimator.outlier_sigmas > 0))
+    throw Error("", "estimator/outlier_sigmas", "expected n > 0");
+  if (needs_gradmag(r)) check_length(gradmag, value.size(), "histogram/gradmag");
+  if (needs_d2(r)) check_length(d2, value.size(), "histogram/d2");
 
   HistogramResult out;
-  const deriv::Gradient g = gradient_for(data, r.gradient);
-  const bool need_d2 = r.x == Measure::d2 || r.y == Measure::d2 || r.z == Measure::d2;
-  const bool need_derivatives = need_d2 || r.x == Measure::gradmag || r.y == Measure::gradmag ||
-                                r.outlier_sigmas.has_value();
+  const auto t0 = Clock::now();
+  hist::OutlierMask mask;
+  if (r.estimator.outlier_sigmas) {
+    mask = hist::outlier_mask(gradmag, *r.estimator.outlier_sigmas);
+    out.outliers = mask.dropped;
+  }
+  const auto array_of = [&](Quantity q) {
+    return q == Quantity::value ? value : q == Quantity::gradmag ? gradmag : d2;
+  };
+  std::vector<hist::Axis> axes;
+  std::vector<std::span<const float>> columns;
+  const std::tuple<std::optional<Quantity>, int, const hist::RangeSpec*> specs[3] = {
+      {r.x, r.bins_x, &r.range_x}, {r.y, r.bins_y, &r.range_y}, {r.z, r.bins_z, &r.range_z}};
+  for (const auto& [q, bins, range] : specs) {
+    if (!q) continue;
+    axes.push_back(axis_for(*q, bins, *range, array_of(*q), mask.excluded));
+    columns.push_back(array_of(*q));
+  }
+  out.histogram = hist::histogram(axes, columns, mask.excluded);
+  out.timings.histogram = since(t0);
+  return out;
+}
+
+HistogramResult compute_histogram(const Dataset& data, const HistogramRequest& r) {
+  r.validate(data);
+  const EstimatorOptions& e = r.estimator;
+  MeshContext mesh(data, e.k, e.neighbourhood);
+  if (detail::over_time(r)) return time_histograms(data, r, mesh);
+
+  const deriv::Gradient g = e.gradient_for(data);
+  const bool need_d2 = needs_d2(r);
+  const bool need_derivatives = need_d2 || needs_gradmag(r);
   const std::vector<std::size_t> steps = steps_of(data, r);
 
-  // The fused one-pass path: grids, value × |∇f|, one step, nothing that needs the arrays.
-  if (data.structured() && r.allow_fused && steps.size() == 1 && r.x == Measure::value &&
-      r.y == Measure::gradmag && r.z == Measure::none && !r.outlier_sigmas &&
-      !percentile(r.range_x) && !percentile(r.range_y)) {
+  // The fused one-pass path, an optimisation with the same result (same axis rule, see
+  // axis_for): grids, value × |∇f|, one step, nothing that needs the arrays.
+  if (data.structured() && steps.size() == 1 && r.x == Quantity::value &&
+      r.y == Quantity::gradmag && !r.z && !e.outlier_sigmas && !percentile(r.range_x) &&
+      !percentile(r.range_y)) {
+    HistogramResult out;
     auto t0 = Clock::now();
-    const StepValues values = smoothed(data, steps[0], r.smooth_levels, mesh);
+    const StepValues values = smoothed(data, steps[0], e.smooth_levels, mesh);
     out.timings.smooth = since(t0);
     t0 = Clock::now();
     out.histogram = deriv::grid_value_gradient_histogram(
@@ -179,19 +227,22 @@ HistogramResult compute_histogram(const Dataset& data, const HistogramRequest& r
   // Arrays over the samples used; a single step's values are viewed, not copied.
   std::vector<float> pooled, gradmag, d2;
   StepValues single;
+  StageTimings timings;
+  std::uint64_t degenerate = 0;
   const auto take = [](std::vector<float>& to, std::vector<float>&& from) {
     if (to.empty()) to = std::move(from);
     else to.insert(to.end(), from.begin(), from.end());
   };
   for (std::size_t s : steps) {
     auto t0 = Clock::now();
-    StepValues v = smoothed(data, s, r.smooth_levels, mesh);
-    out.timings.smooth += since(t0);
+    StepValues v = smoothed(data, s, e.smooth_levels, mesh);
+    timings.smooth += since(t0);
     if (need_derivatives) {
       t0 = Clock::now();
-      deriv::Derivatives dv = derivatives_of(data, v.view, g, need_d2 ? r.second : deriv::SecondDerivative::none, mesh);
-      out.timings.derivatives += since(t0);
-      out.degenerate += dv.degenerate;
+      deriv::Derivatives dv =
+          derivatives_of(data, v.view, g, need_d2 ? e.second : deriv::SecondDerivative::none, mesh);
+      timings.derivatives += since(t0);
+      degenerate += dv.degenerate;
       take(gradmag, std::move(dv.gradmag));
       take(d2, std::move(dv.d2));
     }
@@ -199,55 +250,31 @@ HistogramResult compute_histogram(const Dataset& data, const HistogramRequest& r
     else append(pooled, v.view);
   }
   const std::span<const float> value = steps.size() == 1 ? single.view : std::span<const float>(pooled);
+  HistogramResult out = histogram_of_arrays(r, value, gradmag, d2);
+  out.timings.smooth = timings.smooth;
+  out.timings.derivatives = timings.derivatives;
+  out.degenerate = degenerate;
   if (need_derivatives) out.gradient = deriv::gradient_name(g);
-
-  auto t0 = Clock::now();
-  hist::OutlierMask mask;
-  if (r.outlier_sigmas) {
-    mask = hist::outlier_mask(gradmag, *r.outlier_sigmas);
-    out.outliers = mask.dropped;
-  }
-  const auto array_of = [&](Measure m) -> std::span<const float> {
-    if (m == Measure::value) return value;
-    return m == Measure::gradmag ? std::span<const float>(gradmag) : std::span<const float>(d2);
-  };
-  std::vector<hist::Axis> axes;
-  std::vector<std::span<const float>> columns;
-  const std::tuple<Measure, int, const hist::RangeSpec*> specs[3] = {
-      {r.x, r.bins_x, &r.range_x}, {r.y, r.bins_y, &r.range_y}, {r.z, r.bins_z, &r.range_z}};
-  for (const auto& [m, bins, range] : specs) {
-    if (m == Measure::none) continue;
-    axes.push_back(axis_for(m, bins, *range, array_of(m), mask.excluded));
-    columns.push_back(array_of(m));
-  }
-  out.histogram = hist::histogram(axes, columns, mask.excluded);
-  out.timings.histogram = since(t0);
   return out;
 }
 
 DeriveResult derive(const Dataset& data, const DeriveRequest& r) {
   if (r.time_step >= data.steps.size())
-    throw Error("", "--time", "expected a step below " + std::to_string(data.steps.size()));
-  HistogramRequest check;
-  check.y = Measure::none;
-  check.gradient = r.gradient;
-  check.second = r.second;
-  check.k = r.k;
-  check.smooth_levels = r.smooth_levels;
-  check.validate(data);
-  if (!data.structured() && r.second == deriv::SecondDerivative::laplacian)
-    throw Error("", "--d2", "laplacian needs a grid; use twice or hessian on meshes");
-  MeshContext mesh(data, r.k, r.neighbourhood);
+    throw Error("", "derive/time_step",
+                "expected a step below " + std::to_string(data.steps.size()));
+  const EstimatorOptions& e = r.estimator;
+  e.validate(data);
+  MeshContext mesh(data, e.k, e.neighbourhood);
   DeriveResult out;
   auto t0 = Clock::now();
   {
-    StepValues v = smoothed(data, r.time_step, r.smooth_levels, mesh);
+    StepValues v = smoothed(data, r.time_step, e.smooth_levels, mesh);
     out.values = v.owned.empty() ? std::vector<float>(v.view.begin(), v.view.end()) : std::move(v.owned);
   }
   out.timings.smooth = since(t0);
-  const deriv::Gradient g = gradient_for(data, r.gradient);
+  const deriv::Gradient g = e.gradient_for(data);
   t0 = Clock::now();
-  out.derivatives = derivatives_of(data, out.values, g, r.second, mesh);
+  out.derivatives = derivatives_of(data, out.values, g, e.second, mesh);
   out.timings.derivatives = since(t0);
   out.gradient = deriv::gradient_name(g);
   return out;
@@ -255,8 +282,9 @@ DeriveResult derive(const Dataset& data, const DeriveRequest& r) {
 
 std::vector<float> smooth(const Dataset& data, std::size_t step, int levels, std::size_t k) {
   if (step >= data.steps.size())
-    throw Error("", "--time", "expected a step below " + std::to_string(data.steps.size()));
-  if (levels < 0 || levels > 100) throw Error("", "--levels", "expected 0 to 100 levels");
+    throw Error("", "smooth/time_step",
+                "expected a step below " + std::to_string(data.steps.size()));
+  if (levels < 0 || levels > 100) throw Error("", "smooth/levels", "expected 0 to 100 levels");
   MeshContext mesh(data, k, deriv::NeighbourhoodKind::knn);
   StepValues v = smoothed(data, step, levels, mesh);
   return v.owned.empty() ? std::vector<float>(v.view.begin(), v.view.end()) : std::move(v.owned);

@@ -161,11 +161,11 @@ double d2_at_value(const synth::BlurredSphere& sphere, double f) {
 }
 
 hist::Histogram histogram2(std::span<const float> x, std::span<const float> y, int bins,
-                           double xmin, double xmax, const std::string& yname, double ymin,
+                           double xmin, double xmax, Quantity y_quantity, double ymin,
                            double ymax, std::span<const std::uint8_t> excluded) {
   std::vector<hist::Axis> axes(2);
-  axes[0] = hist::Axis{"value", bins, xmin, xmax};
-  axes[1] = hist::Axis{yname, bins, ymin, ymax};
+  axes[0] = hist::Axis{Quantity::value, bins, xmin, xmax};
+  axes[1] = hist::Axis{y_quantity, bins, ymin, ymax};
   return hist::histogram(axes, {x, y}, excluded);
 }
 

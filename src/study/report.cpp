@@ -330,7 +330,7 @@ std::string summary_json(const StudyResult& r) {
       jf["bins"] = json::array();
       jf["ranges"] = json::array();
       for (const auto& a : h.axes) {
-        jf["axes"].push_back(a.name);
+        jf["axes"].push_back(quantity_name(a.quantity));
         jf["bins"].push_back(a.bins);
         jf["ranges"].push_back({number(a.min), number(a.max)});
       }

@@ -66,7 +66,7 @@ inline Figure make_figure(std::string id, std::string title) {
 
 // A 2D histogram over given ranges (x: value, y: f' or f'').
 hist::Histogram histogram2(std::span<const float> x, std::span<const float> y, int bins,
-                           double xmin, double xmax, const std::string& yname, double ymin,
+                           double xmin, double xmax, Quantity y_quantity, double ymin,
                            double ymax, std::span<const std::uint8_t> excluded = {});
 std::uint64_t nonempty_bins(const hist::Histogram& h);
 

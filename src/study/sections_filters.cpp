@@ -70,14 +70,14 @@ void smooth_subject(Section& s, const Context& ctx, const Dataset& d, const std:
     done = level;
     const std::vector<float> g = gradmag(d, v, nb ? &*nb : nullptr);
     if (level == 0 && !sphere_axes) {
-      const hist::Axis va = hist::make_axis("value", 2, {}, v);
+      const hist::Axis va = hist::make_axis(Quantity::value, 2, {}, v);
       vmin = va.min;
       vmax = va.max;
-      gmax = hist::make_axis("gradmag", 2, {hist::RangeSpec::Kind::percentile, 0, 99.9}, g).max;
+      gmax = hist::make_axis(Quantity::gradmag, 2, {hist::RangeSpec::Kind::percentile, 0, 99.9}, g).max;
     }
     const std::string tag = subject + "_L" + std::to_string(level);
     Figure f = make_figure("s8_" + tag, label + ", smoothing level " + std::to_string(level));
-    f.histogram = histogram2(v, g, ctx.bins, vmin, vmax, "gradmag", 0, gmax);
+    f.histogram = histogram2(v, g, ctx.bins, vmin, vmax, Quantity::gradmag, 0, gmax);
     const double nonempty = static_cast<double>(nonempty_bins(f.histogram));
     const double gap = detected_arc_gap_fraction(f.histogram, std::max(1, ctx.bins / 64));
     f.caption = label + " after " + std::to_string(level) + " smoothing passes; " +
@@ -103,13 +103,14 @@ void filter_subject(Section& s, const Context& ctx, const Dataset& d, const std:
   // The sphere's values stay on [0, 1] (the spikes count as out of range); real data
   // uses its own range.
   const hist::Axis va =
-      unit_values ? hist::Axis{"value", ctx.bins, 0, 1} : hist::make_axis("value", ctx.bins, {}, v);
+      unit_values ? hist::Axis{Quantity::value, ctx.bins, 0, 1}
+                  : hist::make_axis(Quantity::value, ctx.bins, {}, v);
   for (const bool after : {false, true}) {
     const std::span<const std::uint8_t> ex =
         after ? std::span<const std::uint8_t>(mask.excluded) : std::span<const std::uint8_t>();
     // Automatic |∇f| range: before the filter the outliers stretch it and squash the arc
     // into the lowest rows, which is what the filter is for (METHODS.md §4).
-    std::vector<hist::Axis> axes{va, hist::make_axis("gradmag", ctx.bins, {}, g, ex)};
+    std::vector<hist::Axis> axes{va, hist::make_axis(Quantity::gradmag, ctx.bins, {}, g, ex)};
     Figure f =
         make_figure("s9_" + subject + (after ? "_after" : "_before"),
                     label + (after ? ", after the outlier filter" : ", before the outlier filter"));

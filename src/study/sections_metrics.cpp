@@ -20,9 +20,11 @@ std::vector<float> finite_floats(const std::vector<double>& v) {
   return out;
 }
 
-hist::Histogram hist1(const std::string& name, std::span<const float> v, double lo, double hi) {
+// The distribution of a metric (or of a difference): the axis holds its values, the
+// figure's title says what they are.
+hist::Histogram hist1(std::span<const float> v, double lo, double hi) {
   if (!(hi > lo)) hi = lo + 1;
-  return hist::histogram({hist::Axis{name, 128, lo, hi}}, {v});
+  return hist::histogram({hist::Axis{Quantity::value, 128, lo, hi}}, {v});
 }
 
 // (|∇f| a − |∇f| b) per sample, over the samples both methods were measured on.
@@ -37,7 +39,7 @@ void add_difference(Section& s, const std::vector<MethodSamples>& samples, const
   std::vector<float> d(fa->gradmag.size());
   for (std::size_t i = 0; i < d.size(); ++i) d[i] = fa->gradmag[i] - fb->gradmag[i];
   Figure f = make_figure("s7_" + kind + "_" + a + "_minus_" + b, "|∇f| " + a + " − |∇f| " + b);
-  f.histogram = hist::histogram({hist::make_axis("difference", 128, {}, d)}, {d});
+  f.histogram = hist::histogram({hist::make_axis(Quantity::value, 128, {}, d)}, {d});
   f.caption = "Per-sample difference of the two magnitudes on the " + kind + " (" +
               std::to_string(d.size()) + " samples).";
   s.figures.push_back(std::move(f));
@@ -95,7 +97,7 @@ Section section_metrics(const Context& ctx, const Reconstruction& grid,
         const std::vector<float> v = finite_floats(*x.v);
         Figure f =
             make_figure("s7_" + m->method + "_" + x.id, std::string(x.label) + ", " + m->method);
-        f.histogram = hist1(x.id, v, x.lo, x.hi);
+        f.histogram = hist1(v, x.lo, x.hi);
         f.caption = std::string(x.label) + " per sample (" + m->data_kind + ", " +
                     std::to_string(v.size()) + " samples where defined).";
         s.figures.push_back(std::move(f));

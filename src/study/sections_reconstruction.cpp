@@ -38,8 +38,8 @@ struct Builder {
 
   void gradient(const std::string& method, const deriv::Derivatives& d) {
     Figure f = make_figure(prefix + "_" + method + "_gradmag", method + ": value × |∇f|");
-    f.histogram = histogram2(values, d.gradmag, ctx.bins, ranges.vmin, ranges.vmax, "gradmag", 0,
-                             ranges.gmax);
+    f.histogram = histogram2(values, d.gradmag, ctx.bins, ranges.vmin, ranges.vmax,
+                             Quantity::gradmag, 0, ranges.gmax);
     const double detected = detected_arc_gap_fraction(f.histogram, std::max(1, ctx.bins / 64));
     const auto nonempty = static_cast<double>(nonempty_bins(f.histogram));
     r.section.values.push_back({"nonempty_bins_" + method, "non-empty bins, " + method, nonempty});
@@ -85,7 +85,8 @@ struct Builder {
     Figure f = make_figure(prefix + "_" + method + "_" + d2name + "_d2",
                            method + " / " + d2name + ": value × f''");
     f.histogram =
-        histogram2(values, d2, ctx.bins, ranges.vmin, ranges.vmax, "d2", -ranges.dmax, ranges.dmax);
+        histogram2(values, d2, ctx.bins, ranges.vmin, ranges.vmax, Quantity::d2, -ranges.dmax,
+                   ranges.dmax);
     f.caption = "f'' by " + d2name + " (gradient " + method + ") on the " + kind + ".";
     r.section.figures.push_back(std::move(f));
     if (!sphere) return;
@@ -127,14 +128,14 @@ void analytic_shell(Builder& b, const synth::BlurredSphere& sphere, const std::v
 // so the histograms of all methods share axes.
 Ranges data_ranges(std::span<const float> values, const deriv::Derivatives& d) {
   Ranges rg;
-  const hist::Axis v = hist::make_axis("value", 2, {}, values);
+  const hist::Axis v = hist::make_axis(Quantity::value, 2, {}, values);
   rg.vmin = v.min;
   rg.vmax = v.max;
   rg.gmax =
-      hist::make_axis("gradmag", 2, {hist::RangeSpec::Kind::percentile, 0, 99.9}, d.gradmag).max;
+      hist::make_axis(Quantity::gradmag, 2, {hist::RangeSpec::Kind::percentile, 0, 99.9}, d.gradmag).max;
   std::vector<float> ad2(d.d2.size());
   for (std::size_t i = 0; i < ad2.size(); ++i) ad2[i] = std::abs(d.d2[i]);
-  rg.dmax = hist::make_axis("d2", 2, {hist::RangeSpec::Kind::percentile, 0, 99.5}, ad2).max;
+  rg.dmax = hist::make_axis(Quantity::d2, 2, {hist::RangeSpec::Kind::percentile, 0, 99.5}, ad2).max;
   if (!(rg.gmax > 0)) rg.gmax = 1;
   if (!(rg.dmax > 0)) rg.dmax = 1;
   return rg;

@@ -47,7 +47,7 @@ void add_set(Section& s, const Context& ctx, const synth::BlurredSphere& sphere,
   Figure fg = make_figure(
       s.id == "width" ? "s4_" + tag : "s" + std::to_string(s.number) + "_" + tag + "_gradmag",
       what + ": value × f'");
-  fg.histogram = histogram2(a.value, a.gradmag, ctx.bins, 0, 1, "gradmag", 0, gmax);
+  fg.histogram = histogram2(a.value, a.gradmag, ctx.bins, 0, 1, Quantity::gradmag, 0, gmax);
   const double gap =
       gap_fraction(fg.histogram, [&](double f) { return sphere.gradient_magnitude_at_value(f); });
   fg.caption = std::to_string(points.size()) + " samples, analytic values; gap fraction " +
@@ -58,7 +58,7 @@ void add_set(Section& s, const Context& ctx, const synth::BlurredSphere& sphere,
   const double dmax = 1.05 * max_d2(sphere.width);
   Figure fd =
       make_figure("s" + std::to_string(s.number) + "_" + tag + "_d2", what + ": value × f''");
-  fd.histogram = histogram2(a.value, a.d2, ctx.bins, 0, 1, "d2", -dmax, dmax);
+  fd.histogram = histogram2(a.value, a.d2, ctx.bins, 0, 1, Quantity::d2, -dmax, dmax);
   const double gap2 = gap_fraction(fd.histogram, [&](double f) { return d2_at_value(sphere, f); });
   fd.caption = std::to_string(points.size()) + " samples, analytic values; gap fraction " +
                fmt("%.4f", gap2) + ".";

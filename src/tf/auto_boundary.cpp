@@ -26,11 +26,12 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // p(v, g) = −σ² h(v)/g is then ≈ 0 for every g.
 
 void check_volume(const hist::Histogram& v) {
-  static constexpr const char* kNames[3] = {"value", "gradmag", "d2"};
+  static constexpr Quantity kAxes[3] = {Quantity::value, Quantity::gradmag, Quantity::d2};
   std::string got;
-  for (const hist::Axis& a : v.axes) got += (got.empty() ? "" : " × ") + a.name;
+  for (const hist::Axis& a : v.axes)
+    got += (got.empty() ? "" : " × ") + std::string(quantity_name(a.quantity));
   bool ok = v.axes.size() == 3;
-  for (std::size_t i = 0; ok && i < 3; ++i) ok = v.axes[i].name == kNames[i] && v.axes[i].bins > 0;
+  for (std::size_t i = 0; ok && i < 3; ++i) ok = v.axes[i].quantity == kAxes[i] && v.axes[i].bins > 0;
   if (!ok)
     throw Error("", "histogram",
                 "the boundary TF needs the histogram volume value × gradmag × d2, got " +
@@ -46,9 +47,9 @@ void check_volume(const hist::Histogram& v) {
 stats::HistogramRequest histogram_volume_request(int bins_value, int bins_gradmag, int bins_d2,
                                                  const stats::HistogramRequest& base) {
   stats::HistogramRequest r = base;
-  r.x = stats::Measure::value;
-  r.y = stats::Measure::gradmag;
-  r.z = stats::Measure::d2;
+  r.x = Quantity::value;
+  r.y = Quantity::gradmag;
+  r.z = Quantity::d2;
   r.bins_x = bins_value;
   r.bins_y = bins_gradmag;
   r.bins_z = bins_d2;

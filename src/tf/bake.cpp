@@ -269,18 +269,19 @@ const hist::Histogram& Baker::histogram_for(const Space& s, const Asker& asker) 
     const SpaceAxis& want = s.axes[a];
     const hist::Axis& got = h.axes[a];
     const std::string axis = "axis " + std::to_string(a) + " ";
-    if (got.name != quantity_name(want.quantity))
+    const std::string got_name = quantity_name(got.quantity);
+    if (got.quantity != want.quantity)
       throw Error("", field,
-                  axis + "is '" + got.name + "'; the space wants '" + quantity_name(want.quantity) +
+                  axis + "is '" + got_name + "'; the space wants '" + quantity_name(want.quantity) +
                       "'");
     if (got.bins != want.bins)
       throw Error("", field,
-                  axis + "(" + got.name + ") has " + std::to_string(got.bins) +
+                  axis + "(" + got_name + ") has " + std::to_string(got.bins) +
                       " bins; the space has " + std::to_string(want.bins));
     const double span = std::abs(want.max - want.min);
     if (!close(got.min, want.min, span) || !close(got.max, want.max, span))
       throw Error("", field,
-                  axis + "(" + got.name + ") covers [" + std::to_string(got.min) + ", " +
+                  axis + "(" + got_name + ") covers [" + std::to_string(got.min) + ", " +
                       std::to_string(got.max) + "]; the space covers [" +
                       std::to_string(want.min) + ", " + std::to_string(want.max) + "]");
     n *= static_cast<std::size_t>(got.bins);

@@ -24,8 +24,10 @@ namespace {
 
 constexpr const char* kSchema = "volsig-tf";
 
-// Names for the "expected one of …" messages, from the enums' own name functions.
+// Names for the "expected one of …" messages, from the enums' own name functions. The TF
+// quantities are the first four (a space is never over time).
 constexpr int kQuantities = 4, kShapes = 4, kOperators = 6, kCurveKinds = 4;
+static_assert(kQuantities == static_cast<int>(Quantity::time), "time is the last Quantity");
 
 template <typename E, typename F>
 std::string choices(int n, F name) {
@@ -153,7 +155,7 @@ Space space_from_json(const json& j, const std::string& path) {
     a.only({"quantity", "min", "max", "bins"});
     const std::string q = a.string("quantity");
     const auto quantity = parse_quantity(q);
-    if (!quantity)
+    if (!quantity || *quantity == Quantity::time)
       throw Error(
           {}, a.at("quantity"),
           "unknown quantity '" + q + "' (" + choices<Quantity>(kQuantities, quantity_name) + ")");

@@ -47,9 +47,10 @@ void check_over(const Space& space, const hist::Histogram* over) {
   bool same = over->axes.size() == space.axes.size();
   for (std::size_t i = 0; i < space.axes.size(); ++i) {
     want += (i ? " × " : "") + std::string(quantity_name(space.axes[i].quantity));
-    same = same && over->axes[i].name == quantity_name(space.axes[i].quantity);
+    same = same && over->axes[i].quantity == space.axes[i].quantity;
   }
-  for (std::size_t i = 0; i < over->axes.size(); ++i) got += (i ? " × " : "") + over->axes[i].name;
+  for (std::size_t i = 0; i < over->axes.size(); ++i)
+    got += (i ? " × " : "") + std::string(quantity_name(over->axes[i].quantity));
   if (!same)
     throw Error("", "histogram", "histogram is " + (got.empty() ? "empty" : got) +
                                      ", TF is over " + want);
@@ -160,7 +161,7 @@ hist::Histogram empty_over(const Space& space) {
   hist::Histogram h;
   std::size_t n = 1;
   for (const SpaceAxis& a : space.axes) {
-    h.axes.push_back({.name = quantity_name(a.quantity), .bins = a.bins, .min = a.min, .max = a.max});
+    h.axes.push_back({.quantity = a.quantity, .bins = a.bins, .min = a.min, .max = a.max});
     n *= static_cast<std::size_t>(a.bins);
   }
   h.counts.assign(n, 0);

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
-// Histogram quantities and TF spaces by name (METHODS.md §5, §7). One table maps each
-// quantity to its name; the five space kinds are the ones the histograms can produce.
+// TF spaces by name (METHODS.md §5, §7): the five space kinds are the ones the histograms
+// can produce (the quantity names are volsig/quantity.hpp's).
 #include <array>
 #include <string>
 
@@ -9,17 +9,6 @@
 namespace volsig::tf {
 
 namespace {
-
-struct QuantityName {
-  Quantity q;
-  const char* name;
-};
-constexpr std::array<QuantityName, 4> kQuantities{{
-    {Quantity::value, "value"},
-    {Quantity::gradmag, "gradmag"},
-    {Quantity::d2, "d2"},
-    {Quantity::cov, "cov"},
-}};
 
 // The space kinds a histogram can have: value first, then its companions.
 const std::array<std::vector<Quantity>, 5>& space_kinds() {
@@ -43,18 +32,6 @@ std::string join_kind(const std::vector<Quantity>& qs) {
 }
 
 }  // namespace
-
-const char* quantity_name(Quantity q) {
-  for (const auto& e : kQuantities)
-    if (e.q == q) return e.name;
-  return "?";
-}
-
-std::optional<Quantity> parse_quantity(std::string_view name) {
-  for (const auto& e : kQuantities)
-    if (name == e.name) return e.q;
-  return std::nullopt;
-}
 
 std::string Space::kind() const {
   std::vector<Quantity> qs;

@@ -1,21 +1,12 @@
 // SPDX-License-Identifier: MIT
 // Histograms over TF spaces: a TF space is a histogram request with given ranges.
 #include <algorithm>
+#include <optional>
 
 #include "volsig/error.hpp"
 #include "volsig/tf_histogram.hpp"
 
 namespace volsig::tf {
-
-stats::Measure measure_of(Quantity q) {
-  switch (q) {
-    case Quantity::value: return stats::Measure::value;
-    case Quantity::gradmag: return stats::Measure::gradmag;
-    case Quantity::d2: return stats::Measure::d2;
-    case Quantity::cov: return stats::Measure::cov;
-  }
-  throw std::logic_error("measure_of: unknown quantity");
-}
 
 namespace {
 
@@ -25,9 +16,9 @@ stats::HistogramRequest request_for(const std::vector<Quantity>& quantities,
   if (quantities.empty() || quantities.size() > 3 || bins.size() != quantities.size())
     throw std::logic_error("request_for: quantities and bins differ");
   stats::HistogramRequest r = base;
-  r.x = measure_of(quantities[0]);
-  r.y = quantities.size() > 1 ? measure_of(quantities[1]) : stats::Measure::none;
-  r.z = quantities.size() > 2 ? measure_of(quantities[2]) : stats::Measure::none;
+  r.x = quantities[0];
+  r.y = quantities.size() > 1 ? std::optional(quantities[1]) : std::nullopt;
+  r.z = quantities.size() > 2 ? std::optional(quantities[2]) : std::nullopt;
   r.bins_x = bins[0];
   if (quantities.size() > 1) r.bins_y = bins[1];
   if (quantities.size() > 2) r.bins_z = bins[2];

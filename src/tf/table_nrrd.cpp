@@ -133,7 +133,7 @@ std::vector<SpaceAxis> table_axes(const Nrrd* n, const std::string& file) {
     const std::string which = "axis " + std::to_string(a);
     const char* label = ax.label != nullptr ? ax.label : "";
     const auto q = parse_quantity(label);
-    if (!q)
+    if (!q || *q == Quantity::time)
       throw Error(file, "labels",
                   which + ": expected a quantity (value, gradmag, d2, cov), got \"" + label + "\"");
     if (!std::isfinite(ax.min)) throw Error(file, "axis mins", which + " has no finite min");

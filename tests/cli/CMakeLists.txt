@@ -10,8 +10,12 @@ volsig_add_test(volsig_cli_tests LIBS volsig nlohmann_json::nlohmann_json SOURCE
   test_hist_shared_data.cpp
   test_tf_cmd.cpp
   test_render_cmd.cpp
+  test_field_flags.cpp
+  ${PROJECT_SOURCE_DIR}/apps/volsig/field_flags.cpp
 )
 add_dependencies(volsig_cli_tests volsig_cli)
+# The field → flag table is part of the command (apps/volsig), tested here directly.
+target_include_directories(volsig_cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps/volsig)
 
 # The study report writer on constructed results, and `volsig study` itself. The quick
 # study runs once, as the CTest fixture StudyCmd.quick_run; the StudyCmd.* checks read

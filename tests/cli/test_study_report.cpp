@@ -26,7 +26,7 @@ hist::Histogram arc_histogram(int n) {
   }
   x.push_back(std::numeric_limits<float>::quiet_NaN());  // one non-finite sample
   y.push_back(0.5f);
-  const std::vector<hist::Axis> axes{{"value", 64, 0.0, 1.0}, {"gradmag", 48, 0.0, 1.0}};
+  const std::vector<hist::Axis> axes{{Quantity::value, 64, 0.0, 1.0}, {Quantity::gradmag, 48, 0.0, 1.0}};
   return hist::histogram(axes, {x, y});
 }
 

@@ -10,3 +10,5 @@ volsig_add_test(volsig_deriv_tests LIBS volsig_deriv volsig_synth SOURCES
   test_mesh_smoothing.cpp
 )
 target_link_libraries(volsig_deriv_tests PRIVATE volsig_io)
+# The fused histogram's header is private to the library.
+target_include_directories(volsig_deriv_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/deriv)

@@ -8,9 +8,9 @@
 #include <limits>
 
 #include "deriv/grid_fields.hpp"
+#include "fused_histogram.hpp"  // private to volsig_deriv (tests/deriv/CMakeLists.txt)
 #include "support/test_support.hpp"
 #include "volsig/error.hpp"
-#include "volsig/fused_histogram.hpp"
 #include "volsig/synth.hpp"
 
 namespace volsig::test {
@@ -102,7 +102,7 @@ TEST(FusedHistogram, MatchesNonFusedPathOnBackgroundWithMaskAndCutRanges) {
 // rule must agree with hist::histogram's double one everywhere.
 TEST(FusedHistogram, BinEdgesAgreeWithTheHistogramRule) {
   const auto g = make_grid({64, 3, 3}, {1, 1, 1});
-  const hist::Axis ax{.name = "value", .bins = 10, .min = -0.3, .max = 0.7};
+  const hist::Axis ax{.quantity = Quantity::value, .bins = 10, .min = -0.3, .max = 0.7};
   std::vector<float> v(g.node_count());
   for (std::size_t n = 0; n < v.size(); ++n) {
     const int b = static_cast<int>(n % 11);
@@ -125,8 +125,8 @@ TEST(FusedHistogram, AutomaticGradmagRangeIsZeroToMax) {
   const auto d = deriv::grid_derivatives(g, v, {.second = deriv::SecondDerivative::none});
   EXPECT_EQ(h.axes[1].min, 0.0);
   EXPECT_EQ(h.axes[1].max, double(*std::max_element(d.gradmag.begin(), d.gradmag.end())));
-  EXPECT_EQ(h.axes[0].name, "value");
-  EXPECT_EQ(h.axes[1].name, "gradmag");
+  EXPECT_EQ(h.axes[0].quantity, Quantity::value);
+  EXPECT_EQ(h.axes[1].quantity, Quantity::gradmag);
   // A constant field: |∇f| = 0 everywhere, the range is widened like make_axis does.
   const auto c = deriv::grid_value_gradient_histogram(g, std::vector<float>(v.size(), 2.0f), {});
   EXPECT_EQ(c.axes[1].min, -0.5);

@@ -87,7 +87,7 @@ TEST(Histogram, OneDMatchesNumpyBinForBin) {
   for (const auto& [data, bins] : std::vector<std::pair<std::vector<float>*, int>>{
            {&v, 256}, {&v, 1}, {&v, 1000}, {&q, 100}, {&q, 255}, {&q, 7}, {&q, 155}, {&q, 201},
            {&q, 215}}) {
-    const Axis a = make_axis("value", bins, {}, *data);
+    const Axis a = make_axis(Quantity::value, bins, {}, *data);
     const Histogram h = histogram({a}, {*data});
     EXPECT_EQ(h.counts, numpy_counts({a}, {*data})) << bins << " bins";
     EXPECT_EQ(h.out_of_range, 0u);
@@ -105,8 +105,8 @@ TEST(Histogram, TwoDMatchesNumpyBinForBin) {
     if (i % 2 == 0) cols[0][i] = static_cast<float>(i % 256);  // 8-bit values, as above
   }
   for (const auto& [nx, ny] : std::vector<std::pair<int, int>>{{256, 256}, {512, 512}, {215, 256}}) {
-    const std::vector<Axis> axes{make_axis("value", nx, parse_range("0:255", "r"), cols[0]),
-                                 make_axis("gradmag", ny, parse_range("-0.5:2.5", "r"), cols[1])};
+    const std::vector<Axis> axes{make_axis(Quantity::value, nx, parse_range("0:255", "r"), cols[0]),
+                                 make_axis(Quantity::gradmag, ny, parse_range("-0.5:2.5", "r"), cols[1])};
     const Histogram h = histogram(axes, spans(cols));
     EXPECT_EQ(h.counts, numpy_counts(axes, cols)) << nx << "x" << ny;
     EXPECT_GT(h.out_of_range, 0u);  // the given y range cuts samples off
@@ -120,9 +120,9 @@ TEST(Histogram, ThreeDMatchesNumpyWithOutOfRange) {
   std::vector<std::vector<float>> cols(3, std::vector<float>(100000));
   for (auto& c : cols)
     for (auto& x : c) x = g(rng);
-  const std::vector<Axis> axes{Axis{.name = "value", .bins = 16, .min = -2, .max = 2},
-                               Axis{.name = "gradmag", .bins = 8, .min = -1, .max = 3},
-                               Axis{.name = "d2", .bins = 4, .min = -1.5, .max = 1.5}};
+  const std::vector<Axis> axes{Axis{.quantity = Quantity::value, .bins = 16, .min = -2, .max = 2},
+                               Axis{.quantity = Quantity::gradmag, .bins = 8, .min = -1, .max = 3},
+                               Axis{.quantity = Quantity::d2, .bins = 4, .min = -1.5, .max = 1.5}};
   const Histogram h = histogram(axes, spans(cols));
   EXPECT_EQ(h.counts, numpy_counts(axes, cols));
   expect_invariant(h, 100000);
@@ -131,15 +131,15 @@ TEST(Histogram, ThreeDMatchesNumpyWithOutOfRange) {
 
 TEST(Histogram, MaxFallsInLastBin) {
   const std::vector<float> v{0.0f, 0.5f, 1.0f, 1.0f};
-  const Histogram h = histogram({Axis{.name = "v", .bins = 2, .min = 0, .max = 1}}, {v});
+  const Histogram h = histogram({Axis{.quantity = Quantity::value, .bins = 2, .min = 0, .max = 1}}, {v});
   EXPECT_EQ(h.counts, (std::vector<std::uint64_t>{1, 3}));
-  const Axis a = make_axis("v", 5, {}, v);
+  const Axis a = make_axis(Quantity::value, 5, {}, v);
   EXPECT_EQ(histogram({a}, {v}).at(4), 2u);
 }
 
 TEST(Histogram, OutsideGivenRangeCountedNotClamped) {
   const std::vector<float> v{-0.1f, 0.2f, 1.0000001f, 0.7f, 5.0f};
-  const Histogram h = histogram({Axis{.name = "v", .bins = 2, .min = 0, .max = 1}}, {v});
+  const Histogram h = histogram({Axis{.quantity = Quantity::value, .bins = 2, .min = 0, .max = 1}}, {v});
   EXPECT_EQ(h.counts, (std::vector<std::uint64_t>{1, 1}));
   EXPECT_EQ(h.out_of_range, 3u);
   expect_invariant(h, v.size());
@@ -150,7 +150,8 @@ TEST(Histogram, NonfiniteAndExcludedCounted) {
   const std::vector<std::vector<float>> cols{{0.1f, inf, 0.5f, 0.9f, nan, 0.2f, 2.0f},
                                              {0.1f, 0.5f, nan, 0.9f, 0.3f, 0.2f, 0.5f}};
   const std::vector<std::uint8_t> mask{0, 0, 0, 0, 1, 1, 0};
-  const std::vector<Axis> axes{Axis{.name = "x", .bins = 2}, Axis{.name = "y", .bins = 2}};
+  const std::vector<Axis> axes{Axis{.quantity = Quantity::value, .bins = 2},
+                               Axis{.quantity = Quantity::gradmag, .bins = 2}};
   const Histogram h = histogram(axes, spans(cols), mask);
   EXPECT_EQ(h.nonfinite, 2u);     // samples 1 and 2 (sample 4 is masked first)
   EXPECT_EQ(h.excluded, 2u);      // samples 4 and 5
@@ -172,8 +173,8 @@ TEST(Histogram, IndependentOfThreadCount) {
     mask[i] = (i % 97 == 0);
     if (i % 1001 == 0) cols[1][i] = std::nanf("");
   }
-  const std::vector<Axis> axes{make_axis("value", 512, {}, cols[0]),
-                               Axis{.name = "gradmag", .bins = 512, .min = -2, .max = 2}};
+  const std::vector<Axis> axes{make_axis(Quantity::value, 512, {}, cols[0]),
+                               Axis{.quantity = Quantity::gradmag, .bins = 512, .min = -2, .max = 2}};
   const auto run2 = [&] { return histogram(axes, {cols[0], cols[1]}, mask); };
   Histogram one;
   {
@@ -196,9 +197,9 @@ TEST(Histogram, IndependentOfThreadCount) {
   expect_invariant(one, n);
   // A large 3D histogram takes the shared-array path (local copies would not fit the
   // memory budget with eight chunks): still exact and identical.
-  const std::vector<Axis> big{Axis{.name = "x", .bins = 1024, .min = -3, .max = 3},
-                              Axis{.name = "y", .bins = 1024, .min = -3, .max = 3},
-                              Axis{.name = "z", .bins = 16, .min = -3, .max = 3}};
+  const std::vector<Axis> big{Axis{.quantity = Quantity::value, .bins = 1024, .min = -3, .max = 3},
+                              Axis{.quantity = Quantity::gradmag, .bins = 1024, .min = -3, .max = 3},
+                              Axis{.quantity = Quantity::d2, .bins = 16, .min = -3, .max = 3}};
   const std::vector<std::span<const float>> c3{cols[0], cols[1], cols[2]};
   Histogram b1, b8;
   {
@@ -213,14 +214,14 @@ TEST(Histogram, IndependentOfThreadCount) {
 
 TEST(Histogram, RejectsBadInput) {
   const std::vector<float> v{0, 1}, w{0};
-  const Axis a{.name = "x", .bins = 4};
+  const Axis a{.quantity = Quantity::value, .bins = 4};
   EXPECT_THROW(histogram({}, {}), Error);
   EXPECT_THROW(histogram({a, a, a, a}, {v, v, v, v}), Error);
   EXPECT_THROW(histogram({a, a}, {v}), Error);
   EXPECT_THROW(histogram({a, a}, {v, w}), Error);
   EXPECT_THROW(histogram({a}, {v}, std::vector<std::uint8_t>{0}), Error);
-  EXPECT_THROW(histogram({Axis{.name = "x", .bins = 0}}, {v}), Error);
-  EXPECT_THROW(histogram({Axis{.name = "x", .bins = 2, .min = 1, .max = 1}}, {v}), Error);
+  EXPECT_THROW(histogram({Axis{.quantity = Quantity::value, .bins = 0}}, {v}), Error);
+  EXPECT_THROW(histogram({Axis{.quantity = Quantity::value, .bins = 2, .min = 1, .max = 1}}, {v}), Error);
   const Histogram h = histogram({a}, {v});
   EXPECT_THROW(h.at(4), Error);
   EXPECT_THROW(h.at(0, 1), Error);
@@ -229,7 +230,7 @@ TEST(Histogram, RejectsBadInput) {
 
 TEST(Histogram, EmptyInputGivesEmptyCounts) {
   const std::vector<float> v;
-  const Histogram h = histogram({Axis{.name = "x", .bins = 3}}, {v});
+  const Histogram h = histogram({Axis{.quantity = Quantity::value, .bins = 3}}, {v});
   EXPECT_EQ(h.counts, (std::vector<std::uint64_t>{0, 0, 0}));
   EXPECT_EQ(h.max_count(), 0u);
   expect_invariant(h, 0);

@@ -54,7 +54,7 @@ TEST(Outlier, PlantedFarOutliersDroppedExactly) {
   for (std::size_t i = 0; i < v.size(); ++i)
     EXPECT_EQ(m.excluded[i] != 0, std::find(planted.begin(), planted.end(), i) != planted.end()) << i;
   // The mask removes exactly those from a histogram.
-  const Axis a = make_axis("gradmag", 64, {}, v, m.excluded);
+  const Axis a = make_axis(Quantity::gradmag, 64, {}, v, m.excluded);
   EXPECT_LE(a.max, 1.0);
   const Histogram h = histogram({a}, {v}, m.excluded);
   EXPECT_EQ(h.excluded, planted.size());

@@ -53,48 +53,48 @@ TEST(Range, AutomaticIgnoresNonfiniteAndExcluded) {
   const float inf = std::numeric_limits<float>::infinity();
   const std::vector<float> v{3, std::nanf(""), -2, inf, 7, -inf, 100};
   const std::vector<std::uint8_t> mask{0, 0, 0, 0, 0, 0, 1};
-  const Axis a = make_axis("value", 10, {}, v, mask);
+  const Axis a = make_axis(Quantity::value, 10, {}, v, mask);
   EXPECT_EQ(a.min, -2);
   EXPECT_EQ(a.max, 7);
-  EXPECT_EQ(make_axis("value", 10, {}, v).max, 100);
-  EXPECT_EQ(a.name, "value");
+  EXPECT_EQ(make_axis(Quantity::value, 10, {}, v).max, 100);
+  EXPECT_EQ(a.quantity, Quantity::value);
   EXPECT_EQ(a.bins, 10);
 }
 
 TEST(Range, DegenerateRangeWidened) {
   const std::vector<float> v(50, 3.0f);
-  const Axis a = make_axis("value", 4, {}, v);
+  const Axis a = make_axis(Quantity::value, 4, {}, v);
   EXPECT_EQ(a.min, 2.5);
   EXPECT_EQ(a.max, 3.5);
   EXPECT_GE(a.bin(3.0), 0);
-  const Axis p = make_axis("value", 4, parse_range("p10:p90", "r"), v);
+  const Axis p = make_axis(Quantity::value, 4, parse_range("p10:p90", "r"), v);
   EXPECT_EQ(p.min, 2.5);
   EXPECT_EQ(p.max, 3.5);
-  const Axis none = make_axis("value", 4, {}, std::vector<float>{std::nanf("")});
+  const Axis none = make_axis(Quantity::value, 4, {}, std::vector<float>{std::nanf("")});
   EXPECT_EQ(none.min, -0.5);
   EXPECT_EQ(none.max, 0.5);
 }
 
 TEST(Range, GivenRangeAsIsAndValidated) {
   const std::vector<float> v{0, 1000};
-  const Axis a = make_axis("gradmag", 8, parse_range("0.25:0.75", "r"), v);
+  const Axis a = make_axis(Quantity::gradmag, 8, parse_range("0.25:0.75", "r"), v);
   EXPECT_EQ(a.min, 0.25);
   EXPECT_EQ(a.max, 0.75);
-  EXPECT_THROW(make_axis("x", 8, {.kind = Kind::given, .a = 2, .b = 1}, v), Error);
-  EXPECT_THROW(make_axis("x", 8, {.kind = Kind::percentile, .a = -5, .b = 50}, v), Error);
+  EXPECT_THROW(make_axis(Quantity::value, 8, {.kind = Kind::given, .a = 2, .b = 1}, v), Error);
+  EXPECT_THROW(make_axis(Quantity::value, 8, {.kind = Kind::percentile, .a = -5, .b = 50}, v), Error);
 }
 
 TEST(Range, BinsValidated) {
   const std::vector<float> v{0, 1};
-  EXPECT_THROW(make_axis("x", 0, {}, v), Error);
-  EXPECT_THROW(make_axis("x", kMaxBins + 1, {}, v), Error);
-  EXPECT_EQ(make_axis("x", 1, {}, v).bins, 1);
-  EXPECT_EQ(make_axis("x", kMaxBins, {}, v).bins, kMaxBins);
-  EXPECT_THROW(make_axis("x", 4, {}, v, std::vector<std::uint8_t>{0}), Error);
+  EXPECT_THROW(make_axis(Quantity::value, 0, {}, v), Error);
+  EXPECT_THROW(make_axis(Quantity::value, kMaxBins + 1, {}, v), Error);
+  EXPECT_EQ(make_axis(Quantity::value, 1, {}, v).bins, 1);
+  EXPECT_EQ(make_axis(Quantity::value, kMaxBins, {}, v).bins, kMaxBins);
+  EXPECT_THROW(make_axis(Quantity::value, 4, {}, v, std::vector<std::uint8_t>{0}), Error);
 }
 
 TEST(Range, BinRuleClosedLastBin) {
-  const Axis a{.name = "v", .bins = 4, .min = 0, .max = 1};
+  const Axis a{.quantity = Quantity::value, .bins = 4, .min = 0, .max = 1};
   EXPECT_EQ(a.bin(0.0), 0);
   EXPECT_EQ(a.bin(0.2499), 0);
   EXPECT_EQ(a.bin(0.25), 1);  // left edges belong to their bin
@@ -135,7 +135,7 @@ TEST(Range, PercentilesMatchNumpy) {
     for (const auto& [lo, hi] : pairs) {
       double want_lo = 0, want_hi = 0;
       in >> want_lo >> want_hi;
-      const Axis a = make_axis("v", 16, {.kind = Kind::percentile, .a = lo, .b = hi}, v);
+      const Axis a = make_axis(Quantity::value, 16, {.kind = Kind::percentile, .a = lo, .b = hi}, v);
       if (want_lo == want_hi) {  // widened: a band of equal values
         EXPECT_DOUBLE_EQ(a.min, want_lo - 0.5);
         EXPECT_DOUBLE_EQ(a.max, want_hi + 0.5);

@@ -55,7 +55,7 @@ TEST(TimeStats, TimeHistogramRowsAreStepHistograms) {
   ASSERT_EQ(h.axes.size(), 2u);
   EXPECT_EQ(h.axes[0].min, 0);  // one value axis over every step
   EXPECT_EQ(h.axes[0].max, 8);
-  EXPECT_EQ(h.axes[1].name, "time");
+  EXPECT_EQ(h.axes[1].quantity, Quantity::time);
   EXPECT_EQ(h.axes[1].bins, 3);
   for (int t = 0; t < 3; ++t) {
     EXPECT_DOUBLE_EQ(h.axes[1].centre(t), t);
@@ -72,7 +72,8 @@ TEST(TimeStats, TimeHistogramRowsAreStepHistograms) {
 
 TEST(TimeStats, TotalVariationByHand) {
   Histogram h;
-  h.axes = {Axis{.name = "value", .bins = 2}, Axis{.name = "time", .bins = 3, .min = -0.5, .max = 2.5}};
+  h.axes = {Axis{.quantity = Quantity::value, .bins = 2},
+            Axis{.quantity = Quantity::time, .bins = 3, .min = -0.5, .max = 2.5}};
   h.counts = {3, 1, 6, 2, 1, 3};  // rows (¾,¼), (¾,¼), (¼,¾)
   const Dynamics d = classify_dynamics(h, 0.6);
   EXPECT_DOUBLE_EQ(d.max_row_distance, 0.5);

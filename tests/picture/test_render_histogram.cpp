@@ -17,8 +17,8 @@ using testing_util::same;
 
 hist::Histogram make2d(int nx, int ny) {
   hist::Histogram h;
-  h.axes = {hist::Axis{.name = "value", .bins = nx, .min = 0, .max = 1},
-            hist::Axis{.name = "gradmag", .bins = ny, .min = -2, .max = 5}};
+  h.axes = {hist::Axis{.quantity = Quantity::value, .bins = nx, .min = 0, .max = 1},
+            hist::Axis{.quantity = Quantity::gradmag, .bins = ny, .min = -2, .max = 5}};
   h.counts.resize(static_cast<std::size_t>(nx * ny));
   for (int y = 0; y < ny; ++y)
     for (int x = 0; x < nx; ++x) h.counts[static_cast<std::size_t>(x + nx * y)] = (x * 7 + y * 3) % 50 * (x % 5);
@@ -103,7 +103,7 @@ TEST(RenderHistogram, TextIsDrawnWhereItGoes) {
 
 TEST(RenderHistogram, OneDBarsGrowWithCounts) {
   hist::Histogram h;
-  h.axes = {hist::Axis{.name = "value", .bins = 8, .min = 0, .max = 1}};
+  h.axes = {hist::Axis{.quantity = Quantity::value, .bins = 8, .min = 0, .max = 1}};
   h.counts = {0, 1, 10, 100, 1000, 100, 10, 1};
   for (const bool log_counts : {true, false}) {
     const Image img = render_histogram(h, {.log_counts = log_counts});
@@ -131,8 +131,9 @@ TEST(RenderHistogram, OneDBarsGrowWithCounts) {
 
 TEST(RenderHistogram, ThreeDShowsProjectionAndSaysSo) {
   hist::Histogram h;
-  h.axes = {hist::Axis{.name = "value", .bins = 6}, hist::Axis{.name = "gradmag", .bins = 5},
-            hist::Axis{.name = "d2", .bins = 3}};
+  h.axes = {hist::Axis{.quantity = Quantity::value, .bins = 6},
+            hist::Axis{.quantity = Quantity::gradmag, .bins = 5},
+            hist::Axis{.quantity = Quantity::d2, .bins = 3}};
   h.counts.resize(90);
   std::iota(h.counts.begin(), h.counts.end(), 0);
   hist::Histogram p;
@@ -156,7 +157,7 @@ TEST(RenderHistogram, BoundsAndBadInput) {
   EXPECT_THROW(img.get(0, -1), Error);
   EXPECT_THROW(make_image(0, 3, Rgb8{}), Error);
   hist::Histogram bad;
-  bad.axes = {hist::Axis{.name = "x", .bins = 4}};
+  bad.axes = {hist::Axis{.quantity = Quantity::value, .bins = 4}};
   bad.counts = {1, 2};
   EXPECT_THROW(render_histogram(bad), Error);
 }

@@ -33,8 +33,8 @@ std::size_t files_in(const fs::path& dir) {
 
 hist::Histogram sample2d() {
   hist::Histogram h;
-  h.axes = {hist::Axis{.name = "value", .bins = 5, .min = -1, .max = 0.1},
-            hist::Axis{.name = "gradmag", .bins = 3, .min = 0, .max = 2.5}};
+  h.axes = {hist::Axis{.quantity = Quantity::value, .bins = 5, .min = -1, .max = 0.1},
+            hist::Axis{.quantity = Quantity::gradmag, .bins = 3, .min = 0, .max = 2.5}};
   h.counts = {0, 1, 2, 3, 4, 10, 11, 12, 13, 14, 5'000'000'007ULL, 21, 22, 23, 24};
   h.samples = h.total();
   return h;
@@ -102,12 +102,13 @@ TEST(Writers, CsvReadsBackWithHeader) {
   EXPECT_EQ(back, h.counts);
   // 3D: one block per z.
   hist::Histogram v;
-  v.axes = {hist::Axis{.name = "a", .bins = 2}, hist::Axis{.name = "b", .bins = 2},
-            hist::Axis{.name = "c", .bins = 2}};
+  v.axes = {hist::Axis{.quantity = Quantity::value, .bins = 2},
+            hist::Axis{.quantity = Quantity::gradmag, .bins = 2},
+            hist::Axis{.quantity = Quantity::d2, .bins = 2}};
   v.counts = {1, 2, 3, 4, 5, 6, 7, 8};
   write_counts(v, dir / "v.csv");
   EXPECT_EQ(volsig::test::read_text(dir / "v.csv"),
-            "# x=a[0,1] bins=2; y=b[0,1] bins=2; z=c[0,1] bins=2\n# z=0\n1,2\n3,4\n# z=1\n5,6\n7,8\n");
+            "# x=value[0,1] bins=2; y=gradmag[0,1] bins=2; z=d2[0,1] bins=2\n# z=0\n1,2\n3,4\n# z=1\n5,6\n7,8\n");
 }
 
 TEST(Writers, NrrdReadsBackThroughUnu) {

@@ -87,19 +87,19 @@ TEST(Channels, SecondDerivativeOnlyWhenAskedAndZeroForALinearField) {
   EXPECT_EQ(none.value, d.steps[0].values);
   EXPECT_TRUE(none.gradmag.empty() && none.gx.empty() && none.d2.empty());
 
-  stats::DeriveRequest no_d2;
+  stats::EstimatorOptions no_d2;
   no_d2.second = deriv::SecondDerivative::none;
   try {
     make_channels(d, 0, ChannelNeeds{.gradient = true, .d2 = true}, no_d2);
     ADD_FAILURE() << "d2 needed with the estimator 'none' was accepted";
   } catch (const Error& e) {
-    EXPECT_EQ(e.field(), "--d2");
+    EXPECT_EQ(e.field(), "estimator/second");
   }
   try {
     make_channels(d, 1, ChannelNeeds{});
     ADD_FAILURE() << "step 1 of a one-step dataset was accepted";
   } catch (const Error& e) {
-    EXPECT_EQ(e.field(), "--time");
+    EXPECT_EQ(e.field(), "render/time_step");
   }
 }
 
@@ -163,7 +163,7 @@ TEST(Channels, CoefficientOfVariationMatchesTheFormula) {
     make_channels(one, 0, ChannelNeeds{.gradient = false, .cov = true});
     ADD_FAILURE() << "cov of a single step was accepted";
   } catch (const Error& e) {
-    EXPECT_EQ(e.field(), "--tf");
+    EXPECT_EQ(e.field(), "render/table");
   }
 }
 

@@ -17,7 +17,7 @@ namespace {
 
 hist::Histogram empty_hist(int nx, int ny) {
   hist::Histogram h;
-  h.axes = {hist::Axis{"value", nx, 0, 1}, hist::Axis{"gradmag", ny, 0, 1}};
+  h.axes = {hist::Axis{Quantity::value, nx, 0, 1}, hist::Axis{Quantity::gradmag, ny, 0, 1}};
   h.counts.assign(static_cast<std::size_t>(nx * ny), 0);
   return h;
 }

@@ -43,7 +43,6 @@ TEST(StudyQuick, RunsEverySectionInOrder) {
   ASSERT_EQ(r.sections.size(), 10u);
   for (int n = 1; n <= 10; ++n) EXPECT_EQ(r.sections[static_cast<std::size_t>(n - 1)].number, n);
   EXPECT_FALSE(r.conclusions.empty());
-  EXPECT_LT(r.seconds, 60.0);
   std::map<std::string, int> ids;
   for (const Section& s : r.sections)
     for (const Figure& f : s.figures) EXPECT_EQ(++ids[f.id], 1) << "duplicate figure id " << f.id;

@@ -52,17 +52,17 @@ hist::Histogram analytic_volume(const synth::BlurredSphere& s) {
     g.push_back(static_cast<float>(s.gradient_magnitude(p)));
     h.push_back(static_cast<float>(s.second_derivative(p)));
   }
-  const std::vector<hist::Axis> axes{hist::make_axis("value", kValueBins, {}, f),
-                                     hist::make_axis("gradmag", kGradBins, {}, g),
-                                     hist::make_axis("d2", kD2Bins, {}, h)};
+  const std::vector<hist::Axis> axes{hist::make_axis(Quantity::value, kValueBins, {}, f),
+                                     hist::make_axis(Quantity::gradmag, kGradBins, {}, g),
+                                     hist::make_axis(Quantity::d2, kD2Bins, {}, h)};
   return hist::histogram(axes, {f, g, h});
 }
 
 hist::Histogram grid_volume(const synth::BlurredSphere& s, int n, int value_bins) {
   stats::HistogramRequest r;
-  r.x = stats::Measure::value;
-  r.y = stats::Measure::gradmag;
-  r.z = stats::Measure::d2;
+  r.x = Quantity::value;
+  r.y = Quantity::gradmag;
+  r.z = Quantity::d2;
   r.bins_x = value_bins;
   r.bins_y = kGradBins;
   r.bins_z = kD2Bins;
@@ -259,9 +259,9 @@ TEST(AutoBoundary, DocumentShape) {
 
 TEST(AutoBoundary, RejectsEmptyAndWrongHistograms) {
   hist::Histogram empty;
-  empty.axes = {{.name = "value", .bins = 4, .min = 0, .max = 1},
-                {.name = "gradmag", .bins = 4, .min = 0, .max = 1},
-                {.name = "d2", .bins = 4, .min = -1, .max = 1}};
+  empty.axes = {{.quantity = Quantity::value, .bins = 4, .min = 0, .max = 1},
+                {.quantity = Quantity::gradmag, .bins = 4, .min = 0, .max = 1},
+                {.quantity = Quantity::d2, .bins = 4, .min = -1, .max = 1}};
   empty.counts.assign(64, 0);
   try {
     analyse_boundaries(empty);
@@ -270,7 +270,7 @@ TEST(AutoBoundary, RejectsEmptyAndWrongHistograms) {
     EXPECT_NE(std::string(e.what()).find("no sample"), std::string::npos) << e.what();
   }
   hist::Histogram wrong = empty;
-  wrong.axes[2].name = "cov";
+  wrong.axes[2].quantity = Quantity::cov;
   wrong.counts[5] = 3;
   try {
     analyse_boundaries(wrong);

@@ -306,6 +306,10 @@ TEST(DocumentJson, NamesAreCheckedAgainstTheirChoices) {
   expect_parse_error(
       small_json_with([](json& j) { j["spaces"][1]["axes"][1]["quantity"] = "grad"; }),
       "spaces[1].axes[1].quantity", "unknown quantity 'grad' (value, gradmag, d2, cov)");
+  // time is a histogram quantity (the time histogram's rows), never a TF space's.
+  expect_parse_error(
+      small_json_with([](json& j) { j["spaces"][1]["axes"][1]["quantity"] = "time"; }),
+      "spaces[1].axes[1].quantity", "unknown quantity 'time' (value, gradmag, d2, cov)");
   expect_parse_error(small_json_with([](json& j) { j["tfs"][0]["kind"] = "spline"; }),
                      "tfs[0].kind", "unknown TF kind 'spline'");
   expect_parse_error(small_json_with([](json& j) { j["tfs"][1]["space"] = "vg2"; }), "tfs[1].space",

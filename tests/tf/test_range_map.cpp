@@ -43,7 +43,7 @@ TEST(RangeMap, EqualisationFlattensTheSamplesItCameFrom) {
   std::uniform_real_distribution<double> uniform(0, 1);
   std::vector<float> v(200000);
   for (float& s : v) s = static_cast<float>(1 - std::sqrt(1 - uniform(rng)));
-  const hist::Axis value{"value", 64, 0, 1};
+  const hist::Axis value{Quantity::value, 64, 0, 1};
   const hist::Histogram h = hist::histogram({value}, {std::span<const float>(v)});
   const RangeMap m = equalize(h);
   EXPECT_EQ(m.kind, RangeMap::Kind::equalize);
@@ -80,7 +80,7 @@ for f in sys.argv[1:]:
 
 TEST(RangeMap, EqualisationSumsTheOtherAxes) {
   hist::Histogram h;
-  h.axes = {{"value", 2, 0, 1}, {"gradmag", 2, 0, 1}};
+  h.axes = {{Quantity::value, 2, 0, 1}, {Quantity::gradmag, 2, 0, 1}};
   h.counts = {1, 3, 2, 2};  // x fastest: value bin 0 holds 1 + 2, value bin 1 holds 3 + 2
   const RangeMap m = equalize(h);
   ASSERT_EQ(m.points.size(), 3u);

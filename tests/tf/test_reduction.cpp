@@ -45,7 +45,7 @@ struct TwoSamples {
     doc.ensembles.push_back(Ensemble{.id = "e", .space = "v", .name = {},
                                      .members = {Member{.ref = "w", .weight = 1, .op = Operator::add}}});
     req.node = "e";
-    req.histograms["vg"] = counts({{"value", 3, 0, 3}, {"gradmag", 2, 0, 2}},
+    req.histograms["vg"] = counts({{Quantity::value, 3, 0, 3}, {Quantity::gradmag, 2, 0, 2}},
                                   {{0.5f, 0.5f, 1.5f, 1.5f, 1.5f}, {0.5f, 1.5f, 1.5f, 1.5f, 1.5f}});
   }
 };
@@ -77,7 +77,7 @@ TEST(Reduction, ReducedTableIsLookedUpAtTheTargetCoordinates) {
 TEST(Reduction, WeightedByCountsNotByBins) {
   // One sample under the widget, three beside it in the same value bin → a quarter.
   TwoSamples f;
-  f.req.histograms["vg"] = counts({{"value", 3, 0, 3}, {"gradmag", 2, 0, 2}},
+  f.req.histograms["vg"] = counts({{Quantity::value, 3, 0, 3}, {Quantity::gradmag, 2, 0, 2}},
                                   {{2.5f, 2.5f, 2.5f, 2.5f}, {0.5f, 1.5f, 1.5f, 1.5f}});
   const Table t = bake(f.doc, f.req);
   expect_near(t.at(2), {0.2f, 0.15f, 0.1f, 0.25f}, 1e-6, "one of four");
@@ -99,7 +99,9 @@ TEST(Reduction, ThreeDimensionsToTwoAndOne) {
   // Samples (value, gradmag, d2): in (v0, g0): d2 −.5, −.5, +.5 → 2/3; in (v0, g1): +.5 → 0;
   // in (v1, g1): −.5 → 1; (v1, g0) empty.
   BakeRequest r;
-  r.histograms["vgd"] = counts({{"value", 2, 0, 2}, {"gradmag", 2, 0, 2}, {"d2", 2, -1, 1}},
+  r.histograms["vgd"] = counts({{Quantity::value, 2, 0, 2},
+                                {Quantity::gradmag, 2, 0, 2},
+                                {Quantity::d2, 2, -1, 1}},
                                {{0.5f, 0.5f, 0.5f, 0.5f, 1.5f},
                                 {0.5f, 0.5f, 0.5f, 1.5f, 1.5f},
                                 {-0.5f, -0.5f, 0.5f, 0.5f, -0.5f}});
@@ -150,11 +152,11 @@ TEST(Reduction, HistogramAxesMustMatchTheSpace) {
       EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
     }
   };
-  expect_axis_error({{"value", 3, 0, 3}, {"gradmag", 4, 0, 2}}, "axis 1 (gradmag) has 4 bins");
-  expect_axis_error({{"value", 3, 0, 3}, {"gradmag", 2, 0, 2.5}}, "axis 1 (gradmag) covers");
-  expect_axis_error({{"value", 3, -1, 3}, {"gradmag", 2, 0, 2}}, "axis 0 (value) covers");
-  expect_axis_error({{"value", 3, 0, 3}, {"d2", 2, 0, 2}}, "axis 1 is 'd2'");
-  expect_axis_error({{"value", 3, 0, 3}}, "has 1 axes");
+  expect_axis_error({{Quantity::value, 3, 0, 3}, {Quantity::gradmag, 4, 0, 2}}, "axis 1 (gradmag) has 4 bins");
+  expect_axis_error({{Quantity::value, 3, 0, 3}, {Quantity::gradmag, 2, 0, 2.5}}, "axis 1 (gradmag) covers");
+  expect_axis_error({{Quantity::value, 3, -1, 3}, {Quantity::gradmag, 2, 0, 2}}, "axis 0 (value) covers");
+  expect_axis_error({{Quantity::value, 3, 0, 3}, {Quantity::d2, 2, 0, 2}}, "axis 1 is 'd2'");
+  expect_axis_error({{Quantity::value, 3, 0, 3}}, "has 1 axes");
   // Within the relative tolerance it is the same range.
   TwoSamples f;
   f.req.histograms["vg"].axes[1].max = 2 * (1 + 1e-12);

@@ -122,6 +122,7 @@ TEST(TableNrrd, RejectsFilesThatAreNotTables) {
       {"double.nrrd", "double", "RGBA-color domain", "\"\" \"value\"", "type"},
       {"vector.nrrd", "float", "4-vector domain", "\"\" \"value\"", "kinds"},
       {"label.nrrd", "float", "RGBA-color domain", "\"\" \"density\"", "labels"},
+      {"time.nrrd", "float", "RGBA-color domain", "\"\" \"time\"", "labels"},  // no TF over time
   };
   for (const auto& c : cases) {
     const auto path = write_nrrd(c.name, c.type, c.kinds, c.labels);

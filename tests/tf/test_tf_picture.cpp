@@ -60,7 +60,7 @@ Document ramp_document() {
 TEST(PlotTf, OneDimensionalColourBarAndCurve) {
   const Document doc = ramp_document();
   hist::Histogram h;
-  h.axes = {{.name = "value", .bins = 64, .min = 0, .max = 2}};
+  h.axes = {{.quantity = Quantity::value, .bins = 64, .min = 0, .max = 2}};
   h.counts.assign(64, 0);
   h.counts[60] = 50;  // one full bar, at x ∈ [1.875, 1.90625)
   h.samples = 50;
@@ -102,7 +102,8 @@ TEST(PlotTf, HistogramOverAnotherSpaceThrows) {
   doc.spaces = {vg_space()};
   doc.tfs.push_back({.id = "w", .space = "vg", .name = "", .body = WidgetSet{}});
   hist::Histogram h;
-  h.axes = {{.name = "value", .bins = 4, .min = 0, .max = 1}, {.name = "d2", .bins = 4, .min = -1, .max = 1}};
+  h.axes = {{.quantity = Quantity::value, .bins = 4, .min = 0, .max = 1},
+            {.quantity = Quantity::d2, .bins = 4, .min = -1, .max = 1}};
   h.counts.assign(16, 1);
   try {
     plot_tf(doc, "w", &h);
@@ -128,7 +129,8 @@ TEST(PlotTf, WidgetOutlineOnTheRectangleEdges) {
   doc.tfs.push_back({.id = "w", .space = "vg", .name = "", .body = WidgetSet{{w}}});
   // One count, in bin (10, 10), outside the widget.
   hist::Histogram h;
-  h.axes = {{.name = "value", .bins = 64, .min = 0, .max = 1}, {.name = "gradmag", .bins = 64, .min = 0, .max = 1}};
+  h.axes = {{.quantity = Quantity::value, .bins = 64, .min = 0, .max = 1},
+            {.quantity = Quantity::gradmag, .bins = 64, .min = 0, .max = 1}};
   h.counts.assign(64 * 64, 0);
   h.counts[10 + 64 * 10] = 1;
   h.samples = 1;

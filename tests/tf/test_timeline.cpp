@@ -168,7 +168,7 @@ TEST(Timeline, KeysOverOtherSpacesAreExtrudedOrReduced) {
   }
   // Value bin 0: samples at gradmag .5 and 1.5 → half covered; other value bins empty.
   const std::vector<float> v = {0.5f, 0.5f}, g = {0.5f, 1.5f};
-  r.histograms["vg"] = hist::histogram({{"value", 4, 0, 4}, {"gradmag", 2, 0, 2}},
+  r.histograms["vg"] = hist::histogram({{Quantity::value, 4, 0, 4}, {Quantity::gradmag, 2, 0, 2}},
                                        {std::span<const float>(v), std::span<const float>(g)});
   r.time = 10;
   expect_tables_near(bake(d, r).rgba, {{0.4f, 0.3f, 0.2f, 0.5f}, {}, {}, {}}, 1e-6, "key w, reduced");

@@ -110,6 +110,9 @@ TEST(Validate, SpaceKindIsOneOfTheFive) {
   d = small_document();
   d.spaces[1].axes[1].quantity = Quantity::value;  // value-value
   expect_invalid(d, "spaces[1].axes", "'value-value' is not a space kind");
+  d = small_document();
+  d.spaces[1].axes[1].quantity = Quantity::time;  // no histogram a TF lives over
+  expect_invalid(d, "spaces[1].axes", "'value-time' is not a space kind");
 }
 
 TEST(Validate, AxisRangeIsFiniteAndIncreasing) {

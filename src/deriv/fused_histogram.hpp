@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-// Value × |∇f| histogram of a grid with the gradient stencil and the accumulation fused in
-// one pass over the volume (plus a max-|∇f| pass for an automatic |∇f| range and a cheap
-// per-row pre-pass): no gradient volume is stored (issue 3's performance target;
-// docs/PERFORMANCE.md).
+// Private to the library (src/stats uses it as an optimisation of compute_histogram, whose
+// results it equals): value × |∇f| histogram of a grid with the gradient stencil and the
+// accumulation fused in one pass over the volume (plus a max-|∇f| pass for an automatic
+// |∇f| range and a cheap per-row pre-pass): no gradient volume is stored
+// (docs/PERFORMANCE.md).
 #include <cstdint>
 #include <span>
 
