@@ -59,9 +59,8 @@ struct Timed {
   std::vector<double> all;
 };
 // One render not timed (page cache, first touch of the tables), then the best of `repeat`.
-template <class Renderer>
-Timed time_render(const Renderer& r, const tf::Table& table, render::RenderOptions o, int threads,
-                            int repeat) {
+Timed time_render(const render::Renderer& r, const tf::Table& table, render::RenderOptions o, int threads,
+                 int repeat) {
   o.threads = threads;
   Timed t;
   t.image = r.render(table, o, &t.stats);
@@ -108,8 +107,7 @@ struct CaseSpec {
 
 // Renders one case at the default step (1 thread and all threads) and the reference, writes
 // the images, and returns its JSON entry.
-template <class Renderer>
-std::string run_case(const Settings& s, const CaseSpec& c, const Renderer& r, const Tf1D& tf,
+std::string run_case(const Settings& s, const CaseSpec& c, const render::Renderer& r, const Tf1D& tf,
                      const render::Lighting& lighting, double setup_s) {
   render::RenderOptions o;
   o.camera.width = o.camera.height = s.size;

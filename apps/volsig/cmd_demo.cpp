@@ -12,8 +12,8 @@
 #include "volsig/render.hpp"
 #include "volsig/scene.hpp"
 #include "volsig/statistics.hpp"
-#include "volsig/tf_auto.hpp"
-#include "volsig/tf_document.hpp"
+#include "volsig/tf/auto_boundary.hpp"
+#include "volsig/tf/document.hpp"
 #include "volsig/summary.hpp"
 #include "volsig/synth.hpp"
 
@@ -53,11 +53,11 @@ void auto_tf_and_render(const Dataset& data, const std::filesystem::path& tf_pat
   const tf::Document doc = tf::automatic_boundary_tf(volume, tf::parse_emphasis("tent:1"), 1, colour);
   tf::save_document_file(doc, tf_path);
   const tf::Table table = tf::bake(doc, {});
-  const render::VolumeRenderer renderer(data, render::make_channels(data, 0, render::needs_for(table, true)));
+  const auto renderer = render::make_renderer(data, render::make_channels(data, 0, render::needs_for(table, true)));
   render::RenderOptions o;
   o.camera.width = o.camera.height = 512;
   o.camera.zoom = 1.4;
-  picture::write_png(render::to_picture(renderer.render(table, o)), png_path);
+  picture::write_png(render::to_picture(renderer->render(table, o)), png_path);
 }
 
 void run_demo(const DemoState& st, bool quiet) {

@@ -13,7 +13,7 @@
 #include "volsig/error.hpp"
 #include "volsig/highlight.hpp"
 #include "volsig/scene.hpp"
-#include "volsig/tf_histogram.hpp"
+#include "volsig/tf/histogram.hpp"
 
 namespace volsig::cli {
 
@@ -93,7 +93,7 @@ render::RenderOptions render_options(const ViewOptions& o) {
 // this step's counts), the channels and the caster.
 struct Frame {
   tf::Table table;
-  std::unique_ptr<render::VolumeRenderer> renderer;
+  std::unique_ptr<render::Renderer> renderer;
 };
 
 Frame prepare(const Dataset& data, std::size_t step, const tf::Document& doc, const ViewOptions& o,
@@ -121,7 +121,7 @@ Frame prepare(const Dataset& data, std::size_t step, const tf::Document& doc, co
   dr.smooth_levels = base.smooth_levels;
   dr.time_step = step;
   Progress p("computing the channels", quiet);
-  f.renderer = std::make_unique<render::VolumeRenderer>(data, render::make_channels(data, step, needs, dr));
+  f.renderer = render::make_renderer(data, render::make_channels(data, step, needs, dr));
   return f;
 }
 

@@ -11,10 +11,10 @@
 
 #include "tf_cli.hpp"
 #include "volsig/error.hpp"
-#include "volsig/tf_auto.hpp"
-#include "volsig/tf_compose.hpp"
-#include "volsig/tf_document.hpp"
-#include "volsig/tf_histogram.hpp"
+#include "volsig/tf/auto_boundary.hpp"
+#include "volsig/tf/compose.hpp"
+#include "volsig/tf/document.hpp"
+#include "volsig/tf/histogram.hpp"
 
 namespace volsig::cli {
 

@@ -11,11 +11,12 @@
 #include "tf_cli.hpp"
 #include "volsig/atomic_file.hpp"
 #include "volsig/error.hpp"
-#include "volsig/tf_compose.hpp"
-#include "volsig/tf_document.hpp"
-#include "volsig/tf_histogram.hpp"
-#include "volsig/tf_interchange.hpp"
-#include "volsig/tf_picture.hpp"
+#include "volsig/tf/compose.hpp"
+#include "volsig/tf/document.hpp"
+#include "volsig/tf/histogram.hpp"
+#include "volsig/tf/paraview.hpp"
+#include "volsig/tf/presets.hpp"
+#include "volsig/tf/picture.hpp"
 
 namespace volsig::cli {
 

@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "volsig/error.hpp"
-#include "volsig/tf_document.hpp"
+#include "volsig/tf/document.hpp"
 
 namespace volsig::cli {
 

@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-// volsig::Error: the one exception type of the library. It carries the file and the
-// field (header key, array name, option) the problem is about, so the CLI can print one
-// line "FILE: FIELD: what was wrong" and exit with code 2.
+// volsig::Error: the one exception type of the library for bad input. It carries the file
+// and the field (header key, array name, option) the problem is about, so the CLI can
+// print one line "FILE: FIELD: what was wrong" and exit with code 2. volsig::Cancelled:
+// work stopped on request (RenderOptions::cancel).
+#include <exception>
 #include <stdexcept>
 #include <string>
 
@@ -24,6 +26,13 @@ class Error : public std::runtime_error {
 
  private:
   std::string file_, field_, detail_;
+};
+
+// Thrown by work that was asked to stop before it finished. Not an Error: nothing was
+// wrong with the input, so no caller may report it as such.
+class Cancelled : public std::exception {
+ public:
+  const char* what() const noexcept override;
 };
 
 }  // namespace volsig

@@ -49,7 +49,7 @@ Image render_histogram(const hist::Histogram& h, const HistogramPictureOptions& 
 // Writes atomically (PNG through libpng).
 void write_png(const Image& img, const std::filesystem::path& path);
 // RGBA8 pixels (4 bytes each, not premultiplied), rows top to bottom, written atomically
-// as an RGBA PNG (TF tables, tf_picture.hpp). Throws volsig::Error when rgba does not hold
+// as an RGBA PNG (TF tables, tf/picture.hpp). Throws volsig::Error when rgba does not hold
 // width × height pixels.
 void write_png_rgba(int width, int height, const std::vector<std::uint8_t>& rgba,
                     const std::filesystem::path& path);

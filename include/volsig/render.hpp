@@ -9,6 +9,7 @@
 // tiles (oneTBB); every pixel is computed independently, so the image is the same for any
 // thread count.
 #include <array>
+#include <atomic>
 #include <cstddef>
 #include <memory>
 #include <vector>
@@ -17,7 +18,7 @@
 #include "volsig/dataset.hpp"
 #include "volsig/picture.hpp"
 #include "volsig/statistics.hpp"
-#include "volsig/tf.hpp"
+#include "volsig/tf/bake.hpp"
 
 namespace volsig::render {
 
@@ -62,6 +63,10 @@ struct RenderOptions {
   int tile = 16;                     // pixels per tile side
   int subsample = 1;                 // progressive mode: trace every n-th pixel in x and y
                                      // (n = 1, 2, 4, 8) and fill the rest bilinearly
+  // Interactive rendering: when another thread sets *cancel, the tiles not yet started are
+  // skipped and render() throws volsig::Cancelled (with *stats, if given, counting the
+  // work done). Checked before the precomputations and before each tile.
+  const std::atomic<bool>* cancel = nullptr;
 };
 
 // Composited colour (premultiplied: Σ (1 − A)·α'·c) and accumulated opacity A per pixel,
@@ -85,18 +90,36 @@ struct RenderStats {
   double seconds = 0;
 };
 
+// A ray caster over one dataset step: grids and tetrahedral meshes alike (make_renderer in
+// scene.hpp picks one). A designer keeps one per dataset and re-renders on every TF edit;
+// render() leaves the renderer unchanged.
+class Renderer {
+ public:
+  virtual ~Renderer() = default;
+  // Throws volsig::Error for bad options or a table over a channel the renderer lacks,
+  // volsig::Cancelled when options.cancel is set.
+  virtual Image render(const tf::Table& table, const RenderOptions& options,
+                       RenderStats* stats = nullptr) const = 0;
+  virtual std::array<double, 6> bounds() const = 0;  // xmin, xmax, ymin, ymax, zmin, zmax
+  virtual double reference_length() const = 0;       // the unit of RenderOptions::step
+  virtual const SampleChannels& channels() const = 0;
+  virtual bool grid() const = 0;                      // false: a tetrahedral mesh
+};
+
 // Trilinear sampling of the channels on a regular grid (axis-aligned or rotated by the
 // direction matrix). Construction precomputes the macro-cells (min/max of every channel
 // per 8³ block of cells).
-class GridRenderer {
+class GridRenderer final : public Renderer {
  public:
   GridRenderer(const GridGeometry& grid, SampleChannels channels);
-  ~GridRenderer();
+  ~GridRenderer() override;
   GridRenderer(GridRenderer&&) noexcept;
-  Image render(const tf::Table& table, const RenderOptions& options, RenderStats* stats = nullptr) const;
-  double reference_length() const;  // the smallest spacing
-  std::array<double, 6> bounds() const;
-  const SampleChannels& channels() const;
+  Image render(const tf::Table& table, const RenderOptions& options,
+               RenderStats* stats = nullptr) const override;
+  double reference_length() const override;  // the smallest spacing
+  std::array<double, 6> bounds() const override;
+  const SampleChannels& channels() const override;
+  bool grid() const override { return true; }
 
  private:
   struct Impl;
@@ -108,15 +131,17 @@ class GridRenderer {
 // integrate each segment in sub-steps no longer than `step`; rays leaving a non-convex or
 // disconnected mesh re-enter through the next boundary face along the ray; degenerate or
 // inverted tets are stepped over.
-class MeshRenderer {
+class MeshRenderer final : public Renderer {
  public:
   MeshRenderer(const TetMesh& mesh, SampleChannels channels);
-  ~MeshRenderer();
+  ~MeshRenderer() override;
   MeshRenderer(MeshRenderer&&) noexcept;
-  Image render(const tf::Table& table, const RenderOptions& options, RenderStats* stats = nullptr) const;
-  double reference_length() const;  // the mean edge length
-  std::array<double, 6> bounds() const;
-  const SampleChannels& channels() const;
+  Image render(const tf::Table& table, const RenderOptions& options,
+               RenderStats* stats = nullptr) const override;
+  double reference_length() const override;  // the mean edge length
+  std::array<double, 6> bounds() const override;
+  const SampleChannels& channels() const override;
+  bool grid() const override { return false; }
 
  private:
   struct Impl;

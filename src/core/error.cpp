@@ -26,4 +26,6 @@ Error Error::with_file(const std::string& file) const {
   return Error(file, field_, detail_);
 }
 
+const char* Cancelled::what() const noexcept { return "cancelled"; }
+
 }  // namespace volsig

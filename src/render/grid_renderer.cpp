@@ -114,6 +114,7 @@ Image GridRenderer::render(const tf::Table& table, const RenderOptions& options,
                            RenderStats* stats) const {
   const auto start = std::chrono::steady_clock::now();
   detail::check_options(options);
+  detail::throw_if_cancelled(options, stats);
   const View view(options.camera, bounds());
   const detail::AxisChannels axes = detail::resolve_axes(table, impl_->channels);
   const SampleChannels& ch = impl_->channels;
@@ -157,17 +158,8 @@ Image GridRenderer::render(const tf::Table& table, const RenderOptions& options,
   }
 
   tbb::enumerable_thread_specific<detail::RayCounts> counts;
-  Image img;
-  detail::for_each_tile(options, img, [&](int px, int py) {
-    const Ray r = view.ray(px + 0.5, py + 0.5);
-    detail::RayCounts& c = counts.local();
-    switch (axes.dims) {
-      case 1: return trace_dims<1>(k, shade, value_lane, r, c);
-      case 2: return trace_dims<2>(k, shade, value_lane, r, c);
-      default: return trace_dims<3>(k, shade, value_lane, r, c);
-    }
-  });
-  if (stats != nullptr) {
+  const auto report = [&] {
+    if (stats == nullptr) return;
     *stats = RenderStats{};
     for (const auto& c : counts) {
       stats->rays += c.rays;
@@ -175,7 +167,23 @@ Image GridRenderer::render(const tf::Table& table, const RenderOptions& options,
       stats->skipped += c.skipped;
     }
     stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  Image img;
+  try {
+    detail::for_each_tile(options, img, [&](int px, int py) {
+      const Ray r = view.ray(px + 0.5, py + 0.5);
+      detail::RayCounts& c = counts.local();
+      switch (axes.dims) {
+        case 1: return trace_dims<1>(k, shade, value_lane, r, c);
+        case 2: return trace_dims<2>(k, shade, value_lane, r, c);
+        default: return trace_dims<3>(k, shade, value_lane, r, c);
+      }
+    });
+  } catch (const Cancelled&) {
+    report();  // the work done before the request (render.hpp)
+    throw;
   }
+  report();
   return img;
 }
 

@@ -22,7 +22,7 @@
 #include <vector>
 
 #include "volsig/render.hpp"
-#include "volsig/tf.hpp"
+#include "volsig/tf/bake.hpp"
 
 namespace volsig::render::detail {
 

@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 
 #include <chrono>
 #include <cmath>
@@ -81,20 +82,26 @@ std::vector<float> pack_channels(const detail::AxisChannels& axes, const SampleC
 // per-pixel callback so the skip region (mesh_skip.hpp) is built once per render first
 // and each tile's rays go through one walker. Which pixels are traced follows
 // for_each_tile (every subsample-th column and row, and the last); any other pixel it
-// asks for is traced on the spot, so the image never depends on this guess.
+// asks for is traced on the spot, so the image never depends on this guess. A cancel
+// request is seen before each tile; false when tiles were skipped.
 template <int kDims, bool kShade>
-void trace_all(const detail::MeshKernel& k, const View& view, const RenderOptions& o,
+bool trace_all(const detail::MeshKernel& k, const View& view, const RenderOptions& o,
                std::vector<std::array<float, 4>>& rgba, std::vector<std::uint8_t>& done,
                tbb::enumerable_thread_specific<detail::WalkCounts>& counts) {
   const int w = o.camera.width, h = o.camera.height, n = o.subsample, tile = o.tile;
   const auto traced = [n](int i, int size) { return i % n == 0 || i == size - 1; };
   const int tiles_x = (w + tile - 1) / tile, tiles_y = (h + tile - 1) / tile;
   const auto ray_of = [&view](int x, int y) { return view.ray(x + 0.5, y + 0.5); };
+  std::atomic<bool> skipped{false};
   tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y), [&](const tbb::blocked_range<int>& r) {
       std::vector<std::array<int, 2>> pixels;
       std::vector<std::array<float, 4>> out;
       detail::WalkCounts& c = counts.local();
       for (int t = r.begin(); t != r.end(); ++t) {
+        if (detail::cancel_requested(o)) {
+          skipped.store(true, std::memory_order_relaxed);
+          return;
+        }
         const int x0 = (t % tiles_x) * tile, y0 = (t / tiles_x) * tile;
         pixels.clear();
         for (int y = y0; y < std::min(y0 + tile, h); ++y)
@@ -111,16 +118,15 @@ void trace_all(const detail::MeshKernel& k, const View& view, const RenderOption
         }
       }
     });
+  return !skipped.load();
 }
 
 template <int kDims>
-void trace_dims(const detail::MeshKernel& k, bool shade, const View& view, const RenderOptions& o,
+bool trace_dims(const detail::MeshKernel& k, bool shade, const View& view, const RenderOptions& o,
                 std::vector<std::array<float, 4>>& rgba, std::vector<std::uint8_t>& done,
                 tbb::enumerable_thread_specific<detail::WalkCounts>& counts) {
-  if (shade)
-    trace_all<kDims, true>(k, view, o, rgba, done, counts);
-  else
-    trace_all<kDims, false>(k, view, o, rgba, done, counts);
+  return shade ? trace_all<kDims, true>(k, view, o, rgba, done, counts)
+               : trace_all<kDims, false>(k, view, o, rgba, done, counts);
 }
 
 template <int kDims, bool kShade>
@@ -227,6 +233,7 @@ Image MeshRenderer::render(const tf::Table& table, const RenderOptions& options,
                            RenderStats* stats) const {
   const auto start = std::chrono::steady_clock::now();
   detail::check_options(options);
+  detail::throw_if_cancelled(options, stats);
   const View view(options.camera, bounds());
   const detail::AxisChannels axes = detail::resolve_axes(table, impl_->channels);
   const SampleChannels& ch = impl_->channels;
@@ -254,6 +261,7 @@ Image MeshRenderer::render(const tf::Table& table, const RenderOptions& options,
   std::vector<std::array<float, 4>> rgba(pixels);
   std::vector<std::uint8_t> done(pixels, 0);
   detail::SkipRegion region;
+  bool complete = false;
   const auto run = [&] {
     if (options.empty_space_skipping) {
       region = detail::skip_region(impl_->points, impl_->tets, impl_->kind, k.lookup, table, axes.dims,
@@ -263,10 +271,11 @@ Image MeshRenderer::render(const tf::Table& table, const RenderOptions& options,
         k.bvh = &region.bvh;
       }
     }
+    if (detail::cancel_requested(options)) return;  // before the first tile
     switch (axes.dims) {
-      case 1: trace_dims<1>(k, shade, view, options, rgba, done, counts); break;
-      case 2: trace_dims<2>(k, shade, view, options, rgba, done, counts); break;
-      default: trace_dims<3>(k, shade, view, options, rgba, done, counts); break;
+      case 1: complete = trace_dims<1>(k, shade, view, options, rgba, done, counts); break;
+      case 2: complete = trace_dims<2>(k, shade, view, options, rgba, done, counts); break;
+      default: complete = trace_dims<3>(k, shade, view, options, rgba, done, counts); break;
     }
   };
   if (options.threads > 0) {
@@ -275,19 +284,8 @@ Image MeshRenderer::render(const tf::Table& table, const RenderOptions& options,
   } else {
     run();
   }
-  Image img;
-  detail::for_each_tile(options, img, [&](int px, int py) {
-    const std::size_t at = static_cast<std::size_t>(py) * static_cast<std::size_t>(options.camera.width) +
-                           static_cast<std::size_t>(px);
-    if (done[at]) return rgba[at];
-    detail::WalkCounts& c = counts.local();
-    switch (axes.dims) {
-      case 1: return shade ? trace_one<1, true>(k, view, px, py, c) : trace_one<1, false>(k, view, px, py, c);
-      case 2: return shade ? trace_one<2, true>(k, view, px, py, c) : trace_one<2, false>(k, view, px, py, c);
-      default: return shade ? trace_one<3, true>(k, view, px, py, c) : trace_one<3, false>(k, view, px, py, c);
-    }
-  });
-  if (stats != nullptr) {
+  const auto report = [&] {
+    if (stats == nullptr) return;
     *stats = RenderStats{};
     for (const auto& c : counts) {
       stats->rays += c.rays;
@@ -296,7 +294,29 @@ Image MeshRenderer::render(const tf::Table& table, const RenderOptions& options,
       stats->degenerate += c.degenerate;
     }
     stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  if (!complete) {
+    report();  // the work done before the request (render.hpp)
+    throw Cancelled();
   }
+  Image img;
+  try {
+    detail::for_each_tile(options, img, [&](int px, int py) {
+      const std::size_t at = static_cast<std::size_t>(py) * static_cast<std::size_t>(options.camera.width) +
+                             static_cast<std::size_t>(px);
+      if (done[at]) return rgba[at];
+      detail::WalkCounts& c = counts.local();
+      switch (axes.dims) {
+        case 1: return shade ? trace_one<1, true>(k, view, px, py, c) : trace_one<1, false>(k, view, px, py, c);
+        case 2: return shade ? trace_one<2, true>(k, view, px, py, c) : trace_one<2, false>(k, view, px, py, c);
+        default: return shade ? trace_one<3, true>(k, view, px, py, c) : trace_one<3, false>(k, view, px, py, c);
+      }
+    });
+  } catch (const Cancelled&) {
+    report();
+    throw;
+  }
+  report();
   return img;
 }
 

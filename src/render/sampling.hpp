@@ -8,6 +8,7 @@
 #include <cmath>
 #include <functional>
 
+#include "volsig/error.hpp"
 #include "volsig/render.hpp"
 
 namespace volsig::render::detail {
@@ -30,6 +31,18 @@ void check_options(const RenderOptions& options);
 // "nodes", "points"), value is present, and the gradient has all three components or
 // none. Throws volsig::Error naming the channel.
 void check_channels(const SampleChannels& channels, std::size_t samples, const char* unit);
+
+// Whether RenderOptions::cancel is set. Relaxed: the flag publishes no data, and a tile
+// started just before it is set may finish.
+inline bool cancel_requested(const RenderOptions& o) {
+  return o.cancel != nullptr && o.cancel->load(std::memory_order_relaxed);
+}
+// At the start of a render: nothing done yet, so *stats (if given) is zeroed.
+inline void throw_if_cancelled(const RenderOptions& o, RenderStats* stats) {
+  if (!cancel_requested(o)) return;
+  if (stats != nullptr) *stats = RenderStats{};
+  throw Cancelled();
+}
 
 // α' = 1 − (1 − α)^(Δs/Δs₀) (METHODS.md §8).
 inline float correct_opacity(float alpha, double step_ratio) {
@@ -70,7 +83,8 @@ inline tf::Rgba shade(tf::Rgba c, double gx, double gy, double gz, const Vec3& r
 // Calls trace(px, py) → RGBA for every traced pixel, in parallel over tiles (oneTBB, the
 // options' thread count), and fills the pixels between traced ones bilinearly when
 // options.subsample > 1. Each pixel depends only on its own ray: the image is the same for
-// any thread count.
+// any thread count. Checks options.cancel before each tile; once it is set the remaining
+// tiles are skipped and it throws volsig::Cancelled (after every started tile finished).
 void for_each_tile(const RenderOptions& options, Image& image,
                    const std::function<std::array<float, 4>(int px, int py)>& trace);
 

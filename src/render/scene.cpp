@@ -1,33 +1,16 @@
 // SPDX-License-Identifier: MIT
 #include <cmath>
+#include <string>
+#include <utility>
 
 #include "volsig/error.hpp"
 #include "volsig/scene.hpp"
 
 namespace volsig::render {
 
-namespace {
-std::variant<GridRenderer, MeshRenderer> make_caster(const Dataset& data, SampleChannels channels) {
-  if (data.structured()) return GridRenderer(data.grid(), std::move(channels));
-  return MeshRenderer(data.mesh(), std::move(channels));
-}
-}  // namespace
-
-VolumeRenderer::VolumeRenderer(const Dataset& data, SampleChannels channels)
-    : caster_(make_caster(data, std::move(channels))) {}
-
-Image VolumeRenderer::render(const tf::Table& table, const RenderOptions& options,
-                             RenderStats* stats) const {
-  return std::visit([&](const auto& c) { return c.render(table, options, stats); }, caster_);
-}
-std::array<double, 6> VolumeRenderer::bounds() const {
-  return std::visit([](const auto& c) { return c.bounds(); }, caster_);
-}
-double VolumeRenderer::reference_length() const {
-  return std::visit([](const auto& c) { return c.reference_length(); }, caster_);
-}
-const SampleChannels& VolumeRenderer::channels() const {
-  return std::visit([](const auto& c) -> const SampleChannels& { return c.channels(); }, caster_);
+std::unique_ptr<Renderer> make_renderer(const Dataset& data, SampleChannels channels) {
+  if (data.structured()) return std::make_unique<GridRenderer>(data.grid(), std::move(channels));
+  return std::make_unique<MeshRenderer>(data.mesh(), std::move(channels));
 }
 
 double step_time(const Dataset& data, std::size_t step) {

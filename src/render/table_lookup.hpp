@@ -8,7 +8,7 @@
 #include <array>
 #include <cstddef>
 
-#include "volsig/tf.hpp"
+#include "volsig/tf/bake.hpp"
 
 namespace volsig::render::detail {
 

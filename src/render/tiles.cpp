@@ -2,12 +2,14 @@
 // The tile loop of both ray casters (sampling.hpp): square tiles of options.tile pixels
 // in parallel (oneTBB, in an arena of options.threads when > 0), then the progressive
 // fill. Every traced pixel is written by exactly one call of trace(px, py) and the fill
-// reads only traced pixels, so the image does not depend on the schedule.
+// reads only traced pixels, so the image does not depend on the schedule. A cancel request
+// (RenderOptions::cancel) is seen before each tile.
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <atomic>
 
 #include "sampling.hpp"
 
@@ -52,12 +54,18 @@ void fill_row(Image& img, int y, int n) {
   }
 }
 
-void run_tiles(const RenderOptions& o, Image& img,
+// False when tiles were skipped because of a cancel request.
+bool run_tiles(const RenderOptions& o, Image& img,
                const std::function<std::array<float, 4>(int, int)>& trace) {
   const int tile = o.tile, n = o.subsample;
   const int tiles_x = (img.width + tile - 1) / tile, tiles_y = (img.height + tile - 1) / tile;
+  std::atomic<bool> skipped{false};
   tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y), [&](const tbb::blocked_range<int>& r) {
     for (int t = r.begin(); t != r.end(); ++t) {
+      if (cancel_requested(o)) {
+        skipped.store(true, std::memory_order_relaxed);
+        return;
+      }
       const int x0 = (t % tiles_x) * tile, y0 = (t / tiles_x) * tile;
       const int x1 = std::min(x0 + tile, img.width), y1 = std::min(y0 + tile, img.height);
       for (int y = y0; y < y1; ++y) {
@@ -70,10 +78,12 @@ void run_tiles(const RenderOptions& o, Image& img,
       }
     }
   });
+  if (skipped.load()) return false;
   if (n > 1)
     tbb::parallel_for(tbb::blocked_range<int>(0, img.height), [&](const tbb::blocked_range<int>& r) {
       for (int y = r.begin(); y != r.end(); ++y) fill_row(img, y, n);
     });
+  return true;
 }
 
 }  // namespace
@@ -84,12 +94,14 @@ void for_each_tile(const RenderOptions& options, Image& image,
   image.width = options.camera.width;
   image.height = options.camera.height;
   image.rgba.assign(4 * static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height), 0.0f);
+  bool complete = false;
   if (options.threads > 0) {
     tbb::task_arena arena(options.threads);
-    arena.execute([&] { run_tiles(options, image, trace); });
+    arena.execute([&] { complete = run_tiles(options, image, trace); });
   } else {
-    run_tiles(options, image, trace);
+    complete = run_tiles(options, image, trace);
   }
+  if (!complete) throw Cancelled();
 }
 
 }  // namespace volsig::render::detail

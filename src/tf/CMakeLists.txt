@@ -13,6 +13,7 @@ add_library(volsig_tf STATIC
   document_model.cpp
   table.cpp
   bake.cpp
+  bake_cache.cpp
   # documents, validation, undo/redo
   validate.cpp
   document_json.cpp

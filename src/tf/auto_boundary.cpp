@@ -11,8 +11,8 @@
 #include <string>
 
 #include "volsig/error.hpp"
-#include "volsig/tf_auto.hpp"
-#include "volsig/tf_interchange.hpp"
+#include "volsig/tf/auto_boundary.hpp"
+#include "volsig/tf/presets.hpp"
 
 namespace volsig::tf {
 

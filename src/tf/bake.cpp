@@ -9,7 +9,9 @@
 //   clamped) at the target coordinates;
 // - key-frames blend the two keys' values at the same (warped) coordinates.
 // Each output entry is computed on its own, so the result is the same for any thread
-// count.
+// count. With a BakeCache, each node's values at a grid are looked up by content before
+// they are computed (bake_cache.hpp), so after an edit only the edited node and the
+// ensembles above it are evaluated again.
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -18,8 +20,9 @@
 #include <string>
 #include <variant>
 
+#include "bake_cache.hpp"
 #include "volsig/error.hpp"
-#include "volsig/tf.hpp"
+#include "volsig/tf/bake.hpp"
 
 namespace volsig::tf {
 
@@ -111,7 +114,8 @@ struct Asker {
 
 class Baker {
  public:
-  Baker(const Document& doc, const BakeRequest& req) : doc_(doc), req_(req) {}
+  Baker(const Document& doc, const BakeRequest& req, detail::BakeStore* cache)
+      : doc_(doc), req_(req), cache_(cache), keys_(doc, req) {}
 
   // `node` at the coordinates of `g`, with extrusion or reduction to g's quantities.
   Values evaluate(const std::string& node, const Grid& g, const Asker& asker);
@@ -127,6 +131,8 @@ class Baker {
 
   const Document& doc_;
   const BakeRequest& req_;
+  detail::BakeStore* cache_;  // nullptr: no cache
+  detail::BakeKeys keys_;
   std::vector<std::string> stack_;  // nodes being evaluated: seeing one again is a cycle
 };
 
@@ -181,16 +187,19 @@ Values Baker::evaluate(const std::string& node, const Grid& g, const Asker& aske
 Values Baker::native(const std::string& node, const Grid& g) {
   if (std::find(stack_.begin(), stack_.end(), node) != stack_.end())
     throw Error("", node, "ensemble cycle: '" + node + "' contains itself");
-  stack_.push_back(node);
+  const TransferFunction* tf = doc_.find_tf(node);
+  const Ensemble* e = tf != nullptr ? nullptr : doc_.find_ensemble(node);
+  if (tf == nullptr && e == nullptr) throw Error("", node, "no TF or ensemble has this id");
   Values v;
-  if (const TransferFunction* tf = doc_.find_tf(node)) {
-    v = tf_values(*tf, doc_.space_of(node), g);
-  } else if (const Ensemble* e = doc_.find_ensemble(node)) {
-    v = ensemble_values(*e, g);
-  } else {
-    throw Error("", node, "no TF or ensemble has this id");
+  std::string key;
+  if (cache_ != nullptr) {
+    key = keys_.key(node, g.c);
+    if (cache_->find(key, v)) return v;
   }
+  stack_.push_back(node);
+  v = tf != nullptr ? tf_values(*tf, doc_.space_of(node), g) : ensemble_values(*e, g);
   stack_.pop_back();
+  if (cache_ != nullptr) cache_->insert(std::move(key), v);
   return v;
 }
 
@@ -419,7 +428,9 @@ void collect(const Document& doc, const std::string& node, const std::vector<Qua
 
 }  // namespace
 
-Table bake(const Document& doc, const BakeRequest& request) {
+Table bake(const Document& doc, const BakeRequest& request) { return bake(doc, request, nullptr); }
+
+Table bake(const Document& doc, const BakeRequest& request, BakeCache* cache) {
   const std::string node = request.node.empty() ? doc.output : request.node;
   if (node.empty())
     throw Error("", "node", "nothing to bake: no node given and the document has no output");
@@ -434,7 +445,7 @@ Table bake(const Document& doc, const BakeRequest& request) {
   }
   Table table = make_table(std::move(axes));
   const Grid g = grid_of(table.axes);
-  Baker baker(doc, request);
+  Baker baker(doc, request, cache != nullptr ? cache->store_.get() : nullptr);
   if (is_timeline(doc, node)) {
     table.rgba = baker.timeline(g, s);
   } else if (request.apply_range_map && doc.range_map) {

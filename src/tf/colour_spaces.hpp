@@ -9,7 +9,7 @@
 #include <string_view>
 #include <vector>
 
-#include "volsig/tf.hpp"
+#include "volsig/tf/model.hpp"
 
 namespace volsig::tf::colour {
 

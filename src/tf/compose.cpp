@@ -4,7 +4,7 @@
 #include <algorithm>
 
 #include "volsig/error.hpp"
-#include "volsig/tf_compose.hpp"
+#include "volsig/tf/compose.hpp"
 
 namespace volsig::tf {
 

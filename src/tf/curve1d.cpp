@@ -5,7 +5,7 @@
 // read as right-continuous, like ParaView's "sharpness 0" steps).
 #include <algorithm>
 
-#include "volsig/tf.hpp"
+#include "volsig/tf/model.hpp"
 
 namespace volsig::tf {
 

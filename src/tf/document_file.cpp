@@ -10,7 +10,7 @@
 
 #include "volsig/atomic_file.hpp"
 #include "volsig/error.hpp"
-#include "volsig/tf_document.hpp"
+#include "volsig/tf/document.hpp"
 
 namespace volsig::tf {
 

@@ -14,7 +14,7 @@
 #include "json_read.hpp"
 #include "json_text.hpp"
 #include "volsig/error.hpp"
-#include "volsig/tf_document.hpp"
+#include "volsig/tf/document.hpp"
 
 namespace volsig::tf {
 
@@ -37,7 +37,7 @@ std::string choices(int n, F name) {
   return out;
 }
 
-// RangeMap kinds have no name functions in tf.hpp; the three names live here.
+// RangeMap kinds have no name functions in tf/range_map.hpp; the three names live here.
 struct RangeKindName {
   RangeMap::Kind kind;
   const char* name;
@@ -60,6 +60,8 @@ json pairs_to_json(const std::vector<std::pair<double, double>>& points) {
   return out;
 }
 
+}  // namespace
+
 json space_to_json(const Space& s) {
   json axes = json::array();
   for (const auto& a : s.axes)
@@ -67,6 +69,8 @@ json space_to_json(const Space& s) {
         {"quantity", quantity_name(a.quantity)}, {"min", a.min}, {"max", a.max}, {"bins", a.bins}});
   return json{{"id", s.id}, {"axes", std::move(axes)}};
 }
+
+namespace {
 
 json range_map_to_json(const RangeMap& m) {
   json out{{"kind", range_kind_name(m.kind)}};
@@ -104,6 +108,8 @@ void body_to_json(const SampledTF& s, int, json& out) {
   out["values"] = std::move(values);
 }
 
+}  // namespace
+
 json tf_to_json(const Document& doc, const TransferFunction& tf) {
   json out{{"id", tf.id}, {"space", tf.space}, {"name", tf.name}};
   const Space* s = doc.find_space(tf.space);
@@ -118,6 +124,8 @@ json ensemble_to_json(const Ensemble& e) {
     members.push_back(json{{"ref", m.ref}, {"weight", m.weight}, {"op", operator_name(m.op)}});
   return json{{"id", e.id}, {"space", e.space}, {"name", e.name}, {"members", std::move(members)}};
 }
+
+namespace {
 
 json timeline_to_json(const Timeline& t) {
   json keys = json::array(), curves = json::array();

@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "volsig/tf.hpp"
+#include "volsig/tf/model.hpp"
 
 namespace volsig::tf::detail {
 
@@ -20,6 +20,12 @@ json document_to_json(const Document& doc);
 Document document_from_json(const json& j);
 // document_from_json + validate.
 Document document_from_json_valid(const json& j);
+
+// One space, TF or ensemble as it appears in the document's JSON (bake's cache keys on
+// these: the same definition gives the same text).
+json space_to_json(const Space& s);
+json tf_to_json(const Document& doc, const TransferFunction& tf);
+json ensemble_to_json(const Ensemble& e);
 
 // A widget over a `dims`-dimensional space (centre and half have `dims` entries).
 json widget_to_json(const Widget& w, int dims);

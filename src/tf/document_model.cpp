@@ -5,7 +5,7 @@
 #include <string>
 
 #include "volsig/error.hpp"
-#include "volsig/tf.hpp"
+#include "volsig/tf/model.hpp"
 
 namespace volsig::tf {
 

@@ -11,7 +11,7 @@
 #include "json_read.hpp"
 #include "json_text.hpp"
 #include "volsig/error.hpp"
-#include "volsig/tf_document.hpp"
+#include "volsig/tf/document.hpp"
 
 namespace volsig::tf {
 

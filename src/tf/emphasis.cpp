@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // Boundary emphasis functions b(p) for the automatic boundary TF (METHODS.md §7,
-// tf_auto.hpp): p is the position relative to the boundary in units of σ, so one
+// tf/auto_boundary.hpp): p is the position relative to the boundary in units of σ, so one
 // emphasis ("tent:1") suits data of any boundary thickness.
 #include <algorithm>
 #include <array>
@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "volsig/error.hpp"
-#include "volsig/tf_auto.hpp"
+#include "volsig/tf/auto_boundary.hpp"
 
 namespace volsig::tf {
 

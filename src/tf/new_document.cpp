@@ -2,8 +2,8 @@
 // A starting TF for a space (tf new): what a ParaView or Slicer user sees first — a grey
 // ramp in 1D, one widget in the middle of the data in 2D/3D — ready to be edited.
 #include "volsig/error.hpp"
-#include "volsig/tf_compose.hpp"
-#include "volsig/tf_interchange.hpp"
+#include "volsig/tf/compose.hpp"
+#include "volsig/tf/presets.hpp"
 
 namespace volsig::tf {
 

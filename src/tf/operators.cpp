@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <array>
 
-#include "volsig/tf.hpp"
+#include "volsig/tf/ensemble.hpp"
 
 namespace volsig::tf {
 

@@ -14,7 +14,8 @@
 
 #include "colour_spaces.hpp"
 #include "volsig/error.hpp"
-#include "volsig/tf_interchange.hpp"
+#include "volsig/tf/bake.hpp"
+#include "volsig/tf/paraview.hpp"
 
 namespace volsig::tf {
 

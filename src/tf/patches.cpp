@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// JSON Patches for common edits (tf_document.hpp, docs/TF_FORMAT.md "Edits and history"):
+// JSON Patches for common edits (tf/document.hpp, docs/TF_FORMAT.md "Edits and history"):
 // each is one RFC 6902 operation whose path is the member's place in the document's
 // current layout (/tfs/2/widgets/0/centre). Ids that name nothing are volsig::Error here,
 // before a patch exists; whether the edit leaves a valid document is Editor::apply's
@@ -8,7 +8,7 @@
 
 #include "document_json.hpp"
 #include "volsig/error.hpp"
-#include "volsig/tf_document.hpp"
+#include "volsig/tf/document.hpp"
 
 namespace volsig::tf::patch {
 

@@ -9,7 +9,7 @@
 #include <string>
 
 #include "volsig/picture.hpp"
-#include "volsig/tf_picture.hpp"
+#include "volsig/tf/picture.hpp"
 
 namespace volsig::tf::detail {
 
@@ -17,7 +17,7 @@ inline constexpr picture::Rgb8 kWhite{255, 255, 255};
 inline constexpr picture::Rgb8 kInk{0, 0, 0};
 inline constexpr picture::Rgb8 kFrame{128, 128, 128};
 
-// Colour × opacity over the checkerboard (tf_picture.hpp): (col, row) from the top-left
+// Colour × opacity over the checkerboard (tf/picture.hpp): (col, row) from the top-left
 // of the area the checkerboard fills.
 inline picture::Rgb8 over_checker(const Rgba& c, int col, int row) {
   const double grey =
@@ -49,7 +49,7 @@ inline std::string format_value(double v) {
   return buf;
 }
 
-// Centre of pixel column c of n spanning [lo, hi] (tf_picture.hpp, PlotGeometry).
+// Centre of pixel column c of n spanning [lo, hi] (tf/picture.hpp, PlotGeometry).
 // The value axis under a plot: min at the left, max at the right, the quantity's name
 // centred below them (`gap` pixels lower), starting at row y.
 inline void draw_value_axis_labels(picture::Image& img, int x, int y, int width, double min,

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// A TF as a picture over the histogram it was designed on (tf_picture.hpp).
+// A TF as a picture over the histogram it was designed on (tf/picture.hpp).
 // 1D: grey bars of log(1 + count), the opacity curve (2 px) on top, below it a colour bar
 // of colour × opacity over a checkerboard (so transparent parts read as transparent).
 // 2D/3D: the histogram picture of picture::render_histogram (3D: summed over the third
@@ -18,7 +18,7 @@
 
 #include "plot_common.hpp"
 #include "volsig/error.hpp"
-#include "volsig/tf_picture.hpp"
+#include "volsig/tf/picture.hpp"
 
 namespace volsig::tf {
 
@@ -209,7 +209,7 @@ Table table_2d(const Document& doc, const std::string& node, const Space& space,
   return t2;
 }
 
-// u, the normalised radius of a widget (u = 1 on its edge; tf.hpp): rectangle max |d|/half,
+// u, the normalised radius of a widget (u = 1 on its edge; tf/model.hpp): rectangle max |d|/half,
 // ellipse and gaussian the Euclidean norm of d/half (gaussian: one standard deviation),
 // triangle the larger of y/half[1] and |dx| over the half-width at y. 3D widgets are
 // outlined by their footprint over the first two axes.

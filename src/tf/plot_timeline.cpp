@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// A key-framed timeline (METHODS.md §7) as a strip (tf_picture.hpp): one band of rows per
+// A key-framed timeline (METHODS.md §7) as a strip (tf/picture.hpp): one band of rows per
 // time step from the first key (top) to the last, each the table baked at that time as
 // colour × opacity over a checkerboard, the value axis across. 2D/3D timelines are
 // projected by taking, per value, the entry of largest opacity over the other axes: the
@@ -13,7 +13,7 @@
 
 #include "plot_common.hpp"
 #include "volsig/error.hpp"
-#include "volsig/tf_picture.hpp"
+#include "volsig/tf/picture.hpp"
 
 namespace volsig::tf {
 

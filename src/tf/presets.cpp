@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Built-in presets (include/volsig/tf_interchange.hpp): colour maps that span the value
+// Built-in presets (include/volsig/tf/presets.hpp): colour maps that span the value
 // axis and CT opacity presets in Hounsfield units. One table lists them all; the CLI's
 // choices and `presets()` come from it.
 #include <array>
@@ -8,7 +8,7 @@
 
 #include "colour_spaces.hpp"
 #include "volsig/error.hpp"
-#include "volsig/tf_interchange.hpp"
+#include "volsig/tf/presets.hpp"
 
 namespace volsig::tf {
 

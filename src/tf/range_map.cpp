@@ -7,7 +7,7 @@
 #include <string>
 
 #include "volsig/error.hpp"
-#include "volsig/tf.hpp"
+#include "volsig/tf/range_map.hpp"
 
 namespace volsig::tf {
 

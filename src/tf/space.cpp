@@ -4,7 +4,7 @@
 #include <array>
 #include <string>
 
-#include "volsig/tf.hpp"
+#include "volsig/tf/model.hpp"
 
 namespace volsig::tf {
 

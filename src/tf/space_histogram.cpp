@@ -3,7 +3,8 @@
 #include <algorithm>
 
 #include "volsig/error.hpp"
-#include "volsig/tf_histogram.hpp"
+#include "volsig/tf/bake.hpp"
+#include "volsig/tf/histogram.hpp"
 
 namespace volsig::tf {
 

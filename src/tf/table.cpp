@@ -10,7 +10,7 @@
 #include <string>
 
 #include "volsig/error.hpp"
-#include "volsig/tf.hpp"
+#include "volsig/tf/bake.hpp"
 
 namespace volsig::tf {
 

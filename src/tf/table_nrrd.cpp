@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
-// Baked TF tables as NRRD through Teem (tf_picture.hpp): float, axis 0 the four channels
+// Baked TF tables as NRRD through Teem (tf/picture.hpp): float, axis 0 the four channels
 // (kind RGBA, so Teem-aware tools know it is a colour), then one axis per table axis, x
 // fastest, with the quantity name as label and the range as min/max. Cell centring: min
 // and max are the outer edges and entry i sits at min + (i + ½)(max − min)/n, exactly the
-// Table convention (tf.hpp), so a reader that honours NRRD centring places entries where
+// Table convention (tf/bake.hpp), so a reader that honours NRRD centring places entries where
 // volsig does. Raw encoding, written atomically; read back for round trips and tests.
 #include <teem/nrrd.h>
 
@@ -20,7 +20,7 @@
 
 #include "volsig/atomic_file.hpp"
 #include "volsig/error.hpp"
-#include "volsig/tf_picture.hpp"
+#include "volsig/tf/picture.hpp"
 
 namespace volsig::tf {
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Baked TF tables as 8-bit RGBA PNG (tf_picture.hpp), for tools that read images only:
+// Baked TF tables as 8-bit RGBA PNG (tf/picture.hpp), for tools that read images only:
 // channel bytes round(255·c), c clamped to [0, 1], colour not premultiplied. 1D tables
 // are a strip `height` rows tall (every row the same); 2D tables one pixel per entry,
 // x to the right and y upwards, so PNG row 0 holds the last y entry (as the histogram
@@ -12,7 +12,7 @@
 
 #include "volsig/error.hpp"
 #include "volsig/picture.hpp"
-#include "volsig/tf_picture.hpp"
+#include "volsig/tf/picture.hpp"
 
 namespace volsig::tf {
 

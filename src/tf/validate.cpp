@@ -13,7 +13,7 @@
 
 #include "json_read.hpp"
 #include "volsig/error.hpp"
-#include "volsig/tf.hpp"
+#include "volsig/tf/model.hpp"
 
 namespace volsig::tf {
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// 2D/3D TF widgets (METHODS.md §7; geometry in include/volsig/tf.hpp). Each shape gives
+// 2D/3D TF widgets (METHODS.md §7; geometry in include/volsig/tf/model.hpp). Each shape gives
 // a normalised radius u (1 on its edge); the opacity is the peak opacity times a falloff
 // of u. Overlapping widgets combine by max opacity (METHODS.md decision), the colour is
 // the opacity-weighted mean of the covering widgets (docs/TF_FORMAT.md).
@@ -8,7 +8,7 @@
 #include <cmath>
 #include <limits>
 
-#include "volsig/tf.hpp"
+#include "volsig/tf/model.hpp"
 
 namespace volsig::tf {
 

@@ -7,7 +7,7 @@
 #include <set>
 
 #include "support/test_support.hpp"
-#include "volsig/tf_picture.hpp"
+#include "volsig/tf/picture.hpp"
 
 namespace volsig {
 namespace {

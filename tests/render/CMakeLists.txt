@@ -12,3 +12,7 @@ volsig_add_test(test_render_highlight LIBS volsig_render volsig_synth SOURCES
   test_channels.cpp
   test_highlight.cpp
 )
+volsig_add_test(test_render_scene LIBS volsig_render volsig_synth SOURCES
+  test_scene.cpp
+  test_cancel.cpp
+)

@@ -1,12 +1,13 @@
 // SPDX-License-Identifier: MIT
 // Rendered images (render.hpp) and the tile loop (sampling.hpp): compositing over a
-// background, RMSE, and the progressive fill, which must reproduce an affine image exactly.
+// background, RMSE, the progressive fill, which must reproduce an affine image exactly,
+// and cancellation between tiles.
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <cmath>
 
-#include "../../src/render/sampling.hpp"
+#include "render/sampling.hpp"
 #include "volsig/error.hpp"
 #include "volsig/render.hpp"
 
@@ -101,6 +102,43 @@ TEST(RenderTiles, RejectsBadOptions) {
   bad([](RenderOptions& o) { o.reference_step = -1; });
   bad([](RenderOptions& o) { o.termination = 0; });
   bad([](RenderOptions& o) { o.lighting.shininess = std::nan(""); });
+}
+
+// One thread and one-pixel tiles: the loop is sequential, so a flag set by the k-th call
+// stops it after exactly k calls.
+TEST(RenderTiles, CancelSkipsTheRemainingTiles) {
+  RenderOptions o;
+  o.camera.width = 12, o.camera.height = 9, o.tile = 1, o.threads = 1;
+  std::atomic<bool> cancel{false};
+  o.cancel = &cancel;
+  for (const int k : {1, 5, 40}) {
+    cancel = false;
+    int calls = 0;
+    Image img;
+    EXPECT_THROW(detail::for_each_tile(o, img, [&](int, int) {
+                   if (++calls == k) cancel = true;
+                   return std::array<float, 4>{};
+                 }),
+                 Cancelled);
+    EXPECT_EQ(calls, k);
+  }
+  // Set before the loop: no pixel is traced.
+  int calls = 0;
+  Image img;
+  EXPECT_THROW(detail::for_each_tile(o, img, [&](int, int) {
+                 ++calls;
+                 return std::array<float, 4>{};
+               }),
+               Cancelled);
+  EXPECT_EQ(calls, 0);
+  // Never set, or set after the last tile: the whole image, no exception.
+  cancel = false;
+  calls = 0;
+  EXPECT_NO_THROW(detail::for_each_tile(o, img, [&](int, int) {
+    if (++calls == 12 * 9) cancel = true;
+    return std::array<float, 4>{};
+  }));
+  EXPECT_EQ(calls, 12 * 9);
 }
 
 }  // namespace

@@ -7,6 +7,8 @@ volsig_add_test(test_tf_model LIBS volsig_tf SOURCES
   test_range_map.cpp
   test_transition_curve.cpp
   test_timeline.cpp
+  test_bake_cache.cpp
+  test_compose.cpp
 )
 volsig_add_test(test_tf_document LIBS volsig_tf SOURCES
   test_validate.cpp
@@ -21,6 +23,7 @@ volsig_add_test(test_tf_interchange LIBS volsig_tf SOURCES
 )
 volsig_add_test(test_tf_auto LIBS volsig_tf volsig_stats volsig_synth SOURCES
   test_auto_boundary.cpp
+  test_tf_histogram.cpp
   test_tf_picture.cpp
   test_table_files.cpp
 )

@@ -26,7 +26,7 @@
 #include "volsig/error.hpp"
 #include "volsig/statistics.hpp"
 #include "volsig/synth.hpp"
-#include "volsig/tf_auto.hpp"
+#include "volsig/tf/auto_boundary.hpp"
 
 namespace volsig::tf {
 namespace {

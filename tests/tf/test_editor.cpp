@@ -16,7 +16,7 @@
 #include "support/test_support.hpp"
 #include "volsig/error.hpp"
 #include "volsig/tf.hpp"
-#include "volsig/tf_document.hpp"
+#include "volsig/tf/document.hpp"
 
 namespace volsig::tf {
 namespace {

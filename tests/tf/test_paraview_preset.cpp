@@ -12,7 +12,7 @@
 #include "support/test_support.hpp"
 #include "tf/paraview_python.hpp"
 #include "volsig/error.hpp"
-#include "volsig/tf_interchange.hpp"
+#include "volsig/tf/paraview.hpp"
 
 namespace volsig::tf {
 namespace {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Baked tables as files (tf_picture.hpp): NRRD round trips bit for bit, Teem's own `unu`
+// Baked tables as files (tf/picture.hpp): NRRD round trips bit for bit, Teem's own `unu`
 // reads the header we promise (type, sizes, kinds, ranges, labels) and the data range;
 // PNGs read back through VTK's vtkPNGReader hold round(255·c) in the promised layout (y
 // upwards: VTK's reader puts the image's bottom row at j = 0, so entry (i, j) must come
@@ -17,7 +17,7 @@
 
 #include "support/test_support.hpp"
 #include "volsig/error.hpp"
-#include "volsig/tf_picture.hpp"
+#include "volsig/tf/picture.hpp"
 
 namespace volsig::tf {
 namespace {

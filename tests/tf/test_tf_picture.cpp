@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// TF pictures (tf_picture.hpp): pixels checked where the documented layout puts them.
+// TF pictures (tf/picture.hpp): pixels checked where the documented layout puts them.
 // Colour bars and timeline rows against colour × opacity composited over the documented
 // checkerboard by hand (from the curve's own formula or from tables baked in the test),
 // widget outlines on the pixels where a rectangle's u = 1 edge falls (computed from the
@@ -12,7 +12,7 @@
 
 #include "volsig/error.hpp"
 #include "volsig/picture.hpp"
-#include "volsig/tf_picture.hpp"
+#include "volsig/tf/picture.hpp"
 
 namespace volsig::tf {
 namespace {

@@ -10,7 +10,7 @@
 #include "document_fixtures.hpp"
 #include "volsig/error.hpp"
 #include "volsig/tf.hpp"
-#include "volsig/tf_document.hpp"
+#include "volsig/tf/document.hpp"
 
 namespace volsig::tf {
 namespace {

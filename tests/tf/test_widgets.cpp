@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// 2D/3D widgets (METHODS.md §7, geometry in tf.hpp) at points whose normalised radius u
+// 2D/3D widgets (METHODS.md §7, geometry in tf/model.hpp) at points whose normalised radius u
 // is known: centres, edges, inside and on the softness ramp; overlaps (max opacity,
 // opacity-weighted colour); sampled TFs and widget sets baked at entry centres.
 #include <gtest/gtest.h>

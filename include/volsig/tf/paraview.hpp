@@ -1,12 +1,11 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-// ParaView colour-map/opacity presets (the JSON that ParaView's "Import/Export presets"
-// and paraview.simple.ImportPresets read) and volsig's built-in presets.
+// ParaView colour-map/opacity presets: the JSON that ParaView's "Import/Export presets"
+// and paraview.simple.ImportPresets read, exported from and imported into documents.
 #include <string>
 #include <string_view>
-#include <vector>
 
-#include "volsig/tf.hpp"
+#include "volsig/tf/model.hpp"
 
 namespace volsig::tf {
 
@@ -27,19 +26,5 @@ std::string export_paraview_preset(const Document& doc, std::string_view node,
 // Errors name the file and the JSON path ("[0].RGBPoints: expected 4·n numbers").
 Document import_paraview_preset(const std::string& json_text, const std::string& file = {},
                                 const std::string& name = {});
-
-// Built-in presets: colour maps (viridis, inferno, cool-warm, grey) span [min, max] of the
-// value axis; opacity presets for CT (ct-bone, ct-soft-tissue, ct-muscle) are in Hounsfield
-// units and carry their own colours.
-struct PresetInfo {
-  std::string name;
-  std::string kind;         // "colour" or "opacity"
-  std::string description;
-};
-std::vector<PresetInfo> presets();
-// Applies a preset to a curve: colour presets replace the colour points (scaled to
-// [min, max]); opacity presets replace the opacity and colour points. Unknown names throw
-// volsig::Error(field "preset").
-void apply_preset(Curve1D& curve, std::string_view name, double min, double max);
 
 }  // namespace volsig::tf

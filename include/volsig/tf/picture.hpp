@@ -4,11 +4,15 @@
 // colour bar, 2D widgets outlined on the histogram image, a timeline as a strip of tables
 // over time; tables as NRRD (float RGBA, Teem) and PNG (8-bit RGBA, libpng).
 #include <filesystem>
+#include <map>
+#include <optional>
 #include <string>
+#include <string_view>
 
 #include "volsig/histogram.hpp"
 #include "volsig/picture.hpp"
-#include "volsig/tf.hpp"
+#include "volsig/tf/bake.hpp"
+#include "volsig/tf/model.hpp"
 
 namespace volsig::tf {
 

@@ -7,7 +7,7 @@
 #include <utility>
 #include <vector>
 
-#include "volsig/tf.hpp"
+#include "volsig/tf/model.hpp"
 
 namespace volsig::tf {
 

@@ -9,7 +9,7 @@
 
 #include "volsig/dataset.hpp"
 #include "volsig/statistics.hpp"
-#include "volsig/tf.hpp"
+#include "volsig/tf/model.hpp"
 
 namespace volsig::tf {
 

@@ -8,7 +8,7 @@
 
 #include "volsig/histogram.hpp"
 #include "volsig/statistics.hpp"
-#include "volsig/tf.hpp"
+#include "volsig/tf/model.hpp"
 
 namespace volsig::tf {
 

@@ -5,12 +5,14 @@
 // validate() before it is accepted, and stored with its inverse: the history can be saved
 // with the document, undone, redone and replayed by any client (the browser designer sends
 // the same patches). nlohmann::json stays inside src/tf/.
+#include <array>
 #include <cstddef>
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
-#include "volsig/tf.hpp"
+#include "volsig/tf/model.hpp"
 
 namespace volsig::tf {
 
