@@ -4,7 +4,8 @@
 #include <optional>
 
 #include "volsig/error.hpp"
-#include "volsig/tf_histogram.hpp"
+#include "volsig/tf/bake.hpp"
+#include "volsig/tf/histogram.hpp"
 
 namespace volsig::tf {
 
