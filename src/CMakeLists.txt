@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
 # Layers, lowest first (docs/ARCHITECTURE.md): core → io, synth → hist → deriv → picture
-# → stats → study, tf → render → apps. Each layer is its own static
+# → stats → study, tf → render → registry → apps. Each layer is its own static
 # library and links only the layers below.
 add_subdirectory(core)
 add_subdirectory(io)
@@ -12,7 +12,8 @@ add_subdirectory(stats)
 add_subdirectory(study)
 add_subdirectory(tf)
 add_subdirectory(render)
+add_subdirectory(registry)
 
 add_library(volsig INTERFACE)
 target_link_libraries(volsig INTERFACE volsig_core volsig_io volsig_synth volsig_hist
-  volsig_deriv volsig_picture volsig_stats volsig_study volsig_tf volsig_render)
+  volsig_deriv volsig_picture volsig_stats volsig_study volsig_tf volsig_render volsig_registry)

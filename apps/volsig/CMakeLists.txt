@@ -15,6 +15,7 @@ add_executable(volsig_cli
   cmd_tf_output.cpp
   tf_cli.cpp
   cmd_render.cpp
+  cmd_methods.cpp
   stats_options.cpp
 )
 set_target_properties(volsig_cli PROPERTIES OUTPUT_NAME volsig)

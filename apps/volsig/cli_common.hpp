@@ -65,5 +65,6 @@ void register_smooth(CLI::App& app, const GlobalOptions& global);
 void register_study(CLI::App& app, const GlobalOptions& global);
 void register_tf(CLI::App& app, const GlobalOptions& global);
 void register_render(CLI::App& app, const GlobalOptions& global);  // render, animate
+void register_methods(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace volsig::cli

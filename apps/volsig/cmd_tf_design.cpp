@@ -11,6 +11,7 @@
 
 #include "tf_cli.hpp"
 #include "volsig/error.hpp"
+#include "volsig/registry.hpp"
 #include "volsig/tf_auto.hpp"
 #include "volsig/tf_compose.hpp"
 #include "volsig/tf_document.hpp"
@@ -141,7 +142,8 @@ void run_combine(const CombineState& st, bool quiet) {
   std::istringstream ss(st.op);
   for (std::string name; std::getline(ss, name, ',');) {
     const auto op = tf::parse_operator(name);
-    if (!op) throw Error("", "--op", "expected add, and, xor, subtract, max or multiply, got '" + name + "'");
+    if (!op)
+      throw Error("", "--op", "expected " + registry::choice_list("ensemble-operator") + ", got '" + name + "'");
     ops.push_back(*op);
   }
   std::vector<double> weights = st.weights.empty() ? std::vector<double>{} : parse_numbers(st.weights, "--weights");
@@ -272,7 +274,9 @@ void register_tf_design(CLI::App* tf, const GlobalOptions& global) {
     cmd->add_option("--range-x", st->range_x, "Value range MIN:MAX (default 0:1, or the data's)");
     cmd->add_option("--range-y", st->range_y, "Second axis range MIN:MAX");
     cmd->add_option("--range-z", st->range_z, "Third axis range MIN:MAX");
-    cmd->add_option("--preset", st->presets, "Colour map or opacity preset (volsig tf presets); repeatable");
+    cmd->add_option("--preset", st->presets,
+                    "Colour map (" + registry::names("colour-map") + ") or opacity preset (" +
+                        registry::names("preset") + "); repeatable");
     cmd->add_option("-o,--output", st->output, "TF document (.json)")->required();
     cmd->callback([st, &global] { run_new(*st, global.quiet); });
   }
@@ -281,13 +285,15 @@ void register_tf_design(CLI::App* tf, const GlobalOptions& global) {
     CLI::App* cmd = tf->add_subcommand("auto", "Automatic boundary TF (Kindlmann–Durkin) from the histogram volume");
     cmd->add_option("FILE", st->inputs, "Dataset (file, pattern or list)")->required();
     add_data_options(cmd, st->data);
-    cmd->add_option("--emphasis", st->emphasis, "Boundary emphasis b(p): tent:W, box:W or gaussian:W "
-                                                "(W in units of sigma), then :OFFSET:PEAK")
+    cmd->add_option("--emphasis", st->emphasis,
+                    "Boundary emphasis b(p): KIND:W[:OFFSET[:PEAK]], KIND " +
+                        registry::choice_list("boundary-emphasis") + " (W in units of sigma)")
         ->capture_default_str();
     cmd->add_option("--space", st->space, "value: opacity over value; value-gradmag: over value x |grad f|")
         ->capture_default_str();
     cmd->add_option("--bins", st->bins, "Histogram volume bins (value x gradmag x d2)")->capture_default_str();
-    cmd->add_option("--colour", st->colour, "Colour preset")->capture_default_str();
+    cmd->add_option("--colour", st->colour, "Colour map: " + registry::choice_list("colour-map"))
+        ->capture_default_str();
     cmd->add_option("--min-gradient", st->min_gradient,
                     "Fraction of the largest mean |grad f| below which values count as flat, "
                     "not boundaries (raise for noisy data)")
@@ -300,7 +306,8 @@ void register_tf_design(CLI::App* tf, const GlobalOptions& global) {
     auto st = std::make_shared<CombineState>();
     CLI::App* cmd = tf->add_subcommand("combine", "An ensemble of the outputs of several TF documents");
     cmd->add_option("DOCUMENTS", st->inputs, "TF documents, combined left to right")->required()->expected(2, -1);
-    cmd->add_option("--op", st->op, "add, and, xor, subtract, max or multiply; one, or one per input after the first (a,b,…)")
+    cmd->add_option("--op", st->op, registry::choice_list("ensemble-operator") +
+                                        "; one, or one per input after the first (a,b,…)")
         ->capture_default_str();
     cmd->add_option("--weights", st->weights, "One weight per input, e.g. 1,0.5 (default 1)");
     cmd->add_option("--space", st->space, "The ensemble's space (id or kind; default: the first input's)");
@@ -311,7 +318,8 @@ void register_tf_design(CLI::App* tf, const GlobalOptions& global) {
     auto st = std::make_shared<KeyframeState>();
     CLI::App* cmd = tf->add_subcommand("keyframe", "A timeline of TF documents at key times");
     cmd->add_option("--key", st->keys, "TIME:DOCUMENT, repeated, times increasing")->required();
-    cmd->add_option("--curve", st->curves, "Transition: linear, ease-in-out, hold or monotone:X:Y,…; one, or one per interval")
+    cmd->add_option("--curve", st->curves, "Transition: " + registry::choice_list("transition-curve") +
+                                               " (monotone:X:Y,…); one, or one per interval")
         ->capture_default_str();
     cmd->add_option("-o,--output", st->output, "TF document (.json)")->required();
     cmd->callback([st, &global] { run_keyframe(*st, global.quiet); });

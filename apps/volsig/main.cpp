@@ -52,6 +52,7 @@ int main(int argc, char** argv) {
   volsig::cli::register_study(app, global);
   volsig::cli::register_tf(app, global);
   volsig::cli::register_render(app, global);
+  volsig::cli::register_methods(app, global);
 
   try {
     app.parse(argc, argv);

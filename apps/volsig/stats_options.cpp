@@ -2,17 +2,23 @@
 #include "stats_options.hpp"
 
 #include "volsig/error.hpp"
+#include "volsig/registry.hpp"
 
 namespace volsig::cli {
 
 void add_stats_options(CLI::App* cmd, StatsOptions& o) {
-  std::string names;
-  for (const auto& g : deriv::gradient_registry()) names += (names.empty() ? "" : "|") + std::string(g.name);
-  cmd->add_option("--gradient", o.gradient, "Gradient estimator: " + names +
-                                                " (default: prewitt on grids, knn-wls on meshes)");
-  cmd->add_option("--d2", o.d2, "f'' estimator: laplacian (grids), twice or hessian")->capture_default_str();
+  cmd->add_option("--gradient", o.gradient,
+                  "Gradient estimator: " + registry::names("gradient", "|") + " (default: " +
+                      std::string(deriv::gradient_name(deriv::GridDerivativeOptions{}.gradient)) +
+                      " on grids, " +
+                      std::string(deriv::gradient_name(deriv::MeshDerivativeOptions{}.gradient)) +
+                      " on meshes; volsig methods)");
+  cmd->add_option("--d2", o.d2, "f'' estimator: " + registry::choice_list("second-derivative") +
+                                    " (volsig methods)")
+      ->capture_default_str();
   cmd->add_option("--k", o.k, "Mesh neighbourhood size (k nearest neighbours)")->capture_default_str();
-  cmd->add_option("--neighbourhood", o.neighbourhood, "Mesh neighbourhood: knn, ring1 or ring2")
+  cmd->add_option("--neighbourhood", o.neighbourhood,
+                  "Mesh neighbourhood: " + registry::choice_list("neighbourhood"))
       ->capture_default_str();
   cmd->add_option("--smooth", o.smooth, "Levels of Gaussian smoothing first (METHODS.md §3)");
 }
@@ -28,10 +34,11 @@ void apply_stats_options(const StatsOptions& o, std::optional<deriv::Gradient>& 
   if (!d2) throw Error("", "--d2", "expected laplacian, twice or hessian, got '" + o.d2 + "'");
   second = *d2;
   k = o.k;
-  if (o.neighbourhood == "knn") neighbourhood = deriv::NeighbourhoodKind::knn;
-  else if (o.neighbourhood == "ring1") neighbourhood = deriv::NeighbourhoodKind::ring1;
-  else if (o.neighbourhood == "ring2") neighbourhood = deriv::NeighbourhoodKind::ring2;
-  else throw Error("", "--neighbourhood", "expected knn, ring1 or ring2, got '" + o.neighbourhood + "'");
+  const auto nb = deriv::parse_neighbourhood(o.neighbourhood);
+  if (!nb)
+    throw Error("", "--neighbourhood",
+                "expected " + registry::choice_list("neighbourhood") + ", got '" + o.neighbourhood + "'");
+  neighbourhood = *nb;
   smooth_levels = o.smooth;
 }
 

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "volsig/error.hpp"
+#include "volsig/registry.hpp"
 #include "volsig/tf_document.hpp"
 
 namespace volsig::cli {
@@ -93,7 +94,8 @@ tf::TransitionCurve parse_curve(const std::string& text, const std::string& opti
   const std::string kind = text.substr(0, colon);
   const auto k = tf::parse_curve_kind(kind);
   if (!k)
-    throw Error("", option, "expected linear, ease-in-out, hold or monotone:X:Y,…, got '" + text + "'");
+    throw Error("", option, "expected " + registry::choice_list("transition-curve") +
+                                " (monotone:X:Y,…), got '" + text + "'");
   c.kind = *k;
   if (c.kind == tf::TransitionCurve::Kind::monotone) {
     if (colon == std::string::npos)

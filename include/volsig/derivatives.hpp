@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <optional>
 #include <span>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -40,7 +41,12 @@ struct SecondDerivativeInfo {
   std::string_view summary;
 };
 std::span<const SecondDerivativeInfo> second_derivative_registry();
+// Also takes "none" (no f''), which has no row in the registry.
 std::optional<SecondDerivative> parse_second_derivative(std::string_view name);
+std::string_view second_derivative_name(SecondDerivative s);  // "none" for none
+// The registry's names of the gradient estimators for grids (for_grids) or for meshes,
+// joined by `separator`: for error messages that list the alternatives.
+std::string gradient_names(bool for_grids, std::string_view separator = ", ");
 
 struct Derivatives {
   std::vector<float> gx, gy, gz;  // ∇f per sample

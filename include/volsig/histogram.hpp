@@ -8,6 +8,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace volsig::hist {
@@ -65,5 +66,14 @@ struct OutlierMask {
   double mean = 0, stddev = 0;
 };
 OutlierMask outlier_mask(std::span<const float> gradmag, double n_sigma);
+// n of METHODS.md §4 where a caller asks for the filter without choosing n.
+inline constexpr double kDefaultOutlierSigmas = 10;
+// The outlier filters by name (the one above so far), for the registry
+// (volsig/registry.hpp); there is no enum to parse into while there is one filter.
+struct OutlierFilterInfo {
+  std::string_view name;
+  std::string_view summary;
+};
+std::span<const OutlierFilterInfo> outlier_filter_registry();
 
 }  // namespace volsig::hist

@@ -5,7 +5,9 @@
 // needs neighbours (gradient, f'', smoothing), as compressed rows.
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <span>
+#include <string_view>
 #include <vector>
 
 #include "volsig/geometry.hpp"
@@ -13,6 +15,17 @@
 namespace volsig::deriv {
 
 enum class NeighbourhoodKind { knn, ring1, ring2 };
+
+// The one table of neighbourhood names ("knn", "ring1", "ring2"), in enum order; the CLI's
+// choices, the registry (volsig/registry.hpp) and the docs list from it.
+struct NeighbourhoodInfo {
+  NeighbourhoodKind id;
+  std::string_view name;
+  std::string_view summary;
+};
+std::span<const NeighbourhoodInfo> neighbourhood_registry();
+std::optional<NeighbourhoodKind> parse_neighbourhood(std::string_view name);
+std::string_view neighbourhood_name(NeighbourhoodKind kind);
 
 // Row i lists the neighbours of sample i (the sample itself excluded), nearest first for
 // k-NN; `distance` holds the Euclidean distance to each.

@@ -21,6 +21,10 @@ enum class Measure { value, gradmag, d2, cov, time, none };
 std::optional<Measure> parse_measure(const std::string& name);
 const char* measure_name(Measure m);
 
+// The limits validate() enforces: mesh neighbourhood size k and smoothing levels.
+inline constexpr std::size_t kMinNeighbours = 3, kMaxNeighbours = 1024;
+inline constexpr int kMaxSmoothLevels = 100;
+
 struct HistogramRequest {
   Measure x = Measure::value;
   Measure y = Measure::gradmag;  // none: a 1D histogram of x

@@ -8,6 +8,7 @@
 #include <array>
 #include <map>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -73,6 +74,14 @@ struct Curve1D {
 enum class WidgetShape { triangle, rectangle, ellipse, gaussian };
 const char* widget_shape_name(WidgetShape s);
 std::optional<WidgetShape> parse_widget_shape(std::string_view name);
+// The one table of shape names, in enum order (the registry, volsig/registry.hpp, and the
+// document reader list from it); the operator, curve and range-map tables below alike.
+struct WidgetShapeInfo {
+  WidgetShape id;
+  const char* name;
+  const char* summary;
+};
+std::span<const WidgetShapeInfo> widget_shape_registry();
 
 // A 2D/3D widget in space coordinates (METHODS.md §7). colour.a is its peak opacity.
 // - rectangle: centre ± half per axis.
@@ -127,6 +136,12 @@ struct TransferFunction {
 enum class Operator { add, and_, xor_, subtract, max, multiply };
 const char* operator_name(Operator op);  // "add", "and", "xor", "subtract", "max", "multiply"
 std::optional<Operator> parse_operator(std::string_view name);
+struct OperatorInfo {
+  Operator id;
+  const char* name;
+  const char* summary;
+};
+std::span<const OperatorInfo> operator_registry();
 Rgba combine(Operator op, Rgba a, Rgba b);  // both already weighted; result clamped
 Rgba weighted(Rgba c, double w);             // colour and opacity × w (not clamped)
 
@@ -160,6 +175,14 @@ struct RangeMap {
   void validate(const std::string& path = "range_map") const;
   friend bool operator==(const RangeMap&, const RangeMap&) = default;
 };
+std::optional<RangeMap::Kind> parse_range_map_kind(std::string_view name);
+const char* range_map_kind_name(RangeMap::Kind k);  // "identity", "piecewise", "equalize"
+struct RangeMapKindInfo {
+  RangeMap::Kind id;
+  const char* name;
+  const char* summary;
+};
+std::span<const RangeMapKindInfo> range_map_kind_registry();
 // Equalisation from a 1D histogram (or the value axis of a 2D/3D one, summed): f(x) is the
 // fraction of the samples at or below x, linear inside each bin.
 RangeMap equalize(const hist::Histogram& h);
@@ -180,6 +203,12 @@ struct TransitionCurve {
 };
 std::optional<TransitionCurve::Kind> parse_curve_kind(std::string_view name);
 const char* curve_kind_name(TransitionCurve::Kind k);  // "linear", "ease-in-out", "hold", "monotone"
+struct CurveKindInfo {
+  TransitionCurve::Kind id;
+  const char* name;
+  const char* summary;
+};
+std::span<const CurveKindInfo> curve_kind_registry();
 
 struct Key {
   double time = 0;

@@ -3,6 +3,7 @@
 // The semi-automatic boundary TF of Kindlmann & Durkin (1998), METHODS.md §7: from the
 // histogram volume (value × |∇f| × f''), g(v) and h(v), σ, the position p(v) and an
 // opacity α = b(p) for a boundary emphasis function b. The output is an ordinary document.
+#include <span>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,14 @@ struct Emphasis {
   double peak = 1;    // opacity at the top
   double operator()(double p_in_sigma) const;
 };
+// The one table of emphasis names, in enum order (the registry, volsig/registry.hpp, and
+// parse_emphasis read it).
+struct EmphasisInfo {
+  Emphasis::Kind id;
+  const char* name;
+  const char* summary;
+};
+std::span<const EmphasisInfo> emphasis_registry();
 // "tent:W", "box:W", "gaussian:W", each optionally ":O" (offset) and ":P" (peak), e.g.
 // "tent:1.5:0:0.8". Throws volsig::Error(field = option) on bad text or W ≤ 0.
 Emphasis parse_emphasis(const std::string& text, const std::string& option = "--emphasis");

@@ -16,7 +16,7 @@ namespace volsig::deriv {
 
 namespace {
 
-constexpr int kMaxRadius = 64;  // samples; a wider Gaussian belongs in a frequency-domain filter
+constexpr int kMaxRadius = static_cast<int>(kMaxGridCutoff);
 
 // Weights w[0..2R] for offsets −R..R.
 std::vector<double> weights(const GridSmoothing& o) {

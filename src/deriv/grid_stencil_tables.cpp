@@ -172,9 +172,8 @@ GradientStencil make_gradient_stencil(Gradient g, const Vec3& h) {
       break;
   }
   throw Error("", "gradient",
-              std::string(gradient_name(g)) +
-                  " is a mesh estimator; grids take central, prewitt, sobel, "
-                  "ls6, ls26, wls or wls-dc");
+              std::string(gradient_name(g)) + " is a mesh estimator; grids take " +
+                  gradient_names(true));
 }
 
 }  // namespace volsig::deriv::detail

@@ -72,7 +72,7 @@ void linear_fit_with(const FitInput& in, std::span<const float> values, std::spa
 }
 
 std::string grid_only_message() {
-  return "this gradient estimator needs a grid; use knn-ls, knn-wls or knn-wls-dc on meshes";
+  return "this gradient estimator needs a grid; use " + gradient_names(false) + " on meshes";
 }
 
 }  // namespace

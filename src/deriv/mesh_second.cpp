@@ -103,7 +103,7 @@ void hessian_fit(Gradient gradient, const FitInput& in, std::span<const float> v
     case Gradient::knn_wls_dc:
       return hessian_fit_with<ClosestOverDistanceWeight>(in, values, d, flags, direction);
     default:
-      throw Error("the Hessian fit on meshes needs knn-ls, knn-wls or knn-wls-dc");
+      throw Error("the Hessian fit on meshes needs " + gradient_names(false));
   }
 }
 

@@ -7,6 +7,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "volsig/error.hpp"
@@ -17,6 +18,11 @@ namespace volsig::hist {
 namespace {
 
 constexpr std::size_t kBlock = 1 << 16;
+
+constexpr std::array<OutlierFilterInfo, 1> kFilters{{
+    {"gradmag-sigma",
+     "drops samples whose |grad f| lies more than n standard deviations from its mean"},
+}};
 
 struct Moments {
   double sum = 0;  // Σ x, then Σ (x − μ)² in the second pass
@@ -47,6 +53,8 @@ Moments reduce_blocks(std::span<const float> x, Body body) {
 }
 
 }  // namespace
+
+std::span<const OutlierFilterInfo> outlier_filter_registry() { return kFilters; }
 
 OutlierMask outlier_mask(std::span<const float> gradmag, double n_sigma) {
   if (!(std::isfinite(n_sigma) && n_sigma > 0))

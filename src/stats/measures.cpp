@@ -51,7 +51,8 @@ void HistogramRequest::validate(const Dataset& data) const {
   if (time_step && all_steps) throw Error("", "--time", "give --time or --all-steps, not both");
   if (time_step && *time_step >= data.steps.size())
     throw Error("", "--time", "expected a step below " + std::to_string(data.steps.size()));
-  if (smooth_levels < 0 || smooth_levels > 100) throw Error("", "--smooth", "expected 0 to 100 levels");
+  if (smooth_levels < 0 || smooth_levels > kMaxSmoothLevels)
+    throw Error("", "--smooth", "expected 0 to " + std::to_string(kMaxSmoothLevels) + " levels");
   if (outlier_sigmas && !(*outlier_sigmas > 0)) throw Error("", "--outlier", "expected n > 0");
   if (gradient) {
     const auto& reg = deriv::gradient_registry();
@@ -64,7 +65,9 @@ void HistogramRequest::validate(const Dataset& data) const {
   if (!data.structured() && second == deriv::SecondDerivative::laplacian &&
       (y == Measure::d2 || z == Measure::d2))
     throw Error("", "--d2", "laplacian needs a grid; use twice or hessian on meshes");
-  if (!data.structured() && (k < 3 || k > 1024)) throw Error("", "--k", "expected 3 ≤ k ≤ 1024");
+  if (!data.structured() && (k < kMinNeighbours || k > kMaxNeighbours))
+    throw Error("", "--k", "expected " + std::to_string(kMinNeighbours) + " ≤ k ≤ " +
+                               std::to_string(kMaxNeighbours));
 }
 
 }  // namespace volsig::stats

@@ -22,7 +22,8 @@ double since(Clock::time_point t0) {
 
 deriv::Gradient gradient_for(const Dataset& d, const std::optional<deriv::Gradient>& g) {
   if (g) return *g;
-  return d.structured() ? deriv::Gradient::prewitt : deriv::Gradient::knn_wls;
+  return d.structured() ? deriv::GridDerivativeOptions{}.gradient
+                        : deriv::MeshDerivativeOptions{}.gradient;
 }
 
 // Mesh neighbourhoods and the mean edge, built once and shared by smoothing and every
@@ -256,7 +257,8 @@ DeriveResult derive(const Dataset& data, const DeriveRequest& r) {
 std::vector<float> smooth(const Dataset& data, std::size_t step, int levels, std::size_t k) {
   if (step >= data.steps.size())
     throw Error("", "--time", "expected a step below " + std::to_string(data.steps.size()));
-  if (levels < 0 || levels > 100) throw Error("", "--levels", "expected 0 to 100 levels");
+  if (levels < 0 || levels > kMaxSmoothLevels)
+    throw Error("", "--levels", "expected 0 to " + std::to_string(kMaxSmoothLevels) + " levels");
   MeshContext mesh(data, k, deriv::NeighbourhoodKind::knn);
   StepValues v = smoothed(data, step, levels, mesh);
   return v.owned.empty() ? std::vector<float>(v.view.begin(), v.view.end()) : std::move(v.owned);

@@ -25,7 +25,7 @@ namespace {
 constexpr const char* kSchema = "volsig-tf";
 
 // Names for the "expected one of …" messages, from the enums' own name functions.
-constexpr int kQuantities = 4, kShapes = 4, kOperators = 6, kCurveKinds = 4;
+constexpr int kQuantities = 4;
 
 template <typename E, typename F>
 std::string choices(int n, F name) {
@@ -37,19 +37,15 @@ std::string choices(int n, F name) {
   return out;
 }
 
-// RangeMap kinds have no name functions in tf.hpp; the three names live here.
-struct RangeKindName {
-  RangeMap::Kind kind;
-  const char* name;
-};
-constexpr RangeKindName kRangeKinds[] = {{RangeMap::Kind::identity, "identity"},
-                                         {RangeMap::Kind::piecewise, "piecewise"},
-                                         {RangeMap::Kind::equalize, "equalize"}};
-
-const char* range_kind_name(RangeMap::Kind k) {
-  for (const auto& r : kRangeKinds)
-    if (r.kind == k) return r.name;
-  return "identity";
+// "a, b, c" from one of the layer's name tables (tf.hpp).
+template <typename Row>
+std::string choices(std::span<const Row> rows) {
+  std::string out;
+  for (const Row& r : rows) {
+    if (!out.empty()) out += ", ";
+    out += r.name;
+  }
+  return out;
 }
 
 // --- writing ------------------------------------------------------------------------------
@@ -69,7 +65,7 @@ json space_to_json(const Space& s) {
 }
 
 json range_map_to_json(const RangeMap& m) {
-  json out{{"kind", range_kind_name(m.kind)}};
+  json out{{"kind", range_map_kind_name(m.kind)}};
   if (m.kind != RangeMap::Kind::identity) out["points"] = pairs_to_json(m.points);
   return out;
 }
@@ -175,15 +171,11 @@ RangeMap range_map_from_json(const json& j, const std::string& path) {
   const Obj o(j, path);
   const std::string kind = o.string("kind");
   RangeMap m;
-  bool found = false;
-  for (const auto& r : kRangeKinds)
-    if (kind == r.name) {
-      m.kind = r.kind;
-      found = true;
-    }
-  if (!found)
+  const auto k = parse_range_map_kind(kind);
+  if (!k)
     throw Error({}, o.at("kind"),
-                "unknown range map kind '" + kind + "' (identity, piecewise, equalize)");
+                "unknown range map kind '" + kind + "' (" + choices(range_map_kind_registry()) + ")");
+  m.kind = *k;
   if (m.kind == RangeMap::Kind::identity) {
     o.only({"kind"});
   } else {
@@ -200,7 +192,7 @@ TransitionCurve curve_from_json(const json& j, const std::string& path) {
   if (!k)
     throw Error({}, o.at("kind"),
                 "unknown curve kind '" + kind + "' (" +
-                    choices<TransitionCurve::Kind>(kCurveKinds, curve_kind_name) + ")");
+                    choices(curve_kind_registry()) + ")");
   TransitionCurve c{.kind = *k, .points = {}};
   if (c.kind == TransitionCurve::Kind::monotone) {
     o.only({"kind", "points"});
@@ -228,7 +220,7 @@ Widget widget_from_json(const json& j, const std::string& path, int dims) {
   if (!s)
     throw Error({}, o.at("shape"),
                 "unknown widget shape '" + shape + "' (" +
-                    choices<WidgetShape>(kShapes, widget_shape_name) + ")");
+                    choices(widget_shape_registry()) + ")");
   Widget w;
   w.shape = *s;
   w.centre = axes_from_json(o.need("centre"), o.at("centre"), dims, 0);
@@ -338,7 +330,7 @@ Ensemble ensemble_from_json(const json& j, const std::string& path) {
       if (!op)
         throw Error({}, m.at("op"),
                     "unknown operator '" + name + "' (" +
-                        choices<Operator>(kOperators, operator_name) + ")");
+                        choices(operator_registry()) + ")");
       member.op = *op;
     }
     e.members.push_back(std::move(member));

@@ -31,13 +31,20 @@ double Emphasis::operator()(double p_in_sigma) const {
 
 namespace {
 
-struct KindName {
-  Emphasis::Kind kind;
-  std::string_view name;
-};
-constexpr std::array<KindName, 3> kKinds{{{Emphasis::Kind::tent, "tent"},
-                                          {Emphasis::Kind::box, "box"},
-                                          {Emphasis::Kind::gaussian, "gaussian"}}};
+constexpr std::array<EmphasisInfo, 3> kKinds{{
+    {Emphasis::Kind::tent, "tent", "max(0, 1 - |p - o|/w): a tent of half-width w about o"},
+    {Emphasis::Kind::box, "box", "1 for |p - o| <= w, else 0"},
+    {Emphasis::Kind::gaussian, "gaussian", "exp(-((p - o)/w)^2/2)"},
+}};
+static_assert(kKinds.size() == static_cast<std::size_t>(Emphasis::Kind::gaussian) + 1,
+              "one row per Emphasis::Kind");
+
+std::string kind_names() {
+  std::string out;
+  for (std::size_t i = 0; i < kKinds.size(); ++i)
+    out += (i == 0 ? "" : i + 1 == kKinds.size() ? " or " : ", ") + std::string(kKinds[i].name);
+  return out;
+}
 
 std::vector<std::string> split(const std::string& text, char sep) {
   std::vector<std::string> parts;
@@ -61,17 +68,18 @@ std::optional<double> number(const std::string& s) {
 
 }  // namespace
 
+std::span<const EmphasisInfo> emphasis_registry() { return kKinds; }
+
 Emphasis parse_emphasis(const std::string& text, const std::string& option) {
-  const std::string usage =
-      "expected KIND:WIDTH[:OFFSET[:PEAK]] with KIND tent, box or gaussian (e.g. tent:1.5:0:0.8), "
-      "got '" + text + "'";
+  const std::string usage = "expected KIND:WIDTH[:OFFSET[:PEAK]] with KIND " + kind_names() +
+                            " (e.g. tent:1.5:0:0.8), got '" + text + "'";
   const std::vector<std::string> parts = split(text, ':');
   if (parts.size() < 2 || parts.size() > 4) throw Error("", option, usage);
   Emphasis e;
   bool known = false;
-  for (const KindName& k : kKinds)
+  for (const EmphasisInfo& k : kKinds)
     if (parts[0] == k.name) {
-      e.kind = k.kind;
+      e.kind = k.id;
       known = true;
     }
   if (!known) throw Error("", option, "unknown emphasis '" + parts[0] + "'; " + usage);

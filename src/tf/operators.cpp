@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // Ensemble operators (METHODS.md §7), entry by entry on weighted inputs. One table of
-// names in enum order (STYLE.md habit 5); every result is clamped to [0, 1] so a chain of
+// names in enum order; every result is clamped to [0, 1] so a chain of
 // members left to right stays a valid TF after each step.
 #include <algorithm>
 #include <array>
@@ -11,9 +11,22 @@ namespace volsig::tf {
 
 namespace {
 
-const char* const kOperatorNames[] = {"add", "and", "xor", "subtract", "max", "multiply"};
-static_assert(std::size(kOperatorNames) == static_cast<std::size_t>(Operator::multiply) + 1,
-              "one name per Operator, in enum order");
+constexpr OperatorInfo kOperators[] = {
+    {Operator::add, "add", "colour c1 + c2, opacity a1 + a2"},
+    {Operator::and_, "and", "colour max(c1, c2), opacity min(a1, a2)"},
+    {Operator::xor_, "xor", "fuzzy exclusive or per channel: max(min(x, 1 - y), min(1 - x, y))"},
+    {Operator::subtract, "subtract", "colour c1 - c2, opacity a1 - a2"},
+    {Operator::max, "max", "colour max(c1, c2), opacity max(a1, a2)"},
+    {Operator::multiply, "multiply", "colour c1 c2, opacity a1 a2"},
+};
+static_assert(std::size(kOperators) == static_cast<std::size_t>(Operator::multiply) + 1,
+              "one row per Operator");
+constexpr bool in_enum_order() {
+  for (std::size_t i = 0; i < std::size(kOperators); ++i)
+    if (static_cast<std::size_t>(kOperators[i].id) != i) return false;
+  return true;
+}
+static_assert(in_enum_order(), "operator_name indexes kOperators by enumerator");
 
 float clamp01(float x) { return std::clamp(x, 0.0f, 1.0f); }
 
@@ -40,11 +53,13 @@ Rgba raw(Operator op, const Rgba& p, const Rgba& q) {
 
 }  // namespace
 
-const char* operator_name(Operator op) { return kOperatorNames[static_cast<int>(op)]; }
+std::span<const OperatorInfo> operator_registry() { return kOperators; }
+
+const char* operator_name(Operator op) { return kOperators[static_cast<int>(op)].name; }
 
 std::optional<Operator> parse_operator(std::string_view name) {
-  for (std::size_t i = 0; i < std::size(kOperatorNames); ++i)
-    if (name == kOperatorNames[i]) return static_cast<Operator>(i);
+  for (const OperatorInfo& o : kOperators)
+    if (name == o.name) return o.id;
   return std::nullopt;
 }
 

@@ -30,7 +30,32 @@ double through(const Points& pts, double x) {
 
 Points identity_points() { return {{0.0, 0.0}, {1.0, 1.0}}; }
 
+using Kind = RangeMap::Kind;
+constexpr RangeMapKindInfo kKinds[] = {
+    {Kind::identity, "identity", "y = x"},
+    {Kind::piecewise, "piecewise",
+     "monotone piecewise-linear through points from x = 0 to x = 1"},
+    {Kind::equalize, "equalize",
+     "histogram equalisation: the CDF of a value histogram, linear inside each bin"},
+};
+static_assert(std::size(kKinds) == static_cast<std::size_t>(Kind::equalize) + 1,
+              "one row per RangeMap::Kind");
+
 }  // namespace
+
+std::span<const RangeMapKindInfo> range_map_kind_registry() { return kKinds; }
+
+std::optional<RangeMap::Kind> parse_range_map_kind(std::string_view name) {
+  for (const RangeMapKindInfo& k : kKinds)
+    if (name == k.name) return k.id;
+  return std::nullopt;
+}
+
+const char* range_map_kind_name(RangeMap::Kind k) {
+  for (const RangeMapKindInfo& r : kKinds)
+    if (r.id == k) return r.name;
+  return kKinds[0].name;
+}
 
 double RangeMap::apply(double x) const {
   const double c = std::clamp(x, 0.0, 1.0);

@@ -66,10 +66,23 @@ double pchip(const std::vector<std::pair<double, double>>& p, double s) {
          (-2 * t3 + 3 * t2) * p[k + 1].second + (t3 - t2) * h * d[k + 1];
 }
 
-const char* const kCurveNames[] = {"linear", "ease-in-out", "hold", "monotone"};
-static_assert(std::size(kCurveNames) ==
-                  static_cast<std::size_t>(TransitionCurve::Kind::monotone) + 1,
-              "one name per TransitionCurve::Kind, in enum order");
+using Kind = TransitionCurve::Kind;
+constexpr CurveKindInfo kCurves[] = {
+    {Kind::linear, "linear", "w = s"},
+    {Kind::ease_in_out, "ease-in-out", "w = 3s^2 - 2s^3, slope 0 at both keys"},
+    {Kind::hold, "hold", "w = 0 until the next key (a step)"},
+    {Kind::monotone, "monotone",
+     "monotone piecewise cubic (Fritsch-Carlson, as scipy's PchipInterpolator) through "
+     "control points from (0, 0) to (1, 1)"},
+};
+static_assert(std::size(kCurves) == static_cast<std::size_t>(Kind::monotone) + 1,
+              "one row per TransitionCurve::Kind");
+constexpr bool in_enum_order() {
+  for (std::size_t i = 0; i < std::size(kCurves); ++i)
+    if (static_cast<std::size_t>(kCurves[i].id) != i) return false;
+  return true;
+}
+static_assert(in_enum_order(), "curve_kind_name indexes kCurves by enumerator");
 
 }  // namespace
 
@@ -116,11 +129,13 @@ void TransitionCurve::validate(const std::string& path) const {
 }
 
 std::optional<TransitionCurve::Kind> parse_curve_kind(std::string_view name) {
-  for (std::size_t i = 0; i < std::size(kCurveNames); ++i)
-    if (name == kCurveNames[i]) return static_cast<TransitionCurve::Kind>(i);
+  for (const CurveKindInfo& c : kCurves)
+    if (name == c.name) return c.id;
   return std::nullopt;
 }
 
-const char* curve_kind_name(TransitionCurve::Kind k) { return kCurveNames[static_cast<int>(k)]; }
+const char* curve_kind_name(TransitionCurve::Kind k) { return kCurves[static_cast<int>(k)].name; }
+
+std::span<const CurveKindInfo> curve_kind_registry() { return kCurves; }
 
 }  // namespace volsig::tf

@@ -24,17 +24,32 @@ double ratio(double d, double half) {
   return d == 0 ? 0.0 : kInf;
 }
 
-const char* const kShapeNames[] = {"triangle", "rectangle", "ellipse", "gaussian"};
-static_assert(std::size(kShapeNames) == static_cast<std::size_t>(WidgetShape::gaussian) + 1,
-              "one name per WidgetShape, in enum order");
+constexpr WidgetShapeInfo kShapes[] = {
+    {WidgetShape::triangle, "triangle",
+     "Kniss et al.'s triangle: apex at (centre x, 0), half-width growing to half x at y = half y"},
+    {WidgetShape::rectangle, "rectangle", "centre +- half per axis"},
+    {WidgetShape::ellipse, "ellipse", "an ellipse (ellipsoid in 3D) about centre, radii = half"},
+    {WidgetShape::gaussian, "gaussian",
+     "opacity a exp(-u^2/2), standard deviations = half, cut to 0 beyond u = 3"},
+};
+static_assert(std::size(kShapes) == static_cast<std::size_t>(WidgetShape::gaussian) + 1,
+              "one row per WidgetShape");
+constexpr bool in_enum_order() {
+  for (std::size_t i = 0; i < std::size(kShapes); ++i)
+    if (static_cast<std::size_t>(kShapes[i].id) != i) return false;
+  return true;
+}
+static_assert(in_enum_order(), "widget_shape_name indexes kShapes by enumerator");
 
 }  // namespace
 
-const char* widget_shape_name(WidgetShape s) { return kShapeNames[static_cast<int>(s)]; }
+std::span<const WidgetShapeInfo> widget_shape_registry() { return kShapes; }
+
+const char* widget_shape_name(WidgetShape s) { return kShapes[static_cast<int>(s)].name; }
 
 std::optional<WidgetShape> parse_widget_shape(std::string_view name) {
-  for (std::size_t i = 0; i < std::size(kShapeNames); ++i)
-    if (name == kShapeNames[i]) return static_cast<WidgetShape>(i);
+  for (const WidgetShapeInfo& w : kShapes)
+    if (name == w.name) return w.id;
   return std::nullopt;
 }
 

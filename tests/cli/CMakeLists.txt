@@ -10,6 +10,7 @@ volsig_add_test(volsig_cli_tests LIBS volsig nlohmann_json::nlohmann_json SOURCE
   test_hist_shared_data.cpp
   test_tf_cmd.cpp
   test_render_cmd.cpp
+  test_methods_cmd.cpp
 )
 add_dependencies(volsig_cli_tests volsig_cli)
 

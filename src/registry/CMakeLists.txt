@@ -1,0 +1,11 @@
+# SPDX-License-Identifier: MIT
+# The registry of every named method (docs/ARCHITECTURE.md): it gathers the name tables
+# and option defaults of the layers below, for the CLI, the server and the docs.
+# nlohmann::json for to_json().
+add_library(volsig_registry STATIC
+  categories.cpp
+  json.cpp
+  text.cpp
+)
+target_link_libraries(volsig_registry PUBLIC volsig_tf volsig_stats volsig_deriv volsig_hist
+  volsig_core PRIVATE nlohmann_json::nlohmann_json volsig_warnings)
