@@ -33,6 +33,10 @@ struct EstimatorOptions {
   friend bool operator==(const EstimatorOptions&, const EstimatorOptions&) = default;
 };
 
+// The limits validate() enforces: mesh neighbourhood size k and smoothing levels.
+inline constexpr std::size_t kMinNeighbours = 3, kMaxNeighbours = 1024;
+inline constexpr int kMaxSmoothLevels = 100;
+
 // x, y, z: what the axes measure (Quantity::time only as y: the time histogram; cov: x of a
 // 1D histogram, or y over x = value, the per-sample mean over time, METHODS.md §6).
 struct HistogramRequest {

@@ -284,7 +284,8 @@ std::vector<float> smooth(const Dataset& data, std::size_t step, int levels, std
   if (step >= data.steps.size())
     throw Error("", "smooth/time_step",
                 "expected a step below " + std::to_string(data.steps.size()));
-  if (levels < 0 || levels > 100) throw Error("", "smooth/levels", "expected 0 to 100 levels");
+  if (levels < 0 || levels > kMaxSmoothLevels)
+    throw Error("", "smooth/levels", "expected 0 to " + std::to_string(kMaxSmoothLevels) + " levels");
   MeshContext mesh(data, k, deriv::NeighbourhoodKind::knn);
   StepValues v = smoothed(data, step, levels, mesh);
   return v.owned.empty() ? std::vector<float>(v.view.begin(), v.view.end()) : std::move(v.owned);

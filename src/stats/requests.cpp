@@ -12,7 +12,7 @@ namespace volsig::stats {
 
 deriv::Gradient EstimatorOptions::gradient_for(const Dataset& data) const {
   if (gradient) return *gradient;
-  return data.structured() ? deriv::Gradient::prewitt : deriv::Gradient::knn_wls;
+  return data.structured() ? deriv::GridDerivativeOptions{}.gradient : deriv::MeshDerivativeOptions{}.gradient;
 }
 
 void EstimatorOptions::validate(const Dataset& data) const {
@@ -36,14 +36,15 @@ void EstimatorOptions::validate(const Dataset& data) const {
   }
   if (!second_known)
     throw Error("", "estimator/second", "expected none, laplacian, twice or hessian");
-  if (!data.structured() && (k < 3 || k > 1024))
-    throw Error("", "estimator/k", "expected 3 ≤ k ≤ 1024");
+  if (!data.structured() && (k < kMinNeighbours || k > kMaxNeighbours))
+    throw Error("", "estimator/k", "expected " + std::to_string(kMinNeighbours) + " ≤ k ≤ " +
+                                       std::to_string(kMaxNeighbours));
   using deriv::NeighbourhoodKind;
   if (neighbourhood != NeighbourhoodKind::knn && neighbourhood != NeighbourhoodKind::ring1 &&
       neighbourhood != NeighbourhoodKind::ring2)
     throw Error("", "estimator/neighbourhood", "expected knn, ring1 or ring2");
-  if (smooth_levels < 0 || smooth_levels > 100)
-    throw Error("", "estimator/smooth_levels", "expected 0 to 100 levels");
+  if (smooth_levels < 0 || smooth_levels > kMaxSmoothLevels)
+    throw Error("", "estimator/smooth_levels", "expected 0 to " + std::to_string(kMaxSmoothLevels) + " levels");
   if (outlier_sigmas && !(*outlier_sigmas > 0))
     throw Error("", "estimator/outlier_sigmas", "expected n > 0");
 }

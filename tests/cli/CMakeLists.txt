@@ -12,6 +12,7 @@ volsig_add_test(volsig_cli_tests LIBS volsig nlohmann_json::nlohmann_json SOURCE
   test_render_cmd.cpp
   test_field_flags.cpp
   ${PROJECT_SOURCE_DIR}/apps/volsig/field_flags.cpp
+  test_methods_cmd.cpp
 )
 add_dependencies(volsig_cli_tests volsig_cli)
 # The field → flag table is part of the command (apps/volsig), tested here directly.

@@ -3,6 +3,7 @@
 // Ensembles (METHODS.md §7): the operators that combine weighted TFs entry by entry, and
 // ensembles of members (TF or ensemble ids) over one space.
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -18,6 +19,12 @@ namespace volsig::tf {
 enum class Operator { add, and_, xor_, subtract, max, multiply };
 const char* operator_name(Operator op);  // "add", "and", "xor", "subtract", "max", "multiply"
 std::optional<Operator> parse_operator(std::string_view name);
+struct OperatorInfo {
+  Operator id;
+  const char* name;
+  const char* summary;
+};
+std::span<const OperatorInfo> operator_registry();
 Rgba combine(Operator op, Rgba a, Rgba b);  // both already weighted; result clamped
 Rgba weighted(Rgba c, double w);             // colour and opacity × w (not clamped)
 

@@ -7,6 +7,7 @@
 // designer can edit one part at a time.
 #include <array>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <variant>
@@ -70,6 +71,14 @@ struct Curve1D {
 enum class WidgetShape { triangle, rectangle, ellipse, gaussian };
 const char* widget_shape_name(WidgetShape s);
 std::optional<WidgetShape> parse_widget_shape(std::string_view name);
+// The one table of shape names, in enum order (the registry, volsig/registry.hpp, and the
+// document reader list from it); the operator, curve and range-map tables alike.
+struct WidgetShapeInfo {
+  WidgetShape id;
+  const char* name;
+  const char* summary;
+};
+std::span<const WidgetShapeInfo> widget_shape_registry();
 
 // A 2D/3D widget in space coordinates (METHODS.md §7). colour.a is its peak opacity.
 // - rectangle: centre ± half per axis.

@@ -2,7 +2,10 @@
 #pragma once
 // Range maps (METHODS.md §7): the warp of the normalised value before lookup, piecewise
 // or from a histogram's CDF, and blends of two maps for key-frames.
+#include <optional>
+#include <span>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -22,6 +25,14 @@ struct RangeMap {
   void validate(const std::string& path = "range_map") const;
   friend bool operator==(const RangeMap&, const RangeMap&) = default;
 };
+std::optional<RangeMap::Kind> parse_range_map_kind(std::string_view name);
+const char* range_map_kind_name(RangeMap::Kind k);  // "identity", "piecewise", "equalize"
+struct RangeMapKindInfo {
+  RangeMap::Kind id;
+  const char* name;
+  const char* summary;
+};
+std::span<const RangeMapKindInfo> range_map_kind_registry();
 // Equalisation from a 1D histogram (or the value axis of a 2D/3D one, summed): f(x) is the
 // fraction of the samples at or below x, linear inside each bin.
 RangeMap equalize(const hist::Histogram& h);

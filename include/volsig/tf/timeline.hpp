@@ -3,6 +3,7 @@
 // Key-frames (METHODS.md §7): transition curves between keys and the timeline of keys,
 // each a TF or ensemble id with an optional range map of its own.
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -25,6 +26,12 @@ struct TransitionCurve {
 };
 std::optional<TransitionCurve::Kind> parse_curve_kind(std::string_view name);
 const char* curve_kind_name(TransitionCurve::Kind k);  // "linear", "ease-in-out", "hold", "monotone"
+struct CurveKindInfo {
+  TransitionCurve::Kind id;
+  const char* name;
+  const char* summary;
+};
+std::span<const CurveKindInfo> curve_kind_registry();
 
 struct Key {
   double time = 0;
