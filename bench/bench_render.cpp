@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Rendering benchmark (issue 6 "Performance"): a 512² image of a 256³ grid (Marschner–Lobb,
+// Rendering benchmark: a 512² image of a 256³ grid (Marschner–Lobb,
 // 1D TF, shading on) and of a ≈1.25M-tet mesh (the blurred sphere on grid_to_tets of 64³,
 // 1D TF, no shading), timed with one thread and all threads; a 256² progressive first
 // image of the grid; and small-step reference images. The inputs are written as .vti/.vtu

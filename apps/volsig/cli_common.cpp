@@ -67,14 +67,7 @@ Dataset read_input(const std::vector<std::string>& inputs, const InputOptions& i
   const io::ReadOptions options = to_read_options(in);
   if (inputs.empty()) throw Error("", "FILE", "expected an input file");
   Progress progress("reading " + inputs.front(), quiet);
-  if (inputs.size() > 1) {
-    std::vector<std::filesystem::path> files(inputs.begin(), inputs.end());
-    return io::read_series(files, options);
-  }
-  const std::string& one = inputs.front();
-  if (one.find('%') != std::string::npos && !std::filesystem::exists(one))
-    return io::read_series(io::expand_pattern(one), options);
-  return io::read(one, options);
+  return io::read_inputs(inputs, options);
 }
 
 Progress::Progress(std::string label, bool quiet) : label_(std::move(label)) {

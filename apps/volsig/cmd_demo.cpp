@@ -10,7 +10,7 @@
 #include "cli_common.hpp"
 #include "volsig/error.hpp"
 #include "volsig/render.hpp"
-#include "volsig/scene.hpp"
+#include "volsig/session.hpp"
 #include "volsig/statistics.hpp"
 #include "volsig/tf/auto_boundary.hpp"
 #include "volsig/tf/document.hpp"
@@ -49,15 +49,15 @@ void write_info(const Dataset& data, const std::filesystem::path& file,
 void auto_tf_and_render(const Dataset& data, const std::filesystem::path& tf_path,
                         const std::filesystem::path& png_path, const std::string& colour, bool quiet) {
   Progress p("designing an automatic TF and rendering " + png_path.filename().string(), quiet);
-  const hist::Histogram volume = stats::compute_histogram(data, tf::histogram_volume_request()).histogram;
+  const auto session = Session::open(data, {.warm_up = false});
+  const hist::Histogram volume = session->histogram(tf::histogram_volume_request()).histogram;
   const tf::Document doc = tf::automatic_boundary_tf(volume, tf::parse_emphasis("tent:1"), 1, colour);
   tf::save_document_file(doc, tf_path);
-  const tf::Table table = tf::bake(doc, {});
-  const auto renderer = render::make_renderer(data, render::make_channels(data, 0, render::needs_for(table, true)));
-  render::RenderOptions o;
-  o.camera.width = o.camera.height = 512;
-  o.camera.zoom = 1.4;
-  picture::write_png(render::to_picture(renderer->render(table, o)), png_path);
+  session->set_document(doc);
+  RenderRequest r;
+  r.camera.width = r.camera.height = 512;
+  r.camera.zoom = 1.4;
+  picture::write_png(render::to_picture(session->render(r).image), png_path);
 }
 
 void run_demo(const DemoState& st, bool quiet) {

@@ -7,6 +7,7 @@
 #include "cli_common.hpp"
 #include "stats_options.hpp"
 #include "volsig/error.hpp"
+#include "volsig/session.hpp"
 #include "volsig/statistics.hpp"
 
 namespace volsig::cli {
@@ -59,17 +60,18 @@ void register_derive(CLI::App& app, const GlobalOptions& global) {
       throw Error("", "--output", "expected a .vti or .vtu file, which hold several arrays");
     const stats::DeriveRequest r{.estimator = to_estimator(st->stats), .time_step = st->time};
     auto t0 = std::chrono::steady_clock::now();
-    Dataset data = read_input(st->inputs, st->in, global.quiet);
+    const auto session = Session::open(read_input(st->inputs, st->in, global.quiet));
+    const Dataset& data = session->dataset();
     const double read_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     stats::DeriveResult res;
     {
       Progress p("computing derivatives", global.quiet);
-      res = stats::derive(data, r);
+      res = session->derive(r);
     }
     t0 = std::chrono::steady_clock::now();
     // The output's main array is f as used (after smoothing); the rest ride along.
     ScalarField main = with_values(data.steps[st->time], std::move(res.values));
-    Dataset out{.geometry = std::move(data.geometry), .steps = {std::move(main)}, .source = data.source};
+    Dataset out{.geometry = data.geometry, .steps = {std::move(main)}, .source = data.source};
     io::WriteOptions w;
     auto& d = res.derivatives;
     w.extra_arrays.push_back(array("gradient_x", std::move(d.gx)));
@@ -108,7 +110,7 @@ void register_smooth(CLI::App& app, const GlobalOptions& global) {
     std::string output;
   };
   auto st = std::make_shared<State>();
-  CLI::App* cmd = app.add_subcommand("smooth", "Gaussian smoothing, N levels (METHODS.md §3)");
+  CLI::App* cmd = app.add_subcommand("smooth", "Gaussian smoothing, N levels (docs/METHODS.md §3)");
   cmd->add_option("FILE", st->inputs, "Input file")->required();
   add_input_options(cmd, st->in);
   cmd->add_option("--levels", st->levels, "Times the filter is applied")->capture_default_str();

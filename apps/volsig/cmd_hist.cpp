@@ -10,6 +10,7 @@
 #include "stats_options.hpp"
 #include "volsig/error.hpp"
 #include "volsig/picture.hpp"
+#include "volsig/session.hpp"
 #include "volsig/statistics.hpp"
 
 namespace volsig::cli {
@@ -149,12 +150,12 @@ void register_hist(CLI::App& app, const GlobalOptions& global) {
       throw Error("", "--output", "expected a .png file, got '" + st->output + "'");
     const stats::HistogramRequest request = make_request(*st);
     auto t0 = std::chrono::steady_clock::now();
-    const Dataset data = read_input(st->inputs, st->in, global.quiet);
+    const auto session = Session::open(read_input(st->inputs, st->in, global.quiet));
     const double read_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     stats::HistogramResult res;
     {
       Progress p("computing the histogram", global.quiet);
-      res = stats::compute_histogram(data, request);
+      res = session->histogram(request);
     }
     t0 = std::chrono::steady_clock::now();
     const picture::Image img = picture::render_histogram(

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // volsig render FILE --tf tf.json -o image.png and volsig animate SERIES --tf timeline.json
-// -o frames/: volume rendering with the designed TFs (issue 6), the histogram-linked
+// -o frames/: volume rendering with the designed TFs, the histogram-linked
 // highlight, and one frame per time step with the key-framed TF.
 #include <cmath>
 #include <filesystem>
@@ -13,6 +13,7 @@
 #include "volsig/error.hpp"
 #include "volsig/highlight.hpp"
 #include "volsig/scene.hpp"
+#include "volsig/session.hpp"
 #include "volsig/tf/histogram.hpp"
 
 namespace volsig::cli {
@@ -69,8 +70,9 @@ std::array<float, 3> parse_colour(const std::string& text, const std::string& op
   return {static_cast<float>(v[0]), static_cast<float>(v[1]), static_cast<float>(v[2])};
 }
 
-render::RenderOptions render_options(const ViewOptions& o) {
-  render::RenderOptions r;
+// The view as the session's render request; bad options fail here, before any reading.
+RenderRequest render_request(const ViewOptions& o) {
+  RenderRequest r;
   const auto size = parse_sizes(o.size, "--size");
   if (size.size() != 2) throw Error("", "--size", "expected WxH, got '" + o.size + "'");
   r.camera.width = size[0];
@@ -80,63 +82,38 @@ render::RenderOptions render_options(const ViewOptions& o) {
   r.camera.zoom = o.zoom;
   r.camera.orthographic = o.orthographic;
   if (!o.look_at.empty()) r.camera.look_at = parse_triple(o.look_at, "--look-at");
+  render::View(r.camera, {0, 1, 0, 1, 0, 1});  // checks the camera's own limits
   if (!(o.step > 0) || o.step > 100) throw Error("", "--step", "expected a step in (0, 100]");
-  r.step = o.step;
-  r.lighting.enabled = o.shading == "on";
-  r.subsample = o.subsample;
+  r.step_length = o.step;
+  r.shading = o.shading == "on";
+  r.preview_subsample = o.subsample;
   if (o.threads < 0) throw Error("", "--threads", "expected 0 (all) or more");
   r.threads = o.threads;
+  r.node = o.node;
+  r.table_size = o.table_size;
+  if (!o.highlight.empty()) {
+    r.highlight = render::parse_region(o.highlight);
+    r.highlight_style.colour = parse_colour(o.highlight_colour, "--highlight-colour");
+    if (o.highlight_opacity < 0 || o.highlight_opacity > 1)
+      throw Error("", "--highlight-opacity", "expected 0 to 1");
+    r.highlight_style.opacity = o.highlight_opacity;
+    if (o.highlight_radius < 0 || o.highlight_radius > 32)
+      throw Error("", "--highlight-radius", "expected 0 to 32 pixels");
+    r.highlight_style.radius = o.highlight_radius;
+  }
+  parse_colour(o.background, "--background");
   return r;
 }
 
-// Everything one frame needs from a dataset step: the baked table (reductions weighed by
-// this step's counts), the channels and the caster.
-struct Frame {
-  tf::Table table;
-  std::unique_ptr<render::Renderer> renderer;
-};
-
-Frame prepare(const Dataset& data, std::size_t step, const tf::Document& doc, const ViewOptions& o,
-              const DataOptions& d, std::optional<double> time, bool quiet) {
-  stats::HistogramRequest base = base_request(d);
-  base.time_step = step;
-  const std::string node = o.node.empty() ? doc.output : o.node;
-  tf::BakeRequest bake;
-  bake.node = node;
-  bake.time = time;
-  if (o.table_size > 0) bake.size.assign(doc.space_of(node).dims(), o.table_size);
-  if (!tf::reduction_spaces(doc, node).empty()) {
-    Progress p("histogramming for the TF's reductions", quiet);
-    bake.histograms = tf::reduction_histograms(doc, node, data, base);
-  }
-  Frame f;
-  f.table = tf::bake(doc, bake);
-  render::ChannelNeeds needs = render::needs_for(f.table, o.shading == "on");
-  if (!o.highlight.empty()) needs.gradient = true;  // regions are over value × |∇f|
-  Progress p("computing the channels", quiet);
-  f.renderer = render::make_renderer(data, render::make_channels(data, step, needs, base.estimator));
-  return f;
+std::unique_ptr<Session> open_session(const std::vector<std::string>& inputs, const DataOptions& d,
+                                      const tf::Document& doc, bool quiet) {
+  auto session = open_session(inputs, d, quiet);
+  session->set_document(doc);
+  return session;
 }
 
-picture::Image draw(const Dataset& data, const Frame& f, const ViewOptions& o,
-                    render::RenderStats* stats, std::size_t* highlighted) {
-  const render::RenderOptions r = render_options(o);
-  render::Image img = f.renderer->render(f.table, r, stats);
-  if (!o.highlight.empty()) {
-    const render::Region region = render::parse_region(o.highlight);
-    const auto samples = render::select_samples(f.renderer->channels(), region);
-    const render::View view(r.camera, f.renderer->bounds());
-    render::HighlightStyle style;
-    style.colour = parse_colour(o.highlight_colour, "--highlight-colour");
-    if (o.highlight_opacity < 0 || o.highlight_opacity > 1)
-      throw Error("", "--highlight-opacity", "expected 0 to 1");
-    style.opacity = o.highlight_opacity;
-    if (o.highlight_radius < 0 || o.highlight_radius > 32)
-      throw Error("", "--highlight-radius", "expected 0 to 32 pixels");
-    style.radius = o.highlight_radius;
-    *highlighted = render::draw_highlight(img, view, render::sample_positions(data, samples), style);
-  }
-  return render::to_picture(img, parse_colour(o.background, "--background"));
+Frame draw(Session& session, RenderRequest r, const ViewOptions& o) {
+  return session.render(r, o.subsample > 1 ? Quality::preview : Quality::full);
 }
 
 struct RenderState {
@@ -150,23 +127,23 @@ struct RenderState {
 void run_render(const RenderState& st, bool quiet) {
   if (std::filesystem::path(st.output).extension() != ".png")
     throw Error("", "--output", "expected a .png file, got '" + st.output + "'");
-  render_options(st.view);  // bad view options fail before any reading
+  RenderRequest request = render_request(st.view);
   const tf::Document doc = load_tf(st.view.tf_file);
-  const Dataset data = read_input(st.inputs, st.data.in, quiet);
-  std::size_t step = st.data.step.value_or(st.time && data.steps.size() > 1 ? render::step_at(data, *st.time) : 0);
-  const Frame f = prepare(data, step, doc, st.view, st.data, st.time, quiet);
-  render::RenderStats stats;
-  std::size_t highlighted = 0;
-  picture::Image img;
+  const auto session = open_session(st.inputs, st.data, doc, quiet);
+  const Dataset& data = session->dataset();
+  request.time = st.time;
+  request.step = st.data.step.value_or(st.time && data.steps.size() > 1 ? render::step_at(data, *st.time) : 0);
+  Frame f;
   {
     Progress p("rendering", quiet);
-    img = draw(data, f, st.view, &stats, &highlighted);
+    f = draw(*session, request, st.view);
   }
+  const picture::Image img = render::to_picture(f.image, parse_colour(st.view.background, "--background"));
   picture::write_png(img, st.output);
   std::ostringstream what;
-  what << img.width << "x" << img.height << ", " << (f.renderer->grid() ? "grid" : "mesh") << ", "
-       << std::fixed << std::setprecision(3) << stats.seconds << " s";
-  if (!st.view.highlight.empty()) what << ", " << highlighted << " samples highlighted";
+  what << img.width << "x" << img.height << ", " << (data.structured() ? "grid" : "mesh") << ", "
+       << std::fixed << std::setprecision(3) << f.stats.seconds << " s";
+  if (!st.view.highlight.empty()) what << ", " << f.highlighted << " samples highlighted";
   report_written(st.output, what.str(), quiet);
 }
 
@@ -178,22 +155,22 @@ struct AnimateState {
 };
 
 void run_animate(const AnimateState& st, bool quiet) {
-  render_options(st.view);
+  RenderRequest request = render_request(st.view);
   const tf::Document doc = load_tf(st.view.tf_file);
-  const Dataset data = read_input(st.inputs, st.data.in, quiet);
+  const auto session = open_session(st.inputs, st.data, doc, quiet);
+  const Dataset& data = session->dataset();
   std::filesystem::create_directories(st.output);
   const int digits = std::max<int>(4, static_cast<int>(std::to_string(data.steps.size()).size()));
   double seconds = 0;
   for (std::size_t s = 0; s < data.steps.size(); ++s) {
-    const double t = render::step_time(data, s);
-    const Frame f = prepare(data, s, doc, st.view, st.data, t, quiet);
-    render::RenderStats stats;
-    std::size_t highlighted = 0;
-    const picture::Image img = draw(data, f, st.view, &stats, &highlighted);
+    request.step = s;
+    request.time = render::step_time(data, s);
+    const Frame f = draw(*session, request, st.view);
+    const picture::Image img = render::to_picture(f.image, parse_colour(st.view.background, "--background"));
     std::ostringstream name;
     name << "frame_" << std::setw(digits) << std::setfill('0') << s << ".png";
     picture::write_png(img, std::filesystem::path(st.output) / name.str());
-    seconds += stats.seconds;
+    seconds += f.stats.seconds;
   }
   std::ostringstream what;
   what << data.steps.size() << " frames, " << std::fixed << std::setprecision(2) << seconds << " s rendering";

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // volsig study sphere -o DIR: the sampling and reconstruction study of METHODS.md §9–§10
-// (issue 4) as a report folder: index.html, summary.json and images/ (docs/STUDY.md).
+// as a report folder: index.html, summary.json and images/ (docs/STUDY.md).
 #include <unistd.h>
 
 #include <algorithm>

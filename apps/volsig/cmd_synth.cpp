@@ -70,7 +70,7 @@ void run_sphere(const SynthState& s, bool quiet) {
 
 void register_synth(CLI::App& app, const GlobalOptions& global) {
   auto st = std::make_shared<SynthState>();
-  CLI::App* cmd = app.add_subcommand("synth", "Generate synthetic data (METHODS.md §9)");
+  CLI::App* cmd = app.add_subcommand("synth", "Generate synthetic data (docs/METHODS.md §9)");
   cmd->require_subcommand(1);
 
   CLI::App* sphere = cmd->add_subcommand("sphere", "The blurred sphere, on a grid or a Delaunay mesh");

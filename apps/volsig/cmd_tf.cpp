@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// volsig tf …: transfer functions (issue 5). The subcommands live in cmd_tf_design.cpp
+// volsig tf …: transfer functions. The subcommands live in cmd_tf_design.cpp
 // (documents) and cmd_tf_output.cpp (tables, pictures, interchange).
 #include "cli_common.hpp"
 #include "tf_cli.hpp"

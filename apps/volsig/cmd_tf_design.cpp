@@ -105,13 +105,13 @@ void run_auto(const AutoState& st, bool quiet) {
   const int dims = st.space == "value" ? 1 : 2;
   const std::vector<int> bins = parse_sizes(st.bins, "--bins");
   if (bins.size() != 3) throw Error("", "--bins", "expected value x gradmag x d2 bins, e.g. 256x256x64");
-  const Dataset data = read_input(st.inputs, st.data.in, quiet);
   const stats::HistogramRequest r =
       tf::histogram_volume_request(bins[0], bins[1], bins[2], base_request(st.data));
+  const auto session = open_session(st.inputs, st.data, quiet);
   hist::Histogram volume;
   {
     Progress p("computing the histogram volume", quiet);
-    volume = stats::compute_histogram(data, r).histogram;
+    volume = session->histogram(r).histogram;
   }
   const tf::BoundaryAnalysis a = tf::analyse_boundaries(volume, st.min_gradient);
   tf::Document doc = tf::automatic_boundary_tf(volume, emphasis, dims, st.colour, st.min_gradient);

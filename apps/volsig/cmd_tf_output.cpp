@@ -41,9 +41,9 @@ std::map<std::string, hist::Histogram> histograms_for(const tf::Document& doc, c
     throw Error("", "--histogram-of", "this TF reduces members over space(s) " + list +
                                           " with the dataset's counts: give the dataset");
   }
-  const Dataset d = read_input(files, data.in, quiet);
+  const auto session = open_session(files, data, quiet);
   Progress p("histogramming " + files.front(), quiet);
-  return tf::reduction_histograms(doc, node.empty() ? doc.output : node, d, base_request(data));
+  return session->reduction_histograms(doc, node, data.step.value_or(0));
 }
 
 // --- bake ------------------------------------------------------------------------------------
@@ -106,9 +106,9 @@ void run_plot(const PlotState& st, bool quiet) {
   } else {
     std::optional<hist::Histogram> h;
     if (!st.over.empty()) {
-      const Dataset d = read_input(st.over, st.data.in, quiet);
+      const auto session = open_session(st.over, st.data, quiet);
       Progress p("histogramming " + st.over.front(), quiet);
-      h = tf::histogram_over(d, doc.space_of(node), base_request(st.data));
+      h = session->histogram_over(doc.space_of(node), st.data.step.value_or(0));
     }
     tf::PlotOptions o;
     o.title = std::filesystem::path(st.input).filename().string() + ": " + node +

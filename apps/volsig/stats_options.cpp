@@ -20,7 +20,7 @@ void add_stats_options(CLI::App* cmd, StatsOptions& o) {
   cmd->add_option("--neighbourhood", o.neighbourhood,
                   "Mesh neighbourhood: " + registry::choice_list("neighbourhood"))
       ->capture_default_str();
-  cmd->add_option("--smooth", o.smooth, "Levels of Gaussian smoothing first (METHODS.md §3)");
+  cmd->add_option("--smooth", o.smooth, "Levels of Gaussian smoothing first (docs/METHODS.md §3)");
 }
 
 stats::EstimatorOptions to_estimator(const StatsOptions& o) {

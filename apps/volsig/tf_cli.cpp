@@ -24,6 +24,14 @@ stats::HistogramRequest base_request(const DataOptions& o) {
   return r;
 }
 
+std::unique_ptr<Session> open_session(const std::vector<std::string>& inputs, const DataOptions& o,
+                                      bool quiet) {
+  const stats::EstimatorOptions estimator = to_estimator(o.stats);  // bad options before reading
+  auto session = Session::open(read_input(inputs, o.in, quiet), {.warm_up = false});
+  session->set_estimator(estimator);
+  return session;
+}
+
 namespace {
 
 std::vector<std::string> split(const std::string& text, char sep) {

@@ -4,6 +4,7 @@
 // a file, and parsers for sizes, lists and point pairs.
 #include <CLI/CLI.hpp>
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <utility>
@@ -11,6 +12,7 @@
 
 #include "cli_common.hpp"
 #include "stats_options.hpp"
+#include "volsig/session.hpp"
 #include "volsig/statistics.hpp"
 #include "volsig/tf.hpp"
 
@@ -25,6 +27,10 @@ struct DataOptions {
 };
 void add_data_options(CLI::App* cmd, DataOptions& o);
 stats::HistogramRequest base_request(const DataOptions& o);
+// A session over the inputs with the options' estimator (no background warm-up: a
+// command computes only what it asks for).
+std::unique_ptr<Session> open_session(const std::vector<std::string>& inputs, const DataOptions& o,
+                                      bool quiet);
 
 // "256", "256x128", "128x128x64" → sizes (each 1 … 4096); throws Error(option).
 std::vector<int> parse_sizes(const std::string& text, const std::string& option);

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-// The orbit camera of `volsig render` (issue 6): azimuth and elevation about a look-at
+// The orbit camera of `volsig render`: azimuth and elevation about a look-at
 // point, zoom, perspective or orthographic, framed on the data's bounds by default.
 // Conventions (as Slicer's default 3D view): +z is up; azimuth 0, elevation 0 looks along
 // +y from the −y side; azimuth turns the camera counter-clockwise seen from above (+z);

@@ -44,6 +44,10 @@ Dataset read(const std::filesystem::path& path, const ReadOptions& options = {})
 Dataset read_series(const std::vector<std::filesystem::path>& files,
                     const ReadOptions& options = {});
 
+// What a user names on a command line: one file, a printf-style pattern of a series
+// ("step_%03d.vti", when no file has that very name) or several files (a series).
+Dataset read_inputs(const std::vector<std::string>& inputs, const ReadOptions& options = {});
+
 // Expands a printf-style pattern with one integer conversion ("step_%03d.vti") into the
 // files that exist, in numeric order, starting at 0 or 1, until the first missing index.
 std::vector<std::filesystem::path> expand_pattern(const std::string& pattern);

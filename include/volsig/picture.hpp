@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-// Histograms as pictures a person can read (issue 3): log(1 + count) through a perceptual
+// Histograms as pictures a person can read: log(1 + count) through a perceptual
 // colour map (viridis), axis names and value ranges printed with a built-in bitmap font,
 // optional curves for 1D histograms; and raw counts as NRRD or CSV for other tools.
 #include <cstdint>

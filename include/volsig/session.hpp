@@ -26,6 +26,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <future>
 #include <memory>
 #include <mutex>
@@ -46,6 +47,9 @@ struct SessionOptions {
   // Bytes the cache of derived channels may hold; 0: half of the machine's memory.
   std::uint64_t memory_budget = 0;
   int job_threads = 2;  // background jobs at once (each hands its loops to oneTBB)
+  // set_estimator() starts computing the first step's ∇f in the background (the designer
+  // shows it next); a batch command that may not need ∇f turns this off.
+  bool warm_up = true;
 };
 
 // Where a background job stands.
@@ -114,11 +118,14 @@ struct RenderRequest {
   bool shading = true;
   int table_size = 0;                // entries per table axis; 0: the space's bins
   int threads = 0;                   // 0: oneTBB's default
+  int preview_subsample = 4;         // Quality::preview traces every n-th pixel: 2, 4 or 8
   std::optional<render::Region> highlight;  // samples of a value × |∇f| region, drawn over
   render::HighlightStyle highlight_style;
 };
 
-enum class Quality { preview, full };  // preview: every 4th pixel traced, the rest filled
+// preview: every n-th pixel traced in x and y (RenderRequest::preview_subsample), the rest
+// filled bilinearly; full: every pixel.
+enum class Quality { preview, full };
 
 struct Frame {
   render::Image image;
@@ -164,6 +171,13 @@ class Session {
   // Every kind stats::compute_histogram gives, bin for bin the same, from cached channels.
   stats::HistogramResult histogram(const stats::HistogramRequest& request);
   std::shared_ptr<Job<stats::HistogramResult>> histogram_job(const stats::HistogramRequest& request);
+  // The histogram over a TF space (its quantities, bins and ranges) of one step, with the
+  // current estimator: what a TF is drawn over, and what reductions weigh by.
+  hist::Histogram histogram_over(const tf::Space& space, std::size_t step = 0);
+  // Every histogram baking `node` of `doc` needs (tf::reduction_spaces), by space id.
+  std::map<std::string, hist::Histogram> reduction_histograms(const tf::Document& doc,
+                                                              const std::string& node,
+                                                              std::size_t step = 0);
   // The per-sample arrays of one step (for `volsig derive`), from the cache.
   stats::DeriveResult derive(const stats::DeriveRequest& request);
 

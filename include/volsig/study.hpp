@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-// The sampling and reconstruction study (METHODS.md §9–§10, issue 4): why value × |∇f|
+// The sampling and reconstruction study (METHODS.md §9–§10): why value × |∇f|
 // histograms of unstructured data lose their arcs, and how sampling, reconstruction,
 // smoothing and outlier removal fix them. run_study computes every number and histogram
 // of the report as plain data; write_report (report.hpp) turns it into HTML + JSON + PNG.

@@ -186,7 +186,7 @@ std::vector<float> grid_second_derivative(const GridGeometry& grid, const GridVi
                                           SecondDerivative which) {
   if (which == SecondDerivative::twice) return twice(v, st, d);
   std::vector<float> out(d.gradmag.size());
-  // One loop per estimator, chosen here and not per node (STYLE.md habit 2).
+  // One loop per estimator, chosen here and not per node.
   const auto run = [&](const auto& estimate) {
     for_each_slice(v.nz, [&](std::int64_t k) {
       for (std::int64_t j = 0; j < v.ny; ++j)

@@ -61,7 +61,7 @@ struct GradientStencil {
   std::array<float, 3> border_scale{};  // at that axis's border (central: 1/h, one-sided)
   std::array<std::vector<Tap>, kBorderCases> taps;  // LS only: existing neighbours
 };
-// Resolved once per request (STYLE.md habit 2). Throws volsig::Error for mesh estimators.
+// Resolved once per request. Throws volsig::Error for mesh estimators.
 GradientStencil make_gradient_stencil(Gradient g, const Vec3& spacing);
 
 // Row buffers of one task, padded by one entry at both ends for the clamped x borders.

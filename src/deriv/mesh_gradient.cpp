@@ -41,7 +41,7 @@ bool solve3(const Eigen::Matrix3d& a, const Eigen::Vector3d& b, Eigen::Vector3d&
   return false;
 }
 
-// The fit for one weight choice, resolved once per call (STYLE.md habit 2).
+// The fit for one weight choice, resolved once per call.
 template <class Weight>
 void linear_fit_with(const FitInput& in, std::span<const float> values, std::span<float> gx,
                      std::span<float> gy, std::span<float> gz,

@@ -32,7 +32,7 @@ struct Tally {
   std::uint64_t out_of_range = 0, nonfinite = 0, excluded = 0;
 };
 
-// The per-sample classification for D axes, resolved once per call (STYLE.md habit 2).
+// The per-sample classification for D axes, resolved once per call.
 template <int D>
 struct Classifier {
   std::array<detail::Binning, D> axes;

@@ -104,6 +104,14 @@ Dataset read_series(const std::vector<fs::path>& files, const ReadOptions& optio
   return series;
 }
 
+Dataset read_inputs(const std::vector<std::string>& inputs, const ReadOptions& options) {
+  if (inputs.empty()) throw Error("", "inputs", "expected an input file");
+  if (inputs.size() > 1) return read_series(std::vector<fs::path>(inputs.begin(), inputs.end()), options);
+  const std::string& one = inputs.front();
+  if (one.find('%') != std::string::npos && !fs::exists(one)) return read_series(expand_pattern(one), options);
+  return read(one, options);
+}
+
 std::vector<fs::path> expand_pattern(const std::string& pattern) {
   // Exactly one integer conversion: %d, %Nd or %0Nd ("%%" is a literal percent).
   std::string prefix, suffix;

@@ -33,7 +33,7 @@ void on_error(png_structp png, png_const_charp msg) {
   png_longjmp(png, 1);
 }
 
-void on_warning(png_structp, png_const_charp) {}  // library code never prints (STYLE.md 7)
+void on_warning(png_structp, png_const_charp) {}  // library code never prints
 
 // 8-bit pixels, rows top to bottom, `channels` bytes per pixel (3: RGB, 4: RGBA).
 struct Pixels {

@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: MIT
-# Rendering (issue 6): camera, grid and tetrahedral ray casters, highlight. oneTBB for the
+# Rendering: camera, grid and tetrahedral ray casters, highlight. oneTBB for the
 # tiles.
 add_library(volsig_render STATIC
   camera.cpp

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// The orbit camera (issue 6, camera.hpp): the eye on a sphere about the look-at point,
+// The orbit camera (camera.hpp): the eye on a sphere about the look-at point,
 // framed on the bounding sphere of the data's bounds; rays through pixel positions and the
 // inverse projection (the highlight draws samples with it).
 #include <cmath>

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// The per-sample channels a render needs (issue 6): the step's values, the derivatives of
+// The per-sample channels a render needs: the step's values, the derivatives of
 // the statistics pipeline (METHODS.md §2–3: the same smoothing and estimators as the
 // histograms the TF was designed on, so a widget over |∇f| selects the same samples in
 // the image as in the histogram) and the coefficient of variation over time (§6).

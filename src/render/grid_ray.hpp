@@ -1,13 +1,13 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 // The per-ray kernel of the grid caster (grid_renderer.cpp, METHODS.md §8), in the named
-// steps of STYLE.md habit 11: entry/exit (slabs in index space) → sample (trilinear) →
+// steps of a ray (docs/RENDERING.md): entry/exit (slabs in index space) → sample (trilinear) →
 // classify (multilinear lookup in the per-render table with α' already corrected for the
 // step, grid_tables.hpp) → shade → composite → terminate, with the macro-cell skip before
 // the sample. Everything the kernel needs is resolved once per render into GridRay; the
 // table dimension and shading are template parameters, so the per-sample code has no
 // branches on them, no virtual calls, no allocation and no transcendental functions.
-// Speed (docs/PERFORMANCE.md, issue 6): the shaded kernel reads one interleaved
+// Speed (docs/PERFORMANCE.md): the shaded kernel reads one interleaved
 // (gx, gy, gz, value) float quadruple per node, so a trilinear fetch of value and gradient
 // is 8 aligned 16-byte loads and 7 four-wide lerps; sample positions are float
 // (index-space coordinates ≤ 2^24, position error ≤ 1e-4 cell for 256³); macro-cells are

@@ -66,7 +66,7 @@ detail::AxisMap axis_map(const tf::SpaceAxis& a) {
   return m;
 }
 
-// Chooses the kernel once per render (STYLE.md habit 2): table dimension × shading.
+// Chooses the kernel once per render: table dimension × shading.
 template <int kDims>
 std::array<float, 4> trace_dims(const detail::GridRay& k, bool shade, bool value_lane, const Ray& r,
                                 detail::RayCounts& c) {

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-// Empty-space skipping for the grid ray caster (issue 6, METHODS.md §8): the grid's cells
+// Empty-space skipping for the grid ray caster (METHODS.md §8): the grid's cells
 // grouped in blocks of 8³ ("macro-cells") with the min/max of every channel that can feed
 // a TF axis; before a render, a macro-cell is empty when the baked table's opacity is 0
 // over the whole box of its channel ranges, so rays may jump over it without changing

@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-// tf::Table::lookup in float with the axis maps resolved once per render (STYLE.md habit
-// 2): entry centres at min + (i + ½)(max − min)/n, multilinear between them, clamped
-// beyond (NaN clamps to the first entry, as Table::lookup). The per-sample classify step
-// of the mesh caster (METHODS.md §8).
+// tf::Table::lookup in float with the axis maps resolved once per render: entry centres
+// at min + (i + ½)(max − min)/n, multilinear between them, clamped beyond (NaN clamps to
+// the first entry, as Table::lookup). The per-sample classify step of the mesh caster
+// (METHODS.md §8).
 #include <algorithm>
 #include <array>
 #include <cstddef>

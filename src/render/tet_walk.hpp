@@ -33,7 +33,7 @@ struct WalkCounts {
   std::size_t rays = 0, samples = 0, reentries = 0, degenerate = 0;
 };
 
-// Everything the kernel reads, resolved once per render (STYLE.md habit 2).
+// Everything the kernel reads, resolved once per render.
 // Per tet, what the walk must know beyond its record.
 enum TetKind : std::uint8_t {
   kRegular = 0,

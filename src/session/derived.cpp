@@ -8,6 +8,7 @@
 
 #include "session_impl.hpp"
 #include "volsig/error.hpp"
+#include "volsig/scene.hpp"
 #include "volsig/smoothing.hpp"
 #include "volsig/time_stats.hpp"
 

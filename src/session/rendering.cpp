@@ -34,20 +34,49 @@ std::shared_ptr<const tf::Table> Session::Impl::table(const RenderRequest& r, st
   bake.node = node;
   bake.time = r.time;
   if (r.table_size > 0) bake.size.assign(static_cast<std::size_t>(doc.space_of(node).dims()), r.table_size);
-  // Reductions weigh by the counts of this step's histogram over the member's space.
+  bake.histograms = reduction_histograms(doc, node, step, job);
+  std::lock_guard lock(bake_mutex);
+  return std::make_shared<const tf::Table>(tf::bake(doc, bake, &bake_cache));
+}
+
+// Reductions weigh by the counts of this step's histogram over the member's space, with
+// the current estimator.
+std::map<std::string, hist::Histogram> Session::Impl::reduction_histograms(const tf::Document& doc,
+                                                                           const std::string& node,
+                                                                           std::size_t step,
+                                                                           detail::JobState* job) {
+  std::map<std::string, hist::Histogram> out;
+  for (const std::string& id : tf::reduction_spaces(doc, node)) {
+    const tf::Space* space = doc.find_space(id);
+    if (!space) throw Error("", "tf/spaces", "unknown space '" + id + "'");
+    out.emplace(id, histogram_over(*space, step, job));
+  }
+  return out;
+}
+
+hist::Histogram Session::Impl::histogram_over(const tf::Space& space, std::size_t step, detail::JobState* job) {
   stats::HistogramRequest base;
   {
     std::lock_guard lock(estimator_mutex);
     base.estimator = estimator;
   }
   base.time_step = step;
-  for (const std::string& id : tf::reduction_spaces(doc, node)) {
-    const tf::Space* space = doc.find_space(id);
-    if (!space) throw Error("", "tf/spaces", "unknown space '" + id + "'");
-    bake.histograms.emplace(id, histogram(tf::request_over(*space, base), job).histogram);
+  try {
+    return histogram(tf::request_over(space, base), job).histogram;
+  } catch (const Error& e) {
+    // Say which space asked: the request's fields mean little to whoever drew the TF.
+    throw Error(e.file(), "tf/spaces/" + space.id, e.detail());
   }
-  std::lock_guard lock(bake_mutex);
-  return std::make_shared<const tf::Table>(tf::bake(doc, bake, &bake_cache));
+}
+
+hist::Histogram Session::histogram_over(const tf::Space& space, std::size_t step) {
+  return impl_->histogram_over(space, step, nullptr);
+}
+
+std::map<std::string, hist::Histogram> Session::reduction_histograms(const tf::Document& doc,
+                                                                     const std::string& node,
+                                                                     std::size_t step) {
+  return impl_->reduction_histograms(doc, node.empty() ? doc.output : node, step, nullptr);
 }
 
 Frame Session::Impl::render(const RenderRequest& r, Quality quality,
@@ -81,7 +110,7 @@ Frame Session::Impl::render(const RenderRequest& r, Quality quality,
   o.step = r.step_length;
   o.lighting.enabled = r.shading;
   o.threads = r.threads;
-  o.subsample = quality == Quality::preview ? 4 : 1;
+  o.subsample = quality == Quality::preview ? r.preview_subsample : 1;
   o.cancel = cancel.get();
   f.image = caster->render(*tbl, o, &f.stats);
   if (r.highlight) {

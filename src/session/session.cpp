@@ -84,15 +84,7 @@ std::unique_ptr<Session> Session::open(Dataset data, const SessionOptions& optio
 
 std::unique_ptr<Session> Session::open(const std::vector<std::string>& inputs, const io::ReadOptions& read,
                                        const SessionOptions& options) {
-  if (inputs.empty()) throw Error("", "session/inputs", "expected an input file");
-  if (inputs.size() > 1) {
-    std::vector<std::filesystem::path> files(inputs.begin(), inputs.end());
-    return open(io::read_series(files, read), options);
-  }
-  const std::string& one = inputs.front();
-  if (one.find('%') != std::string::npos && !std::filesystem::exists(one))
-    return open(io::read_series(io::expand_pattern(one), read), options);
-  return open(io::read(one, read), options);
+  return open(io::read_inputs(inputs, read), options);
 }
 
 const Dataset& Session::dataset() const { return impl_->data; }
@@ -107,12 +99,14 @@ void Session::set_estimator(const stats::EstimatorOptions& estimator) {
     std::lock_guard lock(impl->estimator_mutex);
     impl->estimator = estimator;
     previous = impl->warm_up;
+    impl->warm_up = nullptr;
     // The derivatives of the first step (what the designer shows) at once, in the
     // background; histograms and renders asking meanwhile wait for the same entry.
-    impl->warm_up = impl->start<bool>([impl, estimator](detail::JobState& job) {
-      impl->gradient(0, estimator, &job);
-      return true;
-    });
+    if (impl->options.warm_up)
+      impl->warm_up = impl->start<bool>([impl, estimator](detail::JobState& job) {
+        impl->gradient(0, estimator, &job);
+        return true;
+      });
   }
   if (previous) previous->cancel();
   impl->notify({.kind = Change::Kind::estimator, .revision = revision()});

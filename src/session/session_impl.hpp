@@ -63,8 +63,12 @@ struct Session::Impl {
                                                    const render::ChannelNeeds& needs,
                                                    detail::JobState* job);
 
-  // --- histograms (histograms.cpp) ---
+  // --- histograms (histograms.cpp, rendering.cpp) ---
   stats::HistogramResult histogram(const stats::HistogramRequest& r, detail::JobState* job);
+  hist::Histogram histogram_over(const tf::Space& space, std::size_t step, detail::JobState* job);
+  std::map<std::string, hist::Histogram> reduction_histograms(const tf::Document& doc,
+                                                              const std::string& node,
+                                                              std::size_t step, detail::JobState* job);
 
   // --- estimator and document (session.cpp) ---
   mutable std::mutex estimator_mutex;

@@ -22,7 +22,7 @@ double since(Clock::time_point t0) {
 }
 
 // Mesh neighbourhoods and the mean edge, built once and shared by smoothing and every
-// derivative pass (issue 3: "built once and shared by every step that needs neighbours").
+// derivative pass.
 class MeshContext {
  public:
   MeshContext(const Dataset& d, std::size_t k, deriv::NeighbourhoodKind kind)
@@ -56,7 +56,7 @@ class MeshContext {
 };
 
 // The values of a step after smoothing. Without smoothing it is a view of the step's own
-// array: no copy, so a 256³ histogram run stays near one volume of memory (issue 3).
+// array: no copy, so a 256³ histogram run stays near one volume of memory.
 struct StepValues {
   std::vector<float> owned;
   std::span<const float> view;

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// The study report (issue 4): summary.json (every number, docs/STUDY.md has the schema),
+// The study report: summary.json (every number, docs/STUDY.md has the schema),
 // one PNG per figure in images/, and index.html — self-contained (inline CSS, no scripts,
 // fonts or external URLs; images referenced relatively), so it opens from disk. Nothing in
 // it depends on the date or the machine except the timings, which the study measured.

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// run_study: the sampling and reconstruction study of issue 4 (METHODS.md §9–§10).
+// run_study: the sampling and reconstruction study (METHODS.md §9–§10).
 //
 // What each section holds (figure ids; value keys). <m> = gradient method, <d> = f''
 // method, <set> = sample-set tag. Histograms are value × f' unless named "_d2".

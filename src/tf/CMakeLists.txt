@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: MIT
-# Transfer functions (issue 5): the model and baking, documents (nlohmann::json stays
+# Transfer functions: the model and baking, documents (nlohmann::json stays
 # here), ParaView interchange and presets, the automatic boundary TF, pictures and table
 # files (Teem in table_nrrd.cpp only).
 add_library(volsig_tf STATIC

@@ -169,7 +169,7 @@ const std::string& BakeKeys::digest(const std::string& space) {
     out = "none";
   } else {
     for (const hist::Axis& a : h->second.axes) {
-      out += a.name;
+      out += quantity_name(a.quantity);
       append_bytes(out, a.bins);
       append_bytes(out, a.min);
       append_bytes(out, a.max);

@@ -29,8 +29,7 @@ stats::HistogramRequest request_for(const std::vector<Quantity>& quantities,
 
 }  // namespace
 
-hist::Histogram histogram_over(const Dataset& data, const Space& space,
-                               const stats::HistogramRequest& base) {
+stats::HistogramRequest request_over(const Space& space, const stats::HistogramRequest& base) {
   std::vector<Quantity> q;
   std::vector<int> bins;
   for (const SpaceAxis& a : space.axes) {
@@ -41,6 +40,12 @@ hist::Histogram histogram_over(const Dataset& data, const Space& space,
   hist::RangeSpec* ranges[3] = {&r.range_x, &r.range_y, &r.range_z};
   for (std::size_t i = 0; i < space.axes.size(); ++i)
     *ranges[i] = {.kind = hist::RangeSpec::Kind::given, .a = space.axes[i].min, .b = space.axes[i].max};
+  return r;
+}
+
+hist::Histogram histogram_over(const Dataset& data, const Space& space,
+                               const stats::HistogramRequest& base) {
+  const stats::HistogramRequest r = request_over(space, base);
   try {
     return stats::compute_histogram(data, r).histogram;
   } catch (const Error& e) {

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // "A grid loads in at most 1.1× its float size plus the file's size while reading"
-// (issue 2). Measured as the peak resident memory of `volsig info` on a large grid minus
+//. Measured as the peak resident memory of `volsig info` on a large grid minus
 // that of the same command on a tiny grid (the program, VTK and Teem themselves).
 #include "support/test_support.hpp"
 

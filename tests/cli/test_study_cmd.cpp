@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// `volsig study sphere --quick` (issue 4): its summary.json checked for internal
+// `volsig study sphere --quick`: its summary.json checked for internal
 // consistency — metric bounds, counts that add up, LS = WLS on the regular 6-neighbour
 // stencil, gap fractions that fall with the sample count — determinism for a seed, and
 // bad usage. The quick run takes up to a minute, so it runs once: under CTest as the

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// `volsig tf …` end to end: every command of issue 5 on the blurred sphere, with the baked
+// `volsig tf …` end to end: every command on the blurred sphere, with the baked
 // tables checked against values derived by hand from METHODS.md §7, and on real data.
 #include <algorithm>
 #include <cmath>

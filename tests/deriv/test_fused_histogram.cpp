@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // The fused value × |∇f| histogram: bin for bin the counts of grid_derivatives +
-// hist::histogram (two implementations cross-checked, STYLE.md habit 8), its automatic
+// hist::histogram (two implementations cross-checked), its automatic
 // [0, max |∇f|] range, the blurred sphere's arc (METHODS.md §9), determinism.
 #include <tbb/global_control.h>
 

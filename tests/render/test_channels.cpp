@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// The channels of a render (issue 6): derivatives by the statistics pipeline reproduce a
+// The channels of a render: derivatives by the statistics pipeline reproduce a
 // linear field exactly (world coordinates, grids and meshes), f'' only when asked, the
 // coefficient of variation against its formula (METHODS.md §6), and what a table needs.
 #include <cmath>

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Grid and mesh ray casters agree (issue 6, METHODS.md §8): on a linear field both
+// Grid and mesh ray casters agree (METHODS.md §8): on a linear field both
 // interpolants are exact, so only the quadrature differs; on the blurred sphere the
 // trilinear and the piecewise-linear (Delaunay) interpolants of the same nodes differ by
 // O(h²) and the images by little. Both run with the same absolute Δs and Δs₀.

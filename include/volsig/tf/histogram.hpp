@@ -13,6 +13,10 @@
 
 namespace volsig::tf {
 
+// The request for the histogram over `space`: its quantities, bins and given ranges, with
+// the estimator options and the time step of `base` (its axes, bins and ranges replaced).
+stats::HistogramRequest request_over(const Space& space, const stats::HistogramRequest& base = {});
+
 // The histogram of `data` over `space`: its quantities, bins and given ranges, with the
 // estimator options and the time step of `base` (its axes, bins and ranges are replaced).
 // The histogram's axes equal the space's, so bake() accepts it for reductions.
