@@ -76,9 +76,13 @@ void register_derive(CLI::App& app, const GlobalOptions& global) {
     Dataset out{.geometry = std::move(data.geometry), .steps = {std::move(main)}, .source = data.source};
     io::WriteOptions w;
     auto& d = res.derivatives;
-    w.extra_arrays.push_back(array("gradient_x", std::move(d.gx)));
-    w.extra_arrays.push_back(array("gradient_y", std::move(d.gy)));
-    w.extra_arrays.push_back(array("gradient_z", std::move(d.gz)));
+    // ∇f as one 3-component array (ParaView's glyphs and stream tracer take vectors).
+    io::VectorField gradient{.name = "gradient", .components = 3};
+    gradient.values.reserve(3 * d.gx.size());
+    for (std::size_t n = 0; n < d.gx.size(); ++n)
+      gradient.values.insert(gradient.values.end(), {d.gx[n], d.gy[n], d.gz[n]});
+    for (auto* c : {&d.gx, &d.gy, &d.gz}) std::vector<float>().swap(*c);  // one copy at a time
+    w.vector_arrays.push_back(std::move(gradient));
     w.extra_arrays.push_back(array("gradmag", std::move(d.gradmag)));
     if (!d.d2.empty()) w.extra_arrays.push_back(array("d2", std::move(d.d2)));
     io::write(out, st->output, w);

@@ -5,7 +5,8 @@
 //
 // Readers (src/io/): NRRD .nrrd/.nhdr (Teem); VTK legacy .vtk, XML .vti/.vtu/.vts, .pvd
 // series, MetaImage .mhd/.mha, SLC .slc, PLOT3D .xyz/.bin + --q (VTK); .off tetrahedral
-// meshes and headerless raw volumes (our own). Writers: .nrrd, .vti, .vtu, .off.
+// meshes and headerless raw volumes (our own). Writers: .nrrd, .vti, .vtu, .off; only
+// .vti and .vtu hold extra and vector arrays.
 // Every failure is a volsig::Error naming the file and the field.
 #include <cstdint>
 #include <filesystem>
@@ -48,12 +49,24 @@ Dataset read_series(const std::vector<std::filesystem::path>& files,
 // files that exist, in numeric order, starting at 0 or 1, until the first missing index.
 std::vector<std::filesystem::path> expand_pattern(const std::string& pattern);
 
+// A per-sample array of several components (a gradient: 3), written beside the main
+// scalar. `values` is interleaved: sample n's components at [n·components, (n + 1)·components).
+struct VectorField {
+  std::string name;             // array name in the file; must not repeat another array's
+  int components = 3;           // ≥ 1
+  std::vector<float> values;    // components × samples
+};
+
 struct WriteOptions {
   std::size_t step = 0;         // which time step to write (single-step formats)
   bool compress = true;         // zlib in .vti/.vtu, gzip in .nrrd
   // Extra per-sample arrays written beside the main scalar (e.g. analytic derivatives);
   // formats that hold one scalar only (.off, .nrrd) ignore them.
   std::vector<ScalarField> extra_arrays;
+  // Multi-component arrays (.vti and .vtu only; the other formats refuse them with an
+  // Error naming the array). The first 3-component one becomes the point data's active
+  // vectors, which ParaView's glyphs and stream tracer use by default.
+  std::vector<VectorField> vector_arrays;
 };
 
 // Writes atomically: to a temporary name beside `path`, renamed on success. Writing a

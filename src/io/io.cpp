@@ -26,14 +26,15 @@ struct Format {
   std::string_view extension;  // lower case, with the dot
   Reader reader;               // never null
   Writer writer;               // null: read-only
+  bool vector_arrays = false;  // the writer holds WriteOptions::vector_arrays
 };
 
 constexpr std::array<Format, 13> kFormats{{
     {".nrrd", detail::read_nrrd, detail::write_nrrd},
     {".nhdr", detail::read_nrrd, nullptr},
     {".vtk", detail::read_vtk_legacy, nullptr},
-    {".vti", detail::read_vti, detail::write_vti},
-    {".vtu", detail::read_vtu, detail::write_vtu},
+    {".vti", detail::read_vti, detail::write_vti, true},
+    {".vtu", detail::read_vtu, detail::write_vtu, true},
     {".vts", detail::read_vts, nullptr},
     {".pvd", detail::read_pvd, nullptr},
     {".mhd", detail::read_metaimage, nullptr},
@@ -200,6 +201,12 @@ void write(const Dataset& data, const fs::path& path, const WriteOptions& option
     throw Error(file, "step",
                 "time step " + std::to_string(options.step) + " does not exist (the data has " +
                     std::to_string(data.steps.size()) + ")");
+  if (!f->vector_arrays && !options.vector_arrays.empty()) {
+    const VectorField& v = options.vector_arrays.front();
+    throw Error(file, v.name.empty() ? "vector array" : v.name,
+                "a " + std::to_string(v.components) + "-component array cannot be written to " + ext +
+                    ", which holds one scalar per sample: write .vti or .vtu");
+  }
   std::error_code ec;
   const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
   if (!fs::is_directory(dir, ec))

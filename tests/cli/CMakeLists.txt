@@ -7,6 +7,7 @@ volsig_add_test(volsig_cli_tests LIBS volsig nlohmann_json::nlohmann_json SOURCE
   test_demo.cpp
   test_memory.cpp
   test_hist_cmd.cpp
+  test_derive_cmd.cpp
   test_hist_shared_data.cpp
   test_tf_cmd.cpp
   test_render_cmd.cpp

@@ -5,6 +5,7 @@
 
 #include "io/formats.hpp"
 #include "io/vtk_test_util.hpp"
+#include "volsig/io.hpp"
 
 namespace volsig::test {
 namespace {
@@ -124,6 +125,60 @@ TEST(VtkWriters, VtuReadBackByVtkAndVolsig) {
   const std::string out_file = (dir / "x.vtu").string();
   expect_error_naming([&] { write_vtu(mesh, out_file, bad); }, out_file, "step");
   EXPECT_FALSE(fs::exists(out_file));
+}
+
+// Vector arrays: interleaved components come back tuple by tuple in VTK, the first
+// 3-component one is the active vectors, and formats holding one scalar refuse them.
+TEST(VtkWriters, VectorArraysReadBackByVtk) {
+  VOLSIG_REQUIRE_PYTHON_VTK();
+  TempDir dir;
+  const Dataset d = small_grid();
+  io::WriteOptions o;
+  io::VectorField uv{.name = "uv", .components = 2};
+  io::VectorField velocity{.name = "velocity", .components = 3};
+  for (int n = 0; n < 24; ++n) {
+    uv.values.insert(uv.values.end(), {static_cast<float>(-n), 0.5f});
+    for (int c = 0; c < 3; ++c) velocity.values.push_back(static_cast<float>(n) + 0.25f * static_cast<float>(c));
+  }
+  o.vector_arrays = {uv, velocity};  // the 2-component one first: it cannot be the vectors
+  for (const char* name : {"v.vti", "v.vtu"}) {
+    SCOPED_TRACE(name);
+    const fs::path f = dir / name;
+    io::write(d, f, o);
+    const auto out = lines(python_ok(R"PY(
+import sys, vtk
+f = sys.argv[1]
+r = vtk.vtkXMLImageDataReader() if f.endswith(".vti") else vtk.vtkXMLUnstructuredGridReader()
+r.SetFileName(f); r.Update(); pd = r.GetOutput().GetPointData()
+print(pd.GetVectors().GetName() if pd.GetVectors() else "none")
+for name in ("uv", "velocity"):
+    a = pd.GetArray(name)
+    print(a.GetNumberOfComponents(), a.GetNumberOfTuples(), *[repr(x) for t in range(a.GetNumberOfTuples()) for x in a.GetTuple(t)])
+)PY", {f.string()}));
+    ASSERT_EQ(out.size(), 3u);
+    EXPECT_EQ(out[0], "velocity");
+    std::vector<double> want{2, 24};
+    want.insert(want.end(), uv.values.begin(), uv.values.end());
+    EXPECT_EQ(numbers(out[1]), want);
+    want = {3, 24};
+    want.insert(want.end(), velocity.values.begin(), velocity.values.end());
+    EXPECT_EQ(numbers(out[2]), want);
+  }
+  for (const char* name : {"v.nrrd", "v.off"}) {
+    const std::string f = (dir / name).string();
+    expect_error_naming([&] { io::write(d, f, o); }, f, "uv: a 2-component array cannot be written to .");
+    EXPECT_FALSE(fs::exists(f));
+  }
+  const std::string f = (dir / "bad.vti").string();
+  io::WriteOptions bad;
+  bad.vector_arrays = {velocity};
+  bad.vector_arrays[0].values.pop_back();
+  expect_error_naming([&] { io::write(d, f, bad); }, f, "velocity: expected 72 values (3 per sample), got 71");
+  bad.vector_arrays[0] = {.name = "density", .components = 1, .values = std::vector<float>(24, 1.0f)};
+  expect_error_naming([&] { io::write(d, f, bad); }, f, "density: extra and vector arrays need distinct");
+  bad.vector_arrays[0] = {.name = "none", .components = 0};
+  expect_error_naming([&] { io::write(d, f, bad); }, f, "none: expected at least 1 component, got 0");
+  EXPECT_FALSE(fs::exists(f));
 }
 
 TEST(VtkWriters, PvdSeries) {

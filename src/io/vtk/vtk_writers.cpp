@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // .vti and .vtu writers: the chosen time step as the main point scalar (by its name) plus
-// WriteOptions::extra_arrays, appended raw binary, zlib-compressed when asked. Written
-// through AtomicFile, so a failed or interrupted write never leaves a partial target.
+// WriteOptions::extra_arrays and vector_arrays (the first 3-component one as the active
+// vectors), appended raw binary, zlib-compressed when asked. Written through AtomicFile,
+// so a failed or interrupted write never leaves a partial target.
 #include <vtkCellArray.h>
 #include <vtkCellType.h>
 #include <vtkDoubleArray.h>
@@ -48,17 +49,52 @@ vtkSmartPointer<vtkFloatArray> float_array(const ScalarField& f, std::size_t sam
   return a;
 }
 
+// Interleaved components, borrowed like float_array's values.
+vtkSmartPointer<vtkFloatArray> vector_array(const VectorField& v, std::size_t samples,
+                                            const std::string& file) {
+  if (v.components < 1)
+    throw Error(file, v.name, "expected at least 1 component, got " + std::to_string(v.components));
+  const std::size_t values = samples * static_cast<std::size_t>(v.components);
+  if (v.values.size() != values)
+    throw Error(file, v.name,
+                "expected " + std::to_string(values) + " values (" + std::to_string(v.components) +
+                    " per sample), got " + std::to_string(v.values.size()));
+  auto a = vtkSmartPointer<vtkFloatArray>::New();
+  a->SetName(v.name.c_str());
+  a->SetNumberOfComponents(v.components);  // before SetArray: it counts tuples from it
+  a->SetArray(const_cast<float*>(v.values.data()), static_cast<vtkIdType>(values), 1);
+  return a;
+}
+
+// Extra arrays are looked up by name in ParaView and numpy: a missing or repeated name
+// would hide one of them.
+void check_name(vtkPointData* pd, const std::string& name, const std::string& file,
+                const char* what) {
+  if (name.empty() || pd->GetArray(name.c_str()) != nullptr)
+    throw Error(file, name.empty() ? what : name,
+                "extra and vector arrays need distinct, non-empty names");
+}
+
 void add_arrays(vtkPointData* pd, const Dataset& data, const WriteOptions& options,
                 const std::string& file) {
   const std::size_t n = data.sample_count();
   auto main = float_array(chosen_step(data, options, file), n, file, "scalars");
   pd->SetScalars(main);
   for (const ScalarField& extra : options.extra_arrays) {
-    if (extra.name.empty() || extra.name == main->GetName() ||
-        pd->GetArray(extra.name.c_str()) != nullptr)
-      throw Error(file, extra.name.empty() ? "extra array" : extra.name,
-                  "extra arrays need distinct, non-empty names");
+    check_name(pd, extra.name, file, "extra array");
     pd->AddArray(float_array(extra, n, file, "extra"));
+  }
+  bool active = false;
+  for (const VectorField& v : options.vector_arrays) {
+    check_name(pd, v.name, file, "vector array");
+    auto a = vector_array(v, n, file);
+    // VTK's active vectors must have 3 components.
+    if (!active && v.components == 3) {
+      pd->SetVectors(a);
+      active = true;
+    } else {
+      pd->AddArray(a);
+    }
   }
 }
 
