@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "volsig/io.hpp"
+#include "volsig/picture.hpp"
 #include "volsig/render.hpp"
 #include "volsig/synth.hpp"
 
@@ -53,7 +54,7 @@ Tf1D make_tf(tf::Curve1D curve) {
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 struct Timed {
-  render::Image image;
+  RgbaFloatImage image;
   render::RenderStats stats;
   double best = 1e300;
   std::vector<double> all;
@@ -74,9 +75,9 @@ Timed time_render(const Renderer& r, const tf::Table& table, render::RenderOptio
   return t;
 }
 
-void write_rgb8(const picture::Image& img, const fs::path& p) {
+void write_rgb8(const Rgb8Image& img, const fs::path& p) {
   std::ofstream(p, std::ios::binary)
-      .write(reinterpret_cast<const char*>(img.rgb.data()), static_cast<std::streamsize>(img.rgb.size()));
+      .write(reinterpret_cast<const char*>(img.pixels.data()), static_cast<std::streamsize>(3 * img.pixels.size()));
 }
 
 std::string vec(const Vec3& v) {
@@ -132,7 +133,7 @@ std::string run_case(const Settings& s, const CaseSpec& c, const Renderer& r, co
      << ", \"fov_y\": " << o.camera.fov_y << ", \"orthographic\": " << (o.camera.orthographic ? "true" : "false")
      << ", \"half_height\": " << view.half_height() << ", \"width\": " << s.size << ", \"height\": " << s.size
      << "},\n    \"tf\": " << tf_json(tf.curve) << ",\n    \"ours\": {";
-  render::Image default_image;
+  RgbaFloatImage default_image;
   std::vector<int> counts{s.threads};
   if (c.one_thread && s.threads != 1) counts.insert(counts.begin(), 1);
   for (std::size_t k = 0; k < counts.size(); ++k) {
@@ -148,12 +149,12 @@ std::string run_case(const Settings& s, const CaseSpec& c, const Renderer& r, co
   ro.step = s.reference_step;
   ro.threads = s.threads;
   const auto t0 = Clock::now();
-  const render::Image reference = r.render(tf.table, ro);
+  const RgbaFloatImage reference = r.render(tf.table, ro);
   const double ref_s = seconds_since(t0);
   const double err = render::rmse(default_image, reference);
   std::cout << c.label << ": reference (step " << s.reference_step << ") " << ref_s << " s; RMSE of step "
             << s.step << " against it " << err << "\n";
-  const picture::Image pd = render::to_picture(default_image), pr = render::to_picture(reference);
+  const Rgb8Image pd = render::to_picture(default_image), pr = render::to_picture(reference);
   picture::write_png(pd, s.out / (c.name + "_volsig.png"));
   picture::write_png(pr, s.out / (c.name + "_reference.png"));
   write_rgb8(pd, s.out / (c.name + "_volsig.rgb"));

@@ -9,6 +9,7 @@
 
 #include "cli_common.hpp"
 #include "volsig/error.hpp"
+#include "volsig/picture.hpp"
 #include "volsig/render.hpp"
 #include "volsig/scene.hpp"
 #include "volsig/statistics.hpp"

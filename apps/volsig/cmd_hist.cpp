@@ -151,7 +151,7 @@ void register_hist(CLI::App& app, const GlobalOptions& global) {
       res = stats::compute_histogram(data, request);
     }
     t0 = std::chrono::steady_clock::now();
-    const picture::Image img = picture::render_histogram(
+    const Rgb8Image img = picture::render_histogram(
         res.histogram, {.log_counts = !st->linear, .title = title_of(request, res, st->inputs.front())});
     picture::write_png(img, st->output);
     if (!st->counts.empty()) picture::write_counts(res.histogram, st->counts);

@@ -12,6 +12,7 @@
 #include "tf_cli.hpp"
 #include "volsig/error.hpp"
 #include "volsig/highlight.hpp"
+#include "volsig/picture.hpp"
 #include "volsig/scene.hpp"
 #include "volsig/tf_histogram.hpp"
 
@@ -125,10 +126,10 @@ Frame prepare(const Dataset& data, std::size_t step, const tf::Document& doc, co
   return f;
 }
 
-picture::Image draw(const Dataset& data, const Frame& f, const ViewOptions& o,
-                    render::RenderStats* stats, std::size_t* highlighted) {
+Rgb8Image draw(const Dataset& data, const Frame& f, const ViewOptions& o,
+               render::RenderStats* stats, std::size_t* highlighted) {
   const render::RenderOptions r = render_options(o);
-  render::Image img = f.renderer->render(f.table, r, stats);
+  RgbaFloatImage img = f.renderer->render(f.table, r, stats);
   if (!o.highlight.empty()) {
     const render::Region region = render::parse_region(o.highlight);
     const auto samples = render::select_samples(f.renderer->channels(), region);
@@ -164,7 +165,7 @@ void run_render(const RenderState& st, bool quiet) {
   const Frame f = prepare(data, step, doc, st.view, st.data, st.time, quiet);
   render::RenderStats stats;
   std::size_t highlighted = 0;
-  picture::Image img;
+  Rgb8Image img;
   {
     Progress p("rendering", quiet);
     img = draw(data, f, st.view, &stats, &highlighted);
@@ -196,7 +197,7 @@ void run_animate(const AnimateState& st, bool quiet) {
     const Frame f = prepare(data, s, doc, st.view, st.data, t, quiet);
     render::RenderStats stats;
     std::size_t highlighted = 0;
-    const picture::Image img = draw(data, f, st.view, &stats, &highlighted);
+    const Rgb8Image img = draw(data, f, st.view, &stats, &highlighted);
     std::ostringstream name;
     name << "frame_" << std::setw(digits) << std::setfill('0') << s << ".png";
     picture::write_png(img, std::filesystem::path(st.output) / name.str());

@@ -99,7 +99,7 @@ void run_plot(const PlotState& st, bool quiet) {
   // The dataset drawn under the TF also supplies the counts of reductions.
   const std::vector<std::string>& counts_file = st.histogram_of.empty() ? st.over : st.histogram_of;
   const auto reductions = histograms_for(doc, node, counts_file, st.data, quiet);
-  picture::Image img;
+  Rgb8Image img;
   if (node == tf::kTimelineId) {
     img = tf::plot_timeline(doc, st.steps, st.width, reductions);
   } else {

@@ -9,27 +9,16 @@
 #include <vector>
 
 #include "volsig/histogram.hpp"
+#include "volsig/image.hpp"
 
 namespace volsig::picture {
 
-struct Rgb8 {
-  std::uint8_t r, g, b;
-};
 // Viridis, sampled at t ∈ [0, 1] (clamped).
 Rgb8 viridis(double t);
 
-// An RGB8 image, rows top to bottom. set/get throw volsig::Error outside the image (or
-// when rgb does not hold width × height pixels).
-struct Image {
-  int width = 0, height = 0;
-  std::vector<std::uint8_t> rgb;  // 3 bytes per pixel
-  void set(int x, int y, Rgb8 c);
-  Rgb8 get(int x, int y) const;
-};
-// A width × height image filled with one colour (throws on sizes ≤ 0).
-Image make_image(int width, int height, Rgb8 fill);
+// Pictures are Rgb8Images (image.hpp): 8-bit sRGB, rows top to bottom.
 // Draws text with the built-in 5×7 font (ASCII 32–126), scale × pixels per font pixel.
-void draw_text(Image& img, int x, int y, const std::string& text, Rgb8 colour, int scale = 1);
+void draw_text(Rgb8Image& img, int x, int y, const std::string& text, Rgb8 colour, int scale = 1);
 int text_width(const std::string& text, int scale = 1);
 int text_height(int scale = 1);  // 7 font pixels
 
@@ -44,10 +33,10 @@ struct HistogramPictureOptions {
 // through viridis, so even a single count is visibly different from none. 1D histograms:
 // a bar plot (log or linear counts) with a line through the bar tops. 3D histograms: the
 // projection onto the first two axes (summed over the third), said in the title.
-Image render_histogram(const hist::Histogram& h, const HistogramPictureOptions& options = {});
+Rgb8Image render_histogram(const hist::Histogram& h, const HistogramPictureOptions& options = {});
 
 // Writes atomically (PNG through libpng).
-void write_png(const Image& img, const std::filesystem::path& path);
+void write_png(const Rgb8Image& img, const std::filesystem::path& path);
 // RGBA8 pixels (4 bytes each, not premultiplied), rows top to bottom, written atomically
 // as an RGBA PNG (TF tables, tf_picture.hpp). Throws volsig::Error when rgba does not hold
 // width × height pixels.

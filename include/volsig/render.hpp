@@ -15,7 +15,7 @@
 
 #include "volsig/camera.hpp"
 #include "volsig/dataset.hpp"
-#include "volsig/picture.hpp"
+#include "volsig/image.hpp"
 #include "volsig/statistics.hpp"
 #include "volsig/tf.hpp"
 
@@ -64,17 +64,14 @@ struct RenderOptions {
                                      // (n = 1, 2, 4, 8) and fill the rest bilinearly
 };
 
-// Composited colour (premultiplied: Σ (1 − A)·α'·c) and accumulated opacity A per pixel,
-// rows top to bottom.
-struct Image {
-  int width = 0, height = 0;
-  std::vector<float> rgba;
-  std::array<float, 4> at(int x, int y) const;
-};
+// The casters' image is RgbaFloatImage (image.hpp): composited colour (premultiplied:
+// Σ (1 − A)·α'·c) and accumulated opacity A per pixel, rows top to bottom. `Image` names
+// it in the caster interfaces below.
+using Image = RgbaFloatImage;
 // Over a background colour: C + (1 − A)·background, to 8 bits.
-picture::Image to_picture(const Image& img, std::array<float, 3> background = {0, 0, 0});
+Rgb8Image to_picture(const RgbaFloatImage& img, std::array<float, 3> background = {0, 0, 0});
 // Root-mean-square difference of the composited RGB over a background (for quality checks).
-double rmse(const Image& a, const Image& b, std::array<float, 3> background = {0, 0, 0});
+double rmse(const RgbaFloatImage& a, const RgbaFloatImage& b, std::array<float, 3> background = {0, 0, 0});
 
 struct RenderStats {
   std::size_t rays = 0;          // rays that hit the data's bounds

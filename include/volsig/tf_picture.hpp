@@ -26,12 +26,12 @@ struct PlotOptions {
 // tinted over it and each widget of a WidgetSet outlined; sampled TFs and ensembles get
 // the α = 0.5 contour instead. A histogram over a different space than the node's throws
 // volsig::Error.
-picture::Image plot_tf(const Document& doc, std::string_view node, const hist::Histogram* over,
+Rgb8Image plot_tf(const Document& doc, std::string_view node, const hist::Histogram* over,
                        const PlotOptions& options = {});
 // The timeline as a strip: one row per time (steps rows from the first to the last key),
 // each the 1D table (2D: the table projected by max opacity over y) as colour × opacity,
 // with key times marked.
-picture::Image plot_timeline(const Document& doc, int steps = 32, int width = 512,
+Rgb8Image plot_timeline(const Document& doc, int steps = 32, int width = 512,
                              const std::map<std::string, hist::Histogram>& histograms = {});
 
 // Where the pictures above put things (pixels, x right, y down), for tests and for front

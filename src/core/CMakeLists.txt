@@ -8,6 +8,7 @@ add_library(volsig_core STATIC
   dataset.cpp
   atomic_file.cpp
   summary.cpp
+  image.cpp
 )
 target_include_directories(volsig_core PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(volsig_core PUBLIC TBB::tbb PRIVATE volsig_warnings)

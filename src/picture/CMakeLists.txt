@@ -3,7 +3,6 @@
 add_library(volsig_picture STATIC
   colormap.cpp
   font.cpp
-  image.cpp
   render_histogram.cpp
   png_writer.cpp
   counts_writer.cpp

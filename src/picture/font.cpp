@@ -137,7 +137,7 @@ const Glyph& glyph(char c) {
 }  // namespace
 
 // (x, y) is the top-left corner of the first cell; pixels outside the image are clipped.
-void draw_text(Image& img, int x, int y, const std::string& text, Rgb8 colour, int scale) {
+void draw_text(Rgb8Image& img, int x, int y, const std::string& text, Rgb8 colour, int scale) {
   scale = std::max(scale, 1);
   for (const char c : text) {
     const Glyph& g = glyph(c);

@@ -90,8 +90,10 @@ void write_pixels(const Pixels& px, std::size_t bytes, const std::filesystem::pa
 
 }  // namespace
 
-void write_png(const Image& img, const std::filesystem::path& path) {
-  write_pixels({img.width, img.height, 3, img.rgb.data()}, img.rgb.size(), path);
+void write_png(const Rgb8Image& img, const std::filesystem::path& path) {
+  // Rgb8 is three packed bytes (image.hpp), so the pixels are libpng's RGB rows.
+  write_pixels({img.width, img.height, 3, reinterpret_cast<const std::uint8_t*>(img.pixels.data())},
+               3 * img.pixels.size(), path);
 }
 
 void write_png_rgba(int width, int height, const std::vector<std::uint8_t>& rgba,

@@ -44,19 +44,19 @@ double fraction(std::uint64_t c, std::uint64_t max, bool log_counts) {
   return log_counts ? std::log1p(double(c)) / std::log1p(double(max)) : double(c) / double(max);
 }
 
-void fill_rect(Image& img, int x0, int y0, int w, int h, Rgb8 c) {
+void fill_rect(Rgb8Image& img, int x0, int y0, int w, int h, Rgb8 c) {
   for (int y = std::max(0, y0); y < std::min(img.height, y0 + h); ++y)
     for (int x = std::max(0, x0); x < std::min(img.width, x0 + w); ++x) img.set(x, y, c);
 }
 
-void frame_rect(Image& img, int x0, int y0, int w, int h, Rgb8 c) {
+void frame_rect(Rgb8Image& img, int x0, int y0, int w, int h, Rgb8 c) {
   fill_rect(img, x0 - 1, y0 - 1, w + 2, 1, c);
   fill_rect(img, x0 - 1, y0 + h, w + 2, 1, c);
   fill_rect(img, x0 - 1, y0, 1, h, c);
   fill_rect(img, x0 + w, y0, 1, h, c);
 }
 
-void draw_line(Image& img, int x0, int y0, int x1, int y1, Rgb8 c) {  // Bresenham
+void draw_line(Rgb8Image& img, int x0, int y0, int x1, int y1, Rgb8 c) {  // Bresenham
   const int dx = std::abs(x1 - x0), dy = -std::abs(y1 - y0);
   const int sx = x0 < x1 ? 1 : -1, sy = y0 < y1 ? 1 : -1;
   for (int err = dx + dy;;) {
@@ -100,8 +100,8 @@ Layout make_layout(int w, int h, const Labels& l, int right_extra) {
   return L;
 }
 
-Image draw_frame(const Layout& L, const Labels& l) {
-  Image img = make_image(L.width, L.height, kBackground);
+Rgb8Image draw_frame(const Layout& L, const Labels& l) {
+  Rgb8Image img(L.width, L.height, kBackground);
   const int ts = L.ts, g = L.gap;
   if (!l.title.empty()) draw_text(img, (L.width - text_width(l.title, ts)) / 2, g, l.title, kInk, ts);
   draw_text(img, g, L.top - g - L.th, l.y_name, kInk, ts);
@@ -118,7 +118,7 @@ Image draw_frame(const Layout& L, const Labels& l) {
 
 std::string count_label(bool log_counts) { return log_counts ? "count (log)" : "count"; }
 
-Image render_2d(const hist::Histogram& h, const HistogramPictureOptions& o) {
+Rgb8Image render_2d(const hist::Histogram& h, const HistogramPictureOptions& o) {
   const auto& ax = h.axes[0];
   const auto& ay = h.axes[1];
   const int nx = ax.bins, ny = ay.bins;
@@ -140,7 +140,7 @@ Image render_2d(const hist::Histogram& h, const HistogramPictureOptions& o) {
   const int right = 3 * g + bar_w + g + std::max(text_width(max_s, ts), text_width(mid_s, ts)) + g;
   Layout L = make_layout(nx * sx, ny * sy, l, right);
   L.width = std::max(L.width, L.left + L.w + 3 * g + text_width(count_label(o.log_counts), ts) + g);
-  Image img = draw_frame(L, l);
+  Rgb8Image img = draw_frame(L, l);
 
   for (int by = 0; by < ny; ++by)
     for (int bx = 0; bx < nx; ++bx) {
@@ -162,7 +162,7 @@ Image render_2d(const hist::Histogram& h, const HistogramPictureOptions& o) {
   return img;
 }
 
-Image render_1d(const hist::Histogram& h, const HistogramPictureOptions& o) {
+Rgb8Image render_1d(const hist::Histogram& h, const HistogramPictureOptions& o) {
   const auto& ax = h.axes[0];
   const int n = ax.bins;
   int bw = std::max(1, o.scale);
@@ -171,7 +171,7 @@ Image render_1d(const hist::Histogram& h, const HistogramPictureOptions& o) {
   const auto [x_lo, x_hi] = axis_labels(ax);
   const Labels l{o.title, ax.name, x_lo, x_hi, count_label(o.log_counts), "0", std::to_string(max)};
   const Layout L = make_layout(n * bw, kBarPlotHeight, l, 0);
-  Image img = draw_frame(L, l);
+  Rgb8Image img = draw_frame(L, l);
 
   const auto top_of = [&](int b) {
     const double t = fraction(h.at(b), max, o.log_counts);
@@ -201,7 +201,7 @@ hist::Histogram project_xy(const hist::Histogram& h) {
 
 }  // namespace
 
-Image render_histogram(const hist::Histogram& h, const HistogramPictureOptions& options) {
+Rgb8Image render_histogram(const hist::Histogram& h, const HistogramPictureOptions& options) {
   std::size_t nbins = 1;
   for (const auto& a : h.axes) nbins *= static_cast<std::size_t>(std::max(a.bins, 0));
   if (h.axes.empty() || h.axes.size() > 3 || nbins != h.counts.size() || nbins == 0)

@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <stdexcept>
 #include <string>
 #include <string_view>
 
@@ -182,9 +181,7 @@ std::vector<Vec3> sample_positions(const Dataset& data, const std::vector<std::s
 
 std::size_t draw_highlight(Image& image, const View& view, const std::vector<Vec3>& positions,
                            const HighlightStyle& style) {
-  if (image.width < 0 || image.height < 0 ||
-      image.rgba.size() != 4 * static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height))
-    throw std::logic_error("draw_highlight: the image's rgba does not hold width × height pixels");
+  image.check();
   const float o = std::clamp(style.opacity, 0.0f, 1.0f);
   const int r = std::max(style.radius, 0);
   std::size_t drawn = 0;
@@ -198,8 +195,8 @@ std::size_t draw_highlight(Image& image, const View& view, const std::vector<Vec
       for (int di = -r; di <= r; ++di) {
         const int i = ci + di, j = cj + dj;
         if (di * di + dj * dj > r * r || i < 0 || j < 0 || i >= image.width || j >= image.height) continue;
-        float* px = &image.rgba[4 * (static_cast<std::size_t>(j) * static_cast<std::size_t>(image.width) +
-                                     static_cast<std::size_t>(i))];
+        RgbaFloat& px = image.pixels[static_cast<std::size_t>(j) * static_cast<std::size_t>(image.width) +
+                                     static_cast<std::size_t>(i)];
         for (int c = 0; c < 3; ++c) px[c] = (1.0f - o) * px[c] + o * style.colour[static_cast<std::size_t>(c)];
         px[3] += (1.0f - px[3]) * o;
       }

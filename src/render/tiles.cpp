@@ -34,7 +34,7 @@ Bracket bracket(int i, int n, int size) {
 void fill_row(Image& img, int y, int n) {
   const int w = img.width, h = img.height;
   const Bracket by = bracket(y, n, h);
-  const auto px = [&](int x, int yy) { return &img.rgba[4 * (static_cast<std::size_t>(yy) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x))]; };
+  const auto px = [&](int x, int yy) { return img.pixels[static_cast<std::size_t>(yy) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)].data(); };
   const bool row_traced = traced(y, n, h);
   for (int x = 0; x < w; ++x) {
     if (row_traced && traced(x, n, w)) continue;
@@ -64,8 +64,7 @@ void run_tiles(const RenderOptions& o, Image& img,
         if (!traced(y, n, img.height)) continue;
         for (int x = x0; x < x1; ++x) {
           if (!traced(x, n, img.width)) continue;
-          const auto c = trace(x, y);
-          std::copy(c.begin(), c.end(), &img.rgba[4 * (static_cast<std::size_t>(y) * static_cast<std::size_t>(img.width) + static_cast<std::size_t>(x))]);
+          img.pixels[static_cast<std::size_t>(y) * static_cast<std::size_t>(img.width) + static_cast<std::size_t>(x)] = trace(x, y);
         }
       }
     }
@@ -83,7 +82,7 @@ void for_each_tile(const RenderOptions& options, Image& image,
   check_options(options);
   image.width = options.camera.width;
   image.height = options.camera.height;
-  image.rgba.assign(4 * static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height), 0.0f);
+  image.pixels.assign(image.pixel_count(), RgbaFloat{});
   if (options.threads > 0) {
     tbb::task_arena arena(options.threads);
     arena.execute([&] { run_tiles(options, image, trace); });

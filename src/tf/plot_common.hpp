@@ -13,13 +13,13 @@
 
 namespace volsig::tf::detail {
 
-inline constexpr picture::Rgb8 kWhite{255, 255, 255};
-inline constexpr picture::Rgb8 kInk{0, 0, 0};
-inline constexpr picture::Rgb8 kFrame{128, 128, 128};
+inline constexpr Rgb8 kWhite{255, 255, 255};
+inline constexpr Rgb8 kInk{0, 0, 0};
+inline constexpr Rgb8 kFrame{128, 128, 128};
 
 // Colour × opacity over the checkerboard (tf_picture.hpp): (col, row) from the top-left
 // of the area the checkerboard fills.
-inline picture::Rgb8 over_checker(const Rgba& c, int col, int row) {
+inline Rgb8 over_checker(const Rgba& c, int col, int row) {
   const double grey =
       (col / kCheckerSize + row / kCheckerSize) % 2 == 0 ? kCheckerLight : kCheckerDark;
   const double a = std::clamp(static_cast<double>(c.a), 0.0, 1.0);
@@ -30,13 +30,13 @@ inline picture::Rgb8 over_checker(const Rgba& c, int col, int row) {
   return {ch(c.r), ch(c.g), ch(c.b)};
 }
 
-inline void fill_rect(picture::Image& img, int x0, int y0, int w, int h, picture::Rgb8 c) {
+inline void fill_rect(Rgb8Image& img, int x0, int y0, int w, int h, Rgb8 c) {
   for (int y = std::max(0, y0); y < std::min(img.height, y0 + h); ++y)
     for (int x = std::max(0, x0); x < std::min(img.width, x0 + w); ++x) img.set(x, y, c);
 }
 
 // A 1-pixel frame just outside the rectangle (as the histogram pictures draw theirs).
-inline void frame_rect(picture::Image& img, int x0, int y0, int w, int h, picture::Rgb8 c) {
+inline void frame_rect(Rgb8Image& img, int x0, int y0, int w, int h, Rgb8 c) {
   fill_rect(img, x0 - 1, y0 - 1, w + 2, 1, c);
   fill_rect(img, x0 - 1, y0 + h, w + 2, 1, c);
   fill_rect(img, x0 - 1, y0, 1, h, c);
@@ -52,7 +52,7 @@ inline std::string format_value(double v) {
 // Centre of pixel column c of n spanning [lo, hi] (tf_picture.hpp, PlotGeometry).
 // The value axis under a plot: min at the left, max at the right, the quantity's name
 // centred below them (`gap` pixels lower), starting at row y.
-inline void draw_value_axis_labels(picture::Image& img, int x, int y, int width, double min,
+inline void draw_value_axis_labels(Rgb8Image& img, int x, int y, int width, double min,
                                    double max, const std::string& name, int ts, int gap) {
   const int th = picture::text_height(ts);
   const std::string lo = format_value(min), hi = format_value(max);

@@ -24,8 +24,6 @@ namespace volsig::tf {
 
 namespace {
 
-using picture::Image;
-using picture::Rgb8;
 using namespace detail;
 
 constexpr int kPlotHeight = 200;       // 1D plot area, pixels
@@ -102,7 +100,7 @@ double count_fraction(const hist::Histogram& h, double x, std::uint64_t max) {
 }
 
 // The opacity curve as a 2-pixel line: α = 1 at the plot's top row, 0 at its bottom row.
-void draw_opacity(Image& img, const PlotGeometry& g, const std::vector<double>& alpha) {
+void draw_opacity(Rgb8Image& img, const PlotGeometry& g, const std::vector<double>& alpha) {
   const auto row = [&](double a) {
     return g.y + 1 + static_cast<int>(std::lround((1 - std::clamp(a, 0.0, 1.0)) * (g.height - 2)));
   };
@@ -115,11 +113,11 @@ void draw_opacity(Image& img, const PlotGeometry& g, const std::vector<double>& 
   }
 }
 
-Image plot_1d(const Document& doc, const std::string& node, const Space& space,
+Rgb8Image plot_1d(const Document& doc, const std::string& node, const Space& space,
               const hist::Histogram* over, const PlotOptions& o) {
   const Layout1D L = layout_1d(space, over, o);
   const PlotGeometry& g = L.g;
-  Image img = picture::make_image(L.width, L.height, kWhite);
+  Rgb8Image img(L.width, L.height, kWhite);
   const Table table = bake(doc, bake_request(node, {g.width}, o));
   std::vector<double> alpha(g.width);
   const std::uint64_t max = over ? over->max_count() : 0;
@@ -171,7 +169,7 @@ hist::Histogram empty_over(const Space& space) {
 // outside the plot) whose inner width and height are whole multiples of the bins. The
 // colour-count bar's frame lies to its right, so scanning rows from the top and columns
 // from the left meets the plot's frame first.
-PlotGeometry locate_plot(const Image& img, int nx, int ny) {
+PlotGeometry locate_plot(const Rgb8Image& img, int nx, int ny) {
   const auto is_frame = [&](int x, int y) {
     const Rgb8 p = img.get(x, y);
     return p.r == kFrame.r && p.g == kFrame.g && p.b == kFrame.b;
@@ -230,7 +228,7 @@ double widget_u(const Widget& w, double x, double y) {
 
 // Marks pixels inside (value ≤ 1) with a 4-neighbour in the plot outside (value > 1).
 template <class Inside>
-void outline(Image& img, const PlotGeometry& g, Inside inside, Rgb8 colour) {
+void outline(Rgb8Image& img, const PlotGeometry& g, Inside inside, Rgb8 colour) {
   std::vector<char> in(static_cast<std::size_t>(g.width) * static_cast<std::size_t>(g.height));
   for (int r = 0; r < g.height; ++r)
     for (int c = 0; c < g.width; ++c) in[c + std::size_t(g.width) * r] = inside(c, r) ? 1 : 0;
@@ -257,14 +255,14 @@ struct PixelMap {
   double y(int r) const { return pixel_centre(g.height - 1 - r, g.height, g.y_min, g.y_max); }
 };
 
-Image plot_2d(const Document& doc, const std::string& node, const Space& space,
+Rgb8Image plot_2d(const Document& doc, const std::string& node, const Space& space,
               const hist::Histogram* over, const PlotOptions& o, PlotGeometry* geometry) {
   const hist::Histogram empty = over ? hist::Histogram{} : empty_over(space);
   const hist::Histogram& h = over ? *over : empty;
   picture::HistogramPictureOptions ho;
   ho.title = o.title;
   ho.scale = std::max(1, o.scale);
-  Image img = picture::render_histogram(h, ho);
+  Rgb8Image img = picture::render_histogram(h, ho);
   PlotGeometry g = locate_plot(img, h.axes[0].bins, h.axes[1].bins);
   g.x_min = h.axes[0].min;
   g.x_max = h.axes[0].max;
@@ -300,7 +298,7 @@ Image plot_2d(const Document& doc, const std::string& node, const Space& space,
   return img;
 }
 
-Image draw(const Document& doc, std::string_view node_in, const hist::Histogram* over,
+Rgb8Image draw(const Document& doc, std::string_view node_in, const hist::Histogram* over,
            const PlotOptions& options, PlotGeometry* geometry) {
   const std::string node = node_id(doc, node_in);
   const Space& space = doc.space_of(node);
@@ -319,7 +317,7 @@ Image draw(const Document& doc, std::string_view node_in, const hist::Histogram*
 
 }  // namespace
 
-picture::Image plot_tf(const Document& doc, std::string_view node, const hist::Histogram* over,
+Rgb8Image plot_tf(const Document& doc, std::string_view node, const hist::Histogram* over,
                        const PlotOptions& options) {
   return draw(doc, node, over, options, nullptr);
 }

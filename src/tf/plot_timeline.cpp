@@ -19,7 +19,6 @@ namespace volsig::tf {
 
 namespace {
 
-using picture::Image;
 using namespace detail;
 
 constexpr int kStripHeight = 256;  // pixels the steps share, at least 2 rows each
@@ -100,12 +99,12 @@ PlotGeometry plot_timeline_geometry(const Document& doc, int steps, int width) {
   return layout(doc, steps, width).g;
 }
 
-picture::Image plot_timeline(const Document& doc, int steps, int width,
+Rgb8Image plot_timeline(const Document& doc, int steps, int width,
                              const std::map<std::string, hist::Histogram>& histograms) {
   const Layout L = layout(doc, steps, width);
   const PlotGeometry& g = L.g;
   const Space& space = doc.space_of(kTimelineId);
-  Image img = picture::make_image(L.width, L.height, kWhite);
+  Rgb8Image img(L.width, L.height, kWhite);
   for (int s = 0; s < steps; ++s) {
     const std::vector<Rgba> row = row_at(doc, space, width, L.times[s], histograms);
     for (int dy = 0; dy < g.row_height; ++dy) {

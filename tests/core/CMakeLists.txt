@@ -4,4 +4,5 @@ volsig_add_test(volsig_core_tests LIBS volsig_core SOURCES
   test_geometry.cpp
   test_dataset.cpp
   test_atomic_file.cpp
+  test_image.cpp
 )

@@ -28,7 +28,7 @@ hist::Histogram make2d(int nx, int ny) {
 
 // The plot's top-left pixel: just inside the first frame-grey pixel in reading order (the
 // title and labels are black, and the colour bar's frame lies right of the plot's).
-std::pair<int, int> plot_origin(const Image& img) {
+std::pair<int, int> plot_origin(const Rgb8Image& img) {
   for (int y = 0; y < img.height; ++y)
     for (int x = 0; x < img.width; ++x)
       if (same(img.get(x, y), Rgb8{128, 128, 128})) return {x + 1, y + 1};
@@ -41,7 +41,7 @@ TEST(RenderHistogram, TwoDBinsFollowLogCounts) {
   // stretched to ⌈128/24⌉ = 6 px per bin.
   const int sx = s, sy = 6;
   const hist::Histogram h = make2d(nx, ny);
-  const Image img = render_histogram(h, {.title = "value x gradmag", .scale = s});
+  const Rgb8Image img = render_histogram(h, {.title = "value x gradmag", .scale = s});
   const auto [ox, oy] = plot_origin(img);
   ASSERT_GE(ox, 1);
   EXPECT_GT(img.width, ox + nx * sx);  // margins around the plot and the colour bar
@@ -71,7 +71,7 @@ TEST(RenderHistogram, TwoDBinsFollowLogCounts) {
 }
 
 TEST(RenderHistogram, TextIsDrawnWhereItGoes) {
-  Image img = make_image(80, 20, Rgb8{255, 255, 255});
+  Rgb8Image img(80, 20, Rgb8{255, 255, 255});
   draw_text(img, 3, 4, "Hi 0.5", Rgb8{0, 0, 0}, 2);
   int inked = 0, outside = 0;
   for (int y = 0; y < img.height; ++y)
@@ -86,19 +86,19 @@ TEST(RenderHistogram, TextIsDrawnWhereItGoes) {
   EXPECT_EQ(text_width(""), 0);
   draw_text(img, 75, 15, "clipped", Rgb8{0, 0, 0});  // off the edge: clipped, no throw
   // Different letters, different pixels; every printable glyph has ink except the space.
-  Image a = make_image(8, 8, Rgb8{255, 255, 255}), b = a;
+  Rgb8Image a(8, 8, Rgb8{255, 255, 255}), b = a;
   draw_text(a, 1, 0, "A", Rgb8{0, 0, 0});
   draw_text(b, 1, 0, "B", Rgb8{0, 0, 0});
-  EXPECT_NE(a.rgb, b.rgb);
+  EXPECT_NE(a.pixels, b.pixels);
   for (char c = '!'; c <= '~'; ++c) {
-    Image g = make_image(8, 8, Rgb8{255, 255, 255});
+    Rgb8Image g(8, 8, Rgb8{255, 255, 255});
     draw_text(g, 1, 0, std::string(1, c), Rgb8{0, 0, 0});
-    EXPECT_NE(g.rgb, make_image(8, 8, Rgb8{255, 255, 255}).rgb) << c;
+    EXPECT_NE(g.pixels, Rgb8Image(8, 8, Rgb8{255, 255, 255}).pixels) << c;
   }
   // The title of a histogram picture shows up in its top rows.
   const hist::Histogram h = make2d(30, 20);
-  const Image with = render_histogram(h, {.title = "TITLE"}), without = render_histogram(h);
-  EXPECT_NE(with.rgb, without.rgb);
+  const Rgb8Image with = render_histogram(h, {.title = "TITLE"}), without = render_histogram(h);
+  EXPECT_NE(with.pixels, without.pixels);
 }
 
 TEST(RenderHistogram, OneDBarsGrowWithCounts) {
@@ -106,7 +106,7 @@ TEST(RenderHistogram, OneDBarsGrowWithCounts) {
   h.axes = {hist::Axis{.name = "value", .bins = 8, .min = 0, .max = 1}};
   h.counts = {0, 1, 10, 100, 1000, 100, 10, 1};
   for (const bool log_counts : {true, false}) {
-    const Image img = render_histogram(h, {.log_counts = log_counts});
+    const Rgb8Image img = render_histogram(h, {.log_counts = log_counts});
     const auto [ox, oy] = plot_origin(img);
     ASSERT_GE(ox, 1);
     const int bw = 256 / 8;  // narrow histograms are widened to 256 pixels
@@ -139,10 +139,10 @@ TEST(RenderHistogram, ThreeDShowsProjectionAndSaysSo) {
   p.axes = {h.axes[0], h.axes[1]};
   p.counts.assign(30, 0);
   for (std::size_t i = 0; i < 90; ++i) p.counts[i % 30] += h.counts[i];
-  const Image a = render_histogram(h, {.title = "vol"});
-  const Image b = render_histogram(p, {.title = "vol (sum over d2)"});
+  const Rgb8Image a = render_histogram(h, {.title = "vol"});
+  const Rgb8Image b = render_histogram(p, {.title = "vol (sum over d2)"});
   EXPECT_EQ(a.width, b.width);
-  EXPECT_EQ(a.rgb, b.rgb);
+  EXPECT_EQ(a.pixels, b.pixels);
   // 6 × 5 bins are enlarged: 22 pixels a bin makes the longer side 132 ≥ 128 pixels.
   const auto [ox, oy] = plot_origin(a);
   EXPECT_TRUE(same(a.get(ox + 6 * 22, oy), Rgb8{128, 128, 128}));
@@ -150,11 +150,11 @@ TEST(RenderHistogram, ThreeDShowsProjectionAndSaysSo) {
 }
 
 TEST(RenderHistogram, BoundsAndBadInput) {
-  Image img = make_image(4, 3, Rgb8{1, 2, 3});
+  Rgb8Image img(4, 3, Rgb8{1, 2, 3});
   EXPECT_TRUE(same(img.get(3, 2), Rgb8{1, 2, 3}));
   EXPECT_THROW(img.set(4, 0, Rgb8{}), Error);
   EXPECT_THROW(img.get(0, -1), Error);
-  EXPECT_THROW(make_image(0, 3, Rgb8{}), Error);
+  EXPECT_THROW(Rgb8Image(0, 3, Rgb8{}), Error);
   hist::Histogram bad;
   bad.axes = {hist::Axis{.name = "x", .bins = 4}};
   bad.counts = {1, 2};

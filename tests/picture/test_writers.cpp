@@ -27,6 +27,13 @@ std::vector<std::uint8_t> read_png_rgb(const fs::path& p, int& w, int& h) {
   return px;
 }
 
+// The image's R, G, B bytes in pixel order (what an RGB PNG decodes to).
+std::vector<std::uint8_t> bytes_of(const Rgb8Image& img) {
+  std::vector<std::uint8_t> out;
+  for (const Rgb8& p : img.pixels) out.insert(out.end(), {p.r, p.g, p.b});
+  return out;
+}
+
 std::size_t files_in(const fs::path& dir) {
   return static_cast<std::size_t>(std::distance(fs::directory_iterator(dir), fs::directory_iterator()));
 }
@@ -42,24 +49,25 @@ hist::Histogram sample2d() {
 
 TEST(Writers, PngDecodesToExactPixels) {
   volsig::test::TempDir dir;
-  Image img = make_image(37, 23, Rgb8{0, 0, 0});
+  Rgb8Image img(37, 23, Rgb8{0, 0, 0});
   std::mt19937 rng(3);
-  for (auto& b : img.rgb) b = static_cast<std::uint8_t>(rng());
+  for (Rgb8& p : img.pixels)
+    p = {static_cast<std::uint8_t>(rng()), static_cast<std::uint8_t>(rng()), static_cast<std::uint8_t>(rng())};
   write_png(img, dir / "a.png");
   int w = 0, h = 0;
-  EXPECT_EQ(read_png_rgb(dir / "a.png", w, h), img.rgb);
+  EXPECT_EQ(read_png_rgb(dir / "a.png", w, h), bytes_of(img));
   EXPECT_EQ(w, 37);
   EXPECT_EQ(h, 23);
   EXPECT_EQ(files_in(dir.path()), 1u);  // no temporary left beside it
   // A rendered histogram too.
-  const Image pic = render_histogram(sample2d(), {.title = "counts", .scale = 8});
+  const Rgb8Image pic = render_histogram(sample2d(), {.title = "counts", .scale = 8});
   write_png(pic, dir / "h.png");
-  EXPECT_EQ(read_png_rgb(dir / "h.png", w, h), pic.rgb);
+  EXPECT_EQ(read_png_rgb(dir / "h.png", w, h), bytes_of(pic));
 }
 
 TEST(Writers, PngFailuresThrowAndLeaveNoFile) {
   volsig::test::TempDir dir;
-  const Image img = make_image(4, 4, Rgb8{9, 9, 9});
+  const Rgb8Image img(4, 4, Rgb8{9, 9, 9});
   EXPECT_THROW(write_png(img, dir / "missing" / "a.png"), Error);
   fs::create_directory(dir / "taken.png");  // the target is a folder: the rename fails
   try {
@@ -70,12 +78,14 @@ TEST(Writers, PngFailuresThrowAndLeaveNoFile) {
   }
   EXPECT_EQ(files_in(dir.path()), 1u);  // only the folder: no temporary, no partial file
   EXPECT_TRUE(fs::is_directory(dir / "taken.png"));
-  EXPECT_THROW(write_png(Image{.width = 3, .height = 3, .rgb = {1, 2, 3}}, dir / "b.png"), Error);
+  Rgb8Image short_of_pixels(3, 3);
+  short_of_pixels.pixels.resize(1);
+  EXPECT_THROW(write_png(short_of_pixels, dir / "b.png"), Error);
   EXPECT_FALSE(fs::exists(dir / "b.png"));
   // An error raised inside libpng (its default width limit is 10^6 pixels) comes back as
   // volsig::Error through the longjmp, with libpng's message and no file left behind.
   try {
-    write_png(make_image(1'000'001, 1, Rgb8{1, 2, 3}), dir / "wide.png");
+    write_png(Rgb8Image(1'000'001, 1, Rgb8{1, 2, 3}), dir / "wide.png");
     ADD_FAILURE() << "no error";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("PNG write failed: "), std::string::npos) << e.what();

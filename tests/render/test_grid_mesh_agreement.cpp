@@ -43,9 +43,11 @@ std::vector<Vec3> node_positions(const GridGeometry& g) {
   return p;
 }
 
-double max_diff(const Image& a, const Image& b) {
+double max_diff(const RgbaFloatImage& a, const RgbaFloatImage& b) {
   double d = 0;
-  for (std::size_t i = 0; i < a.rgba.size(); ++i) d = std::max(d, static_cast<double>(std::abs(a.rgba[i] - b.rgba[i])));
+  for (std::size_t i = 0; i < a.pixels.size(); ++i)
+    for (std::size_t k = 0; k < 4; ++k)
+      d = std::max(d, static_cast<double>(std::abs(a.pixels[i][k] - b.pixels[i][k])));
   return d;
 }
 
@@ -59,8 +61,8 @@ TEST(GridMeshAgreement, LinearFieldMatchesGridCaster) {
   RenderOptions o = test::plain_options(30, 20, 48);
   o.step = 0.02;  // fine: only the quadrature differs
   o.empty_space_skipping = false;
-  const Image gi = g.render(t, o);
-  const Image mi = m.render(t, for_mesh(o, g.reference_length(), m.reference_length()));
+  const RgbaFloatImage gi = g.render(t, o);
+  const RgbaFloatImage mi = m.render(t, for_mesh(o, g.reference_length(), m.reference_length()));
   const double e = rmse(gi, mi), d = max_diff(gi, mi);
   std::cout << "linear field: grid vs mesh RMSE " << e << ", max difference " << d << "\n";
   RecordProperty("linear_rmse", std::to_string(e));
@@ -106,8 +108,8 @@ TEST(GridMeshAgreement, BlurredSphereGridAndDelaunayAgree) {
   o.termination = 0.99;
   const tf::Table t = boundary_table();
   RenderStats gs, ms;
-  const Image gi = g.render(t, o, &gs);
-  const Image mi = m.render(t, for_mesh(o, g.reference_length(), m.reference_length()), &ms);
+  const RgbaFloatImage gi = g.render(t, o, &gs);
+  const RgbaFloatImage mi = m.render(t, for_mesh(o, g.reference_length(), m.reference_length()), &ms);
   const double e = rmse(gi, mi), d = max_diff(gi, mi);
   std::cout << "sphere 64³: grid vs Delaunay mesh RMSE " << e << ", max difference " << d
             << " (grid " << gs.seconds * 1e3 << " ms, mesh " << ms.seconds * 1e3 << " ms, "
@@ -142,13 +144,13 @@ TEST(GridMeshAgreement, MeshImageIndependentOfThreadCount) {
   o.tile = 8;
   const tf::Table t = boundary_table();
   o.threads = 1;
-  const Image a = m.render(t, o);
+  const RgbaFloatImage a = m.render(t, o);
   o.threads = 2;
-  const Image b = m.render(t, o);
-  ASSERT_EQ(a.rgba.size(), b.rgba.size());
-  EXPECT_EQ(std::memcmp(a.rgba.data(), b.rgba.data(), a.rgba.size() * sizeof(float)), 0);
+  const RgbaFloatImage b = m.render(t, o);
+  ASSERT_EQ(a.pixels.size(), b.pixels.size());
+  EXPECT_EQ(std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(RgbaFloat)), 0);
   double coverage = 0;
-  for (std::size_t i = 3; i < a.rgba.size(); i += 4) coverage += a.rgba[i];
+  for (const RgbaFloat& p : a.pixels) coverage += p[3];
   EXPECT_GT(coverage, 100);  // the sphere is in the picture
 }
 

@@ -61,9 +61,10 @@ RenderOptions options(int size, bool ortho = true) {
   return o;
 }
 
-double max_abs_diff(const Image& a, const Image& b) {
+double max_abs_diff(const RgbaFloatImage& a, const RgbaFloatImage& b) {
   double m = 0;
-  for (std::size_t i = 0; i < a.rgba.size(); ++i) m = std::max(m, double(std::abs(a.rgba[i] - b.rgba[i])));
+  for (std::size_t i = 0; i < a.pixels.size(); ++i)
+    for (std::size_t k = 0; k < 4; ++k) m = std::max(m, double(std::abs(a.pixels[i][k] - b.pixels[i][k])));
   return m;
 }
 
@@ -103,7 +104,7 @@ TEST(GridRenderer, HomogeneousCubeHasTheAnalyticTransmittance) {
         o.camera.azimuth = cc.azimuth, o.camera.elevation = cc.elevation;
         o.camera.look_at = Vec3{0.5, 0.5, 0.5};
         o.step = step, o.reference_step = ref, o.termination = 2, o.lighting.enabled = false;
-        const Image img = r.render(table, o);
+        const RgbaFloatImage img = r.render(table, o);
         const double A = 1 - std::pow(1 - c.a, cc.length / (ref * 0.125));
         const auto px = img.at(16, 16);
         EXPECT_NEAR(px[3], A, 1e-4) << cc.name << " step " << step << " ref " << ref;
@@ -148,7 +149,7 @@ TEST(GridRenderer, ConvergesWithTheStep) {
     const tf::Table table = boundary_tf();
     RenderOptions o = options(96, false);
     o.step = 0.05;
-    const Image reference = r.render(table, o);
+    const RgbaFloatImage reference = r.render(table, o);
     double previous = 1e9;
     double at_default = 0;
     for (double step : {1.0, 0.5, 0.25}) {
@@ -171,11 +172,11 @@ TEST(GridRenderer, ImageDoesNotDependOnThreadsOrTiles) {
   const tf::Table table = boundary_tf();
   RenderOptions o = options(70, false);
   o.threads = 1, o.tile = 16;
-  const Image one = r.render(table, o);
+  const RgbaFloatImage one = r.render(table, o);
   for (auto [threads, tile] : {std::pair{2, 16}, std::pair{2, 7}, std::pair{0, 64}, std::pair{3, 1}}) {
     o.threads = threads, o.tile = tile;
-    const Image other = r.render(table, o);
-    EXPECT_EQ(one.rgba, other.rgba) << threads << " threads, tile " << tile;
+    const RgbaFloatImage other = r.render(table, o);
+    EXPECT_EQ(one.pixels, other.pixels) << threads << " threads, tile " << tile;
   }
 }
 
@@ -199,9 +200,9 @@ TEST(GridRenderer, EmptySpaceSkippingDoesNotChangeTheImage) {
       o.camera.azimuth = 17, o.camera.elevation = -33, o.camera.zoom = 1.3;
       o.empty_space_skipping = false;
       RenderStats off_stats, on_stats;
-      const Image off = r.render(table, o, &off_stats);
+      const RgbaFloatImage off = r.render(table, o, &off_stats);
       o.empty_space_skipping = true;
-      const Image on = r.render(table, o, &on_stats);
+      const RgbaFloatImage on = r.render(table, o, &on_stats);
       const double d = max_abs_diff(on, off);
       std::cout << "[ skipping, " << name << " ] ortho " << ortho << ": max |Δ| = " << d
                 << ", samples " << off_stats.samples << " → " << on_stats.samples
@@ -212,7 +213,9 @@ TEST(GridRenderer, EmptySpaceSkippingDoesNotChangeTheImage) {
       EXPECT_LT(on_stats.samples, off_stats.samples) << name;
       EXPECT_EQ(on_stats.rays, off_stats.rays);
       EXPECT_GT(on_stats.rays, 0u);
-      EXPECT_GT(*std::max_element(on.rgba.begin(), on.rgba.end()), 0.1f);  // not empty
+      float brightest = 0;
+      for (const RgbaFloat& p : on.pixels) brightest = std::max({brightest, p[0], p[1], p[2], p[3]});
+      EXPECT_GT(brightest, 0.1f);  // not empty
     }
 }
 
@@ -241,7 +244,7 @@ TEST(GridRenderer, GradmagTableShowsOnlyTheShell) {
   o.camera.azimuth = 0, o.camera.elevation = 0, o.termination = 2, o.lighting.enabled = false;
   o.step = 0.25;
   RenderStats st;
-  const Image img = r.render(table, o, &st);
+  const RgbaFloatImage img = r.render(table, o, &st);
   // Quadrature along the centre ray x = z = ½, y ∈ [0, 1].
   const double ref_step = 1.0 / 63, ds = 1e-5;
   double tau = 0;
@@ -268,10 +271,10 @@ TEST(GridRenderer, ProgressiveImageIsCloseToTheFullOne) {
   const GridRenderer r(s.grid, s.channels);
   const tf::Table table = boundary_tf();
   RenderOptions o = options(128, false);
-  const Image full = r.render(table, o);
+  const RgbaFloatImage full = r.render(table, o);
   o.subsample = 4;
   RenderStats st;
-  const Image coarse = r.render(table, o, &st);
+  const RgbaFloatImage coarse = r.render(table, o, &st);
   ASSERT_EQ(coarse.width, full.width);
   ASSERT_EQ(coarse.height, full.height);
   // Traced pixels are the full image's own.
@@ -288,14 +291,14 @@ TEST(GridRenderer, LightingWithoutGradientIsUnshaded) {
   const tf::Table table = boundary_tf();
   RenderOptions o = options(40, false);
   const GridRenderer lit(s.grid, s.channels);
-  const Image shaded = lit.render(table, o);
+  const RgbaFloatImage shaded = lit.render(table, o);
   o.lighting.enabled = false;
-  const Image flat = lit.render(table, o);
+  const RgbaFloatImage flat = lit.render(table, o);
   EXPECT_GT(max_abs_diff(shaded, flat), 0.01);  // shading does something
   s.channels.gx.clear(), s.channels.gy.clear(), s.channels.gz.clear();
   const GridRenderer unlit(s.grid, s.channels);
   o.lighting.enabled = true;
-  EXPECT_EQ(unlit.render(table, o).rgba, flat.rgba);
+  EXPECT_EQ(unlit.render(table, o).pixels, flat.pixels);
 }
 
 TEST(GridRenderer, RejectsMissingChannelsAndBadGrids) {

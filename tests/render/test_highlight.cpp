@@ -176,12 +176,6 @@ TEST(HighlightSelect, PositionsOfGridNodesAndMeshVertices) {
   EXPECT_EQ(render::sample_positions(m, {3, 1}), (std::vector<Vec3>{{0, 0, 7}, {1, 0, 0}}));
 }
 
-render::Image filled(int w, int h, std::array<float, 4> c) {
-  render::Image img{w, h, {}};
-  for (int i = 0; i < w * h; ++i) img.rgba.insert(img.rgba.end(), c.begin(), c.end());
-  return img;
-}
-
 // Azimuth 0, elevation 0 looks along +y with +z up, so image right is +x and up is +z. An
 // odd image puts the look-at point at the centre of pixel (32, 32).
 TEST(HighlightDraw, BlendsTheDiscAtTheProjectedPixel) {
@@ -203,7 +197,7 @@ TEST(HighlightDraw, BlendsTheDiscAtTheProjectedPixel) {
   const Vec3 outside{p[0] + 40 * px, p[1], p[2]};
 
   const std::array<float, 4> c{0.2f, 0.4f, 0.1f, 0.5f};
-  render::Image img = filled(65, 65, c);
+  RgbaFloatImage img(65, 65, c);
   const render::HighlightStyle style{.colour = {1.0f, 0.25f, 0.1f}, .opacity = 0.8f, .radius = 2};
   EXPECT_EQ(render::draw_highlight(img, view, {p, right, up, outside}, style), 3u);
   const float o = style.opacity;
@@ -238,7 +232,7 @@ TEST(HighlightDraw, PointsBehindTheEyeAreSkipped) {
   const Vec3 behind{e[0] - f[0], e[1] - f[1], e[2] - f[2]};
   const Vec3 ahead{e[0] + 2 * f[0], e[1] + 2 * f[1], e[2] + 2 * f[2]};
   const std::array<float, 4> c{0, 0, 0, 0};
-  render::Image img = filled(33, 33, c);
+  RgbaFloatImage img(33, 33, c);
   EXPECT_EQ(render::draw_highlight(img, view, {behind, ahead, behind}, {.opacity = 1.0f, .radius = 0}), 1u);
   int changed = 0;
   for (int y = 0; y < 33; ++y)

@@ -6,52 +6,54 @@
 #include <atomic>
 #include <cmath>
 
-#include "../../src/render/sampling.hpp"
+#include "render/sampling.hpp"
 #include "volsig/error.hpp"
 #include "volsig/render.hpp"
 
 namespace volsig::render {
 namespace {
 
-Image two_pixels() {
-  Image img;
-  img.width = 2, img.height = 1;
+RgbaFloatImage two_pixels() {
+  RgbaFloatImage img(2, 1);
   // Premultiplied: a half-transparent red, and an over-bright opaque pixel.
-  img.rgba = {0.5f, 0.0f, 0.1f, 0.5f, 1.2f, 0.3f, 0.0f, 1.0f};
+  img.pixels = {{0.5f, 0.0f, 0.1f, 0.5f}, {1.2f, 0.3f, 0.0f, 1.0f}};
   return img;
 }
 
 TEST(RenderImage, ToPictureCompositesOverTheBackground) {
   const std::array<float, 3> bg{0.2f, 0.4f, 1.0f};
-  const picture::Image p = to_picture(two_pixels(), bg);
+  const Rgb8Image p = to_picture(two_pixels(), bg);
   ASSERT_EQ(p.width, 2);
   ASSERT_EQ(p.height, 1);
   // C + (1 − A)·background, clamped to [0, 1], × 255 rounded.
   const auto expect = [](double v) { return static_cast<int>(std::lround(std::clamp(v, 0.0, 1.0) * 255)); };
-  EXPECT_EQ(p.rgb[0], expect(0.5 + 0.5 * 0.2));
-  EXPECT_EQ(p.rgb[1], expect(0.0 + 0.5 * 0.4));
-  EXPECT_EQ(p.rgb[2], expect(0.1 + 0.5 * 1.0));
-  EXPECT_EQ(p.rgb[3], 255);  // 1.2 clamped
-  EXPECT_EQ(p.rgb[4], expect(0.3));
-  EXPECT_EQ(p.rgb[5], 0);    // opaque: no background
+  EXPECT_EQ(p.get(0, 0).r, expect(0.5 + 0.5 * 0.2));
+  EXPECT_EQ(p.get(0, 0).g, expect(0.0 + 0.5 * 0.4));
+  EXPECT_EQ(p.get(0, 0).b, expect(0.1 + 0.5 * 1.0));
+  EXPECT_EQ(p.get(1, 0).r, 255);  // 1.2 clamped
+  EXPECT_EQ(p.get(1, 0).g, expect(0.3));
+  EXPECT_EQ(p.get(1, 0).b, 0);    // opaque: no background
 }
 
 TEST(RenderImage, RmseAndAt) {
-  Image a = two_pixels(), b = two_pixels();
+  RgbaFloatImage a = two_pixels(), b = two_pixels();
   EXPECT_EQ(rmse(a, b), 0.0);
-  b.rgba[1] += 0.3f;  // one channel of one pixel
+  b.pixels[0][1] += 0.3f;  // one channel of one pixel
   EXPECT_NEAR(rmse(a, b), std::sqrt(0.09 / 6), 1e-7);
   // Opacity changes show through the background only.
-  Image c = two_pixels();
-  c.rgba[3] = 0.0f;
+  RgbaFloatImage c = two_pixels();
+  c.pixels[0][3] = 0.0f;
   EXPECT_EQ(rmse(a, c), 0.0);
   EXPECT_NEAR(rmse(a, c, {1, 1, 1}), std::sqrt(3 * 0.25 / 6), 1e-7);
   EXPECT_EQ(a.at(1, 0)[3], 1.0f);
   EXPECT_THROW(a.at(2, 0), volsig::Error);
   EXPECT_THROW(a.at(0, -1), volsig::Error);
-  Image small;
-  small.width = 1, small.height = 1, small.rgba = {0, 0, 0, 0};
+  const RgbaFloatImage small(1, 1);
   EXPECT_THROW(rmse(a, small), volsig::Error);
+  RgbaFloatImage short_of_pixels = two_pixels();
+  short_of_pixels.pixels.pop_back();
+  EXPECT_THROW(rmse(short_of_pixels, short_of_pixels), volsig::Error);
+  EXPECT_THROW(to_picture(short_of_pixels), volsig::Error);
 }
 
 // An affine image is reproduced exactly by the bilinear fill, for every subsample and
@@ -64,7 +66,7 @@ TEST(RenderTiles, ProgressiveFillIsExactOnAffineImages) {
     RenderOptions o;
     o.camera.width = 37, o.camera.height = 21, o.subsample = n, o.tile = 5;
     std::atomic<int> calls{0};
-    Image img;
+    RgbaFloatImage img;
     detail::for_each_tile(o, img, [&](int x, int y) {
       ++calls;
       return f(x, y);
@@ -90,7 +92,7 @@ TEST(RenderTiles, RejectsBadOptions) {
   const auto bad = [](auto change) {
     RenderOptions o;
     change(o);
-    Image img;
+    RgbaFloatImage img;
     EXPECT_THROW(detail::for_each_tile(o, img, [](int, int) { return std::array<float, 4>{}; }),
                  volsig::Error);
   };

@@ -55,7 +55,7 @@ double max_closed_form_error(const TetMesh& mesh, const std::vector<Box>& boxes,
                              const RenderOptions& o, double alpha, RenderStats* stats = nullptr) {
   const MeshRenderer r(mesh, constant(mesh, 0.5f));
   const tf::Rgba c{0.2f, 0.6f, 1.0f, static_cast<float>(alpha)};
-  const Image img = r.render(table_1d({c}), o, stats);
+  const RgbaFloatImage img = r.render(table_1d({c}), o, stats);
   const View view(o.camera, r.bounds());
   const double ref = o.reference_step * r.reference_length();
   double worst = 0;
@@ -81,7 +81,7 @@ TEST(MeshRenderer, HomogeneousCubeAlongAnAxis) {
     const TetMesh mesh = cube_tets(n);
     const RenderOptions o = plain_options(0, 0, 33);
     const MeshRenderer r(mesh, constant(mesh, 0.5f));
-    const Image img = r.render(table_1d({{1, 1, 1, 0.1f}}), o);
+    const RgbaFloatImage img = r.render(table_1d({{1, 1, 1, 0.1f}}), o);
     const double expected = homogeneous(0.1, 1.0, r.reference_length());
     const double centre = img.at(16, 16)[3];
     std::cout << "n=" << n << " centre A " << centre << " closed form " << expected << "\n";
@@ -107,7 +107,7 @@ TEST(MeshRenderer, HomogeneousCubeObliqueAndPerspective) {
   // The centre ray passes through the cube's centre: L = 1 / max |d_a|.
   const RenderOptions o = plain_options(30, 20, 41);
   const MeshRenderer r(mesh, constant(mesh, 0.5f));
-  const Image img = r.render(table_1d({{1, 1, 1, 0.15f}}), o);
+  const RgbaFloatImage img = r.render(table_1d({{1, 1, 1, 0.15f}}), o);
   const double pi = std::acos(-1.0), az = 30 * pi / 180, el = 20 * pi / 180;
   const double dmax = std::max({std::cos(el) * std::sin(az), std::cos(el) * std::cos(az), std::sin(el)});
   EXPECT_NEAR(img.at(20, 20)[3], homogeneous(0.15, 1 / dmax, r.reference_length()), kClosedFormTolerance);
@@ -124,7 +124,7 @@ TEST(MeshRenderer, TwoCubesAlongTheViewMultiplyTransmittance) {
   const tf::Rgba c1{1, 0, 0, 0.2f}, c2{0, 0, 1, 0.4f};
   const RenderOptions o = plain_options(0, 0, 31);
   RenderStats stats;
-  const Image img = r.render(table_1d({c1, c2}), o, &stats);
+  const RgbaFloatImage img = r.render(table_1d({c1, c2}), o, &stats);
   const View view(o.camera, r.bounds());
   const double ref = r.reference_length();
   double worst = 0;
@@ -166,7 +166,7 @@ TEST(MeshRenderer, LShapedMeshReentersThroughTheNotch) {
 
 // A linear field, a ramp TF: what the degenerate-tet tests compare. Steps in world units
 // (Δs₀ = 0.1, Δs = 0.02): added tets change the mean edge length, the reference length.
-Image ramp_render(const TetMesh& mesh, RenderStats* stats = nullptr) {
+RgbaFloatImage ramp_render(const TetMesh& mesh, RenderStats* stats = nullptr) {
   SampleChannels ch;
   ch.value = test::sampled(mesh, [](const Vec3& p) { return p[0] + 0.5 * p[1] + 0.25 * p[2]; });
   const MeshRenderer r(mesh, ch);
@@ -177,9 +177,11 @@ Image ramp_render(const TetMesh& mesh, RenderStats* stats = nullptr) {
   return r.render(t, o, stats);
 }
 
-double max_diff(const Image& a, const Image& b) {
+double max_diff(const RgbaFloatImage& a, const RgbaFloatImage& b) {
   double d = 0;
-  for (std::size_t i = 0; i < a.rgba.size(); ++i) d = std::max(d, static_cast<double>(std::abs(a.rgba[i] - b.rgba[i])));
+  for (std::size_t i = 0; i < a.pixels.size(); ++i)
+    for (std::size_t k = 0; k < 4; ++k)
+      d = std::max(d, static_cast<double>(std::abs(a.pixels[i][k] - b.pixels[i][k])));
   return d;
 }
 
@@ -253,7 +255,7 @@ TEST(MeshRenderer, TwoDimensionalTableUsesGradmagAxis) {
   t.at(0, 1) = {1, 1, 1, 0.1f};
   t.at(1, 1) = {1, 1, 1, 0.3f};
   const MeshRenderer r(mesh, ch);
-  const Image img = r.render(t, plain_options(0, 0, 33));
+  const RgbaFloatImage img = r.render(t, plain_options(0, 0, 33));
   EXPECT_NEAR(img.at(16, 16)[3], homogeneous(0.2, 1.0, r.reference_length()), kClosedFormTolerance);
 
   const MeshRenderer no_gradmag(mesh, constant(mesh, 0.5f));
@@ -270,9 +272,9 @@ TEST(MeshRenderer, StatsAndEarlyTermination) {
   const MeshRenderer r(mesh, constant(mesh, 0.5f));
   RenderOptions o = plain_options(0, 0, 33);
   RenderStats full, early;
-  const Image a = r.render(table_1d({{1, 1, 1, 0.9f}}), o, &full);
+  const RgbaFloatImage a = r.render(table_1d({{1, 1, 1, 0.9f}}), o, &full);
   o.termination = 0.5;
-  const Image b = r.render(table_1d({{1, 1, 1, 0.9f}}), o, &early);
+  const RgbaFloatImage b = r.render(table_1d({{1, 1, 1, 0.9f}}), o, &early);
   // The unit cube covers 19 × 19 of the 33² pixels of the bounding sphere's view, the box
   // test every pixel whose ray meets the padded box.
   EXPECT_GE(full.rays, 19u * 19u);
@@ -306,14 +308,15 @@ TEST(MeshRenderer, EmptySpaceSkippingKeepsTheImage) {
     o.camera.orthographic = ortho;
     RenderStats with{}, without{};
     o.empty_space_skipping = true;
-    const Image a = r.render(table, o, &with);
+    const RgbaFloatImage a = r.render(table, o, &with);
     o.empty_space_skipping = false;
-    const Image b = r.render(table, o, &without);
+    const RgbaFloatImage b = r.render(table, o, &without);
     double d = 0, total = 0;
-    for (std::size_t i = 0; i < a.rgba.size(); ++i) {
-      d = std::max(d, static_cast<double>(std::abs(a.rgba[i] - b.rgba[i])));
-      total += b.rgba[i];
-    }
+    for (std::size_t i = 0; i < a.pixels.size(); ++i)
+      for (std::size_t k = 0; k < 4; ++k) {
+        d = std::max(d, static_cast<double>(std::abs(a.pixels[i][k] - b.pixels[i][k])));
+        total += b.pixels[i][k];
+      }
     EXPECT_LE(d, 1e-5) << (ortho ? "orthographic" : "perspective");
     EXPECT_GT(total, 1.0);  // the shell is visible
     EXPECT_LT(with.samples, without.samples) << (ortho ? "orthographic" : "perspective");

@@ -17,8 +17,6 @@
 namespace volsig::tf {
 namespace {
 
-using picture::Rgb8;
-
 // The documented composite: round(255·(α·c + (1 − α)·grey)), grey by the checkerboard.
 Rgb8 composite(const Rgba& c, int col, int row) {
   const double grey = (col / 8 + row / 8) % 2 == 0 ? 0.8 : 0.6;
@@ -67,7 +65,7 @@ TEST(PlotTf, OneDimensionalColourBarAndCurve) {
   PlotOptions o;
   o.width = 200;
   const PlotGeometry g = plot_tf_geometry(doc, "ramp", &h, o);
-  const picture::Image img = plot_tf(doc, "ramp", &h, o);
+  const Rgb8Image img = plot_tf(doc, "ramp", &h, o);
   EXPECT_EQ(g.width, 200);
   EXPECT_GT(g.bar_height, 0);
   EXPECT_GE(g.bar_y, g.y + g.height);
@@ -133,7 +131,7 @@ TEST(PlotTf, WidgetOutlineOnTheRectangleEdges) {
   h.counts[10 + 64 * 10] = 1;
   h.samples = 1;
   const PlotGeometry g = plot_tf_geometry(doc, "w", &h);
-  const picture::Image img = plot_tf(doc, "w", &h);
+  const Rgb8Image img = plot_tf(doc, "w", &h);
   // render_histogram enlarges 64 bins to 2 pixels each (its plots are ≥ 128 pixels).
   ASSERT_EQ(g.width, 128);
   ASSERT_EQ(g.height, 128);
@@ -161,7 +159,7 @@ TEST(PlotTf, WidgetOutlineOnTheRectangleEdges) {
   EXPECT_TRUE(same(img.get(g.x + 22, g.y + 107), black));
   EXPECT_TRUE(same(img.get(g.x + 21, g.y + 105), black));
   // Without a histogram: the same TF over black, same plot.
-  const picture::Image alone = plot_tf(doc, "w", nullptr);
+  const Rgb8Image alone = plot_tf(doc, "w", nullptr);
   const PlotGeometry ga = plot_tf_geometry(doc, "w", nullptr);
   EXPECT_TRUE(same(alone.get(ga.x + 32, ga.y + 60), yellow));
   EXPECT_TRUE(same(alone.get(ga.x + 21, ga.y + 107), black));
@@ -178,7 +176,7 @@ TEST(PlotTf, SampledTfGetsTheHalfOpacityContour) {
     for (int i = 0; i < 4; ++i) sampled.values.push_back({0, 0, 1, i >= 2 ? 1.0f : 0.0f});
   doc.tfs.push_back({.id = "s", .space = "vg", .name = "", .body = sampled});
   const PlotGeometry g = plot_tf_geometry(doc, "s", nullptr);
-  const picture::Image img = plot_tf(doc, "s", nullptr);
+  const Rgb8Image img = plot_tf(doc, "s", nullptr);
   ASSERT_EQ(g.width, 128);
   // α is linear between the entry centres x = 0.375 (0) and 0.625 (1): α = 0.5 at x = 0.5,
   // between pixel columns 63 (x = 0.496) and 64 (x = 0.504).
@@ -209,7 +207,7 @@ TEST(PlotTimeline, RowsAtKeyTimesAreTheKeyTables) {
   doc.output = kTimelineId;
   const int steps = 4, width = 64;  // steps at t = 0, 1, 2, 3
   const PlotGeometry g = plot_timeline_geometry(doc, steps, width);
-  const picture::Image img = plot_timeline(doc, steps, width);
+  const Rgb8Image img = plot_timeline(doc, steps, width);
   ASSERT_EQ(g.width, width);
   ASSERT_GT(g.row_height, 0);
   ASSERT_EQ(g.height, steps * g.row_height);
