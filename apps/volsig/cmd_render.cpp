@@ -12,6 +12,7 @@
 #include "tf_cli.hpp"
 #include "volsig/error.hpp"
 #include "volsig/highlight.hpp"
+#include "volsig/picture.hpp"
 #include "volsig/scene.hpp"
 #include "volsig/session.hpp"
 #include "volsig/tf/histogram.hpp"
@@ -138,7 +139,7 @@ void run_render(const RenderState& st, bool quiet) {
     Progress p("rendering", quiet);
     f = draw(*session, request, st.view);
   }
-  const picture::Image img = render::to_picture(f.image, parse_colour(st.view.background, "--background"));
+  const Rgb8Image img = render::to_picture(f.image, parse_colour(st.view.background, "--background"));
   picture::write_png(img, st.output);
   std::ostringstream what;
   what << img.width << "x" << img.height << ", " << (data.structured() ? "grid" : "mesh") << ", "
@@ -166,7 +167,7 @@ void run_animate(const AnimateState& st, bool quiet) {
     request.step = s;
     request.time = render::step_time(data, s);
     const Frame f = draw(*session, request, st.view);
-    const picture::Image img = render::to_picture(f.image, parse_colour(st.view.background, "--background"));
+    const Rgb8Image img = render::to_picture(f.image, parse_colour(st.view.background, "--background"));
     std::ostringstream name;
     name << "frame_" << std::setw(digits) << std::setfill('0') << s << ".png";
     picture::write_png(img, std::filesystem::path(st.output) / name.str());

@@ -9,6 +9,7 @@ add_library(volsig_core STATIC
   atomic_file.cpp
   summary.cpp
   quantity.cpp
+  image.cpp
 )
 target_include_directories(volsig_core PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(volsig_core PUBLIC TBB::tbb PRIVATE volsig_warnings)

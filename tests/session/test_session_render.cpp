@@ -28,13 +28,13 @@ TEST(SessionRender, UndoAndRedoRestoreBitIdenticalImages) {
     session->apply(tf::patch::move_opacity_point(*session->document(), "tf", 1, {0.2, 0.0f}));
     session->apply(tf::patch::add_colour_point(*session->document(), "tf", {0.6, 1.0f, 0.2f, 0.1f}));
     const Frame b = session->render(small_view());
-    EXPECT_NE(a.image.rgba, b.image.rgba);  // the edits are visible
+    EXPECT_NE(a.image.pixels, b.image.pixels);  // the edits are visible
     ASSERT_TRUE(session->undo());
     ASSERT_TRUE(session->undo());
-    EXPECT_EQ(session->render(small_view()).image.rgba, a.image.rgba);
+    EXPECT_EQ(session->render(small_view()).image.pixels, a.image.pixels);
     ASSERT_TRUE(session->redo());
     ASSERT_TRUE(session->redo());
-    EXPECT_EQ(session->render(small_view()).image.rgba, b.image.rgba);
+    EXPECT_EQ(session->render(small_view()).image.pixels, b.image.pixels);
     EXPECT_EQ(b.revision + 4, session->revision());
   }
 }
@@ -55,7 +55,7 @@ TEST(SessionRender, ANewerRenderCancelsAnOlderOneMidWay) {
   // The session is unharmed: the same render in a fresh session is bit-identical.
   auto fresh = Session::open(data);
   fresh->set_document(test::step_document(0.3, 0.02f));
-  EXPECT_EQ(fresh->render(small_view()).image.rgba, small.image.rgba);
+  EXPECT_EQ(fresh->render(small_view()).image.pixels, small.image.pixels);
 }
 
 TEST(SessionRender, ACancelledJobStopsAndAnEarlierOneIsNotWaitedFor) {
@@ -84,9 +84,9 @@ TEST(SessionRender, ProgressiveRendersDeliverThePreviewFirst) {
   ASSERT_EQ(frames.size(), 2u);
   EXPECT_EQ(frames[0].quality, Quality::preview);
   EXPECT_EQ(frames[1].quality, Quality::full);
-  EXPECT_EQ(frames[1].image.rgba, full.image.rgba);
-  EXPECT_EQ(session->render(small_view(64)).image.rgba, full.image.rgba);
-  EXPECT_NE(frames[0].image.rgba, full.image.rgba);  // every 4th pixel traced, the rest filled
+  EXPECT_EQ(frames[1].image.pixels, full.image.pixels);
+  EXPECT_EQ(session->render(small_view(64)).image.pixels, full.image.pixels);
+  EXPECT_NE(frames[0].image.pixels, full.image.pixels);  // every 4th pixel traced, the rest filled
 }
 
 // An ensemble of three widget TFs over value × |∇f|.
@@ -119,7 +119,7 @@ TEST(SessionRender, AnEditReBakesOnlyTheNodesItChanges) {
   session->render(small_view());
   EXPECT_EQ(session->bakes() - after_first, 2u);  // b and the ensemble; a and c reused
   session->undo();
-  EXPECT_EQ(session->render(small_view()).image.rgba, first.image.rgba);
+  EXPECT_EQ(session->render(small_view()).image.pixels, first.image.pixels);
   EXPECT_EQ(session->bakes() - after_first, 2u);  // everything from the cache
 }
 
@@ -149,7 +149,7 @@ TEST(SessionRender, EditsDuringRendersNeverMixIntoAFrame) {
     const std::uint64_t i = frames[f].revision - r0;
     auto fresh = Session::open(data);
     fresh->set_document(test::step_document(i == 0 ? 0.5 : threshold(i), 0.3f));
-    EXPECT_EQ(fresh->render(small_view(32)).image.rgba, frames[f].image.rgba) << "revision " << i;
+    EXPECT_EQ(fresh->render(small_view(32)).image.pixels, frames[f].image.pixels) << "revision " << i;
   }
 }
 
