@@ -39,7 +39,7 @@ struct HighlightStyle {
 };
 // Blends each projected sample over the image: C ← (1 − o)·C + o·colour, A ← A + (1 − A)·o.
 // Samples behind the eye or outside the image are left out. Returns how many were drawn.
-std::size_t draw_highlight(Image& image, const View& view, const std::vector<Vec3>& positions,
+std::size_t draw_highlight(RgbaFloatImage& image, const View& view, const std::vector<Vec3>& positions,
                            const HighlightStyle& style);
 
 }  // namespace volsig::render

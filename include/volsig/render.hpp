@@ -71,9 +71,7 @@ struct RenderOptions {
 };
 
 // The casters' image is RgbaFloatImage (image.hpp): composited colour (premultiplied:
-// Σ (1 − A)·α'·c) and accumulated opacity A per pixel, rows top to bottom. `Image` names
-// it in the caster interfaces below.
-using Image = RgbaFloatImage;
+// Σ (1 − A)·α'·c) and accumulated opacity A per pixel, rows top to bottom.
 // Over a background colour: C + (1 − A)·background, to 8 bits.
 Rgb8Image to_picture(const RgbaFloatImage& img, std::array<float, 3> background = {0, 0, 0});
 // Root-mean-square difference of the composited RGB over a background (for quality checks).
@@ -96,7 +94,7 @@ class Renderer {
   virtual ~Renderer() = default;
   // Throws volsig::Error for bad options or a table over a channel the renderer lacks,
   // volsig::Cancelled when options.cancel is set.
-  virtual Image render(const tf::Table& table, const RenderOptions& options,
+  virtual RgbaFloatImage render(const tf::Table& table, const RenderOptions& options,
                        RenderStats* stats = nullptr) const = 0;
   virtual std::array<double, 6> bounds() const = 0;  // xmin, xmax, ymin, ymax, zmin, zmax
   virtual double reference_length() const = 0;       // the unit of RenderOptions::step
@@ -112,7 +110,7 @@ class GridRenderer final : public Renderer {
   GridRenderer(const GridGeometry& grid, SampleChannels channels);
   ~GridRenderer() override;
   GridRenderer(GridRenderer&&) noexcept;
-  Image render(const tf::Table& table, const RenderOptions& options,
+  RgbaFloatImage render(const tf::Table& table, const RenderOptions& options,
                RenderStats* stats = nullptr) const override;
   double reference_length() const override;  // the smallest spacing
   std::array<double, 6> bounds() const override;
@@ -134,7 +132,7 @@ class MeshRenderer final : public Renderer {
   MeshRenderer(const TetMesh& mesh, SampleChannels channels);
   ~MeshRenderer() override;
   MeshRenderer(MeshRenderer&&) noexcept;
-  Image render(const tf::Table& table, const RenderOptions& options,
+  RgbaFloatImage render(const tf::Table& table, const RenderOptions& options,
                RenderStats* stats = nullptr) const override;
   double reference_length() const override;  // the mean edge length
   std::array<double, 6> bounds() const override;

@@ -128,7 +128,7 @@ struct RenderRequest {
 enum class Quality { preview, full };
 
 struct Frame {
-  render::Image image;
+  RgbaFloatImage image;
   render::RenderStats stats;
   Quality quality = Quality::full;
   std::uint64_t revision = 0;  // of the document it shows

@@ -110,7 +110,7 @@ double GridRenderer::reference_length() const {
 std::array<double, 6> GridRenderer::bounds() const { return impl_->grid.bounds(); }
 const SampleChannels& GridRenderer::channels() const { return impl_->channels; }
 
-Image GridRenderer::render(const tf::Table& table, const RenderOptions& options,
+RgbaFloatImage GridRenderer::render(const tf::Table& table, const RenderOptions& options,
                            RenderStats* stats) const {
   const auto start = std::chrono::steady_clock::now();
   detail::check_options(options);
@@ -168,7 +168,7 @@ Image GridRenderer::render(const tf::Table& table, const RenderOptions& options,
     }
     stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
-  Image img;
+  RgbaFloatImage img;
   try {
     detail::for_each_tile(options, img, [&](int px, int py) {
       const Ray r = view.ray(px + 0.5, py + 0.5);

@@ -179,7 +179,7 @@ std::vector<Vec3> sample_positions(const Dataset& data, const std::vector<std::s
   return out;
 }
 
-std::size_t draw_highlight(Image& image, const View& view, const std::vector<Vec3>& positions,
+std::size_t draw_highlight(RgbaFloatImage& image, const View& view, const std::vector<Vec3>& positions,
                            const HighlightStyle& style) {
   image.check();
   const float o = std::clamp(style.opacity, 0.0f, 1.0f);

@@ -229,7 +229,7 @@ double MeshRenderer::reference_length() const { return impl_->mean_edge; }
 std::array<double, 6> MeshRenderer::bounds() const { return impl_->bounds; }
 const SampleChannels& MeshRenderer::channels() const { return impl_->channels; }
 
-Image MeshRenderer::render(const tf::Table& table, const RenderOptions& options,
+RgbaFloatImage MeshRenderer::render(const tf::Table& table, const RenderOptions& options,
                            RenderStats* stats) const {
   const auto start = std::chrono::steady_clock::now();
   detail::check_options(options);
@@ -299,7 +299,7 @@ Image MeshRenderer::render(const tf::Table& table, const RenderOptions& options,
     report();  // the work done before the request (render.hpp)
     throw Cancelled();
   }
-  Image img;
+  RgbaFloatImage img;
   try {
     detail::for_each_tile(options, img, [&](int px, int py) {
       const std::size_t at = static_cast<std::size_t>(py) * static_cast<std::size_t>(options.camera.width) +

@@ -85,7 +85,7 @@ inline tf::Rgba shade(tf::Rgba c, double gx, double gy, double gz, const Vec3& r
 // options.subsample > 1. Each pixel depends only on its own ray: the image is the same for
 // any thread count. Checks options.cancel before each tile; once it is set the remaining
 // tiles are skipped and it throws volsig::Cancelled (after every started tile finished).
-void for_each_tile(const RenderOptions& options, Image& image,
+void for_each_tile(const RenderOptions& options, RgbaFloatImage& image,
                    const std::function<std::array<float, 4>(int px, int py)>& trace);
 
 }  // namespace volsig::render::detail

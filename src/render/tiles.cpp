@@ -33,7 +33,7 @@ Bracket bracket(int i, int n, int size) {
 }
 
 // Bilinear fill of the untraced pixels of row y from the traced pixels around them.
-void fill_row(Image& img, int y, int n) {
+void fill_row(RgbaFloatImage& img, int y, int n) {
   const int w = img.width, h = img.height;
   const Bracket by = bracket(y, n, h);
   const auto px = [&](int x, int yy) { return img.pixels[static_cast<std::size_t>(yy) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)].data(); };
@@ -55,7 +55,7 @@ void fill_row(Image& img, int y, int n) {
 }
 
 // False when tiles were skipped because of a cancel request.
-bool run_tiles(const RenderOptions& o, Image& img,
+bool run_tiles(const RenderOptions& o, RgbaFloatImage& img,
                const std::function<std::array<float, 4>(int, int)>& trace) {
   const int tile = o.tile, n = o.subsample;
   const int tiles_x = (img.width + tile - 1) / tile, tiles_y = (img.height + tile - 1) / tile;
@@ -87,7 +87,7 @@ bool run_tiles(const RenderOptions& o, Image& img,
 
 }  // namespace
 
-void for_each_tile(const RenderOptions& options, Image& image,
+void for_each_tile(const RenderOptions& options, RgbaFloatImage& image,
                    const std::function<std::array<float, 4>(int px, int py)>& trace) {
   check_options(options);
   image.width = options.camera.width;
