@@ -9,9 +9,9 @@ namespace volsig::cli {
 
 namespace {
 
-// Field paths of stats::EstimatorOptions / HistogramRequest / DeriveRequest, smooth() and
-// render::make_channels (include/volsig/statistics.hpp, render.hpp), and their flags.
-constexpr std::array<std::pair<std::string_view, std::string_view>, 17> kFlags{{
+// The library's field paths (statistics.hpp, render.hpp, scene.hpp, session.hpp, study.hpp,
+// tf/compose.hpp, tf/auto_boundary.hpp) and the flags that set them.
+constexpr std::array<std::pair<std::string_view, std::string_view>, 32> kFlags{{
     {"estimator/gradient", "--gradient"},
     {"estimator/second", "--d2"},
     {"estimator/k", "--k"},
@@ -29,6 +29,21 @@ constexpr std::array<std::pair<std::string_view, std::string_view>, 17> kFlags{{
     {"smooth/levels", "--levels"},
     {"render/time_step", "--time"},
     {"render/table", "--tf"},
+    {"render/step", "--data-step"},
+    {"render/step_length", "--step"},
+    {"render/highlight", "--highlight"},
+    {"study/only", "--only"},
+    {"study/data", "--data"},
+    {"tf/auto/min_gradient", "--min-gradient"},
+    {"tf/new/space", "--space"},
+    {"tf/new/presets", "--preset"},
+    {"tf/combine/space", "--space"},
+    {"tf/combine/ops", "--op"},
+    {"tf/combine/weights", "--weights"},
+    {"tf/keyframe/keys", "--key"},
+    {"tf/keyframe/curves", "--curve"},
+    {"session/inputs", "FILE"},
+    {"inputs", "FILE"},
 }};
 
 }  // namespace

@@ -3,7 +3,7 @@
 // volsig::Image<Pixel>: the one image type of volsig, width × height pixels stored row by
 // row, rows top to bottom, x to the right. Two pixel types are used:
 // - Rgb8Image (Image<Rgb8>): 8-bit sRGB bytes; histogram pictures, TF plots, PNG files
-//   (picture.hpp, tf_picture.hpp, render::to_picture).
+//   (picture.hpp, tf/picture.hpp, render::to_picture).
 // - RgbaFloatImage (Image<RgbaFloat>): premultiplied colour Σ (1 − A)·α'·c and accumulated
 //   opacity A per pixel, the ray casters' output (render.hpp, METHODS.md §8).
 // Pixel access outside the image, or on an image whose pixel vector does not hold

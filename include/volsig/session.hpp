@@ -187,7 +187,7 @@ class Session {
   // Replaces the document (validated) and clears the history.
   void set_document(tf::Document doc);
   void set_document(tf::Editor editor);
-  // One operation (a JSON Patch, tf_document.hpp); volsig::Error (field: the JSON path)
+  // One operation (a JSON Patch, tf/document.hpp); volsig::Error (field: the JSON path)
   // and nothing changes when the result does not validate.
   void apply(const std::string& json_patch, const std::string& label = {});
   bool undo();

@@ -16,8 +16,9 @@
 #include "volsig/smoothing.hpp"
 #include "volsig/statistics.hpp"
 #include "volsig/tf.hpp"
-#include "volsig/tf_auto.hpp"
-#include "volsig/tf_interchange.hpp"
+#include "volsig/tf/auto_boundary.hpp"
+#include "volsig/tf/paraview.hpp"
+#include "volsig/tf/presets.hpp"
 
 namespace volsig::registry {
 
@@ -70,7 +71,7 @@ Parameter required_text(std::string_view name, std::string_view summary) {
 }
 
 void add_derivatives(Registry& r) {
-  const stats::HistogramRequest request;
+  const stats::EstimatorOptions request;
   const std::string_view grid_default = deriv::gradient_name(deriv::GridDerivativeOptions{}.gradient);
   const std::string_view mesh_default = deriv::gradient_name(deriv::MeshDerivativeOptions{}.gradient);
   const Parameter neighbourhood{.name = "neighbourhood",

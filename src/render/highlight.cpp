@@ -150,7 +150,7 @@ std::vector<std::size_t> select_samples(const SampleChannels& channels, const Re
   const bool open_gradmag = region.polygon.empty() && region.gradmag_min == -INFINITY &&
                             region.gradmag_max == INFINITY;
   if (!open_gradmag && channels.gradmag.size() != value.size())
-    throw Error("", "--highlight", "the region limits |∇f|, but the channels have no gradmag");
+    throw Error("", "render/highlight", "the region limits |∇f|, but the channels have no gradmag");
   std::vector<std::size_t> out;
   for (std::size_t i = 0; i < value.size(); ++i) {
     const double g = open_gradmag ? 0.0 : static_cast<double>(channels.gradmag[i]);

@@ -27,11 +27,11 @@ namespace detail {
 AxisChannels resolve_axes(const tf::Table& table, const SampleChannels& channels) {
   const int dims = static_cast<int>(table.axes.size());
   if (dims < 1 || dims > 3)
-    throw Error("", "--tf", "a TF table has 1 to 3 axes, not " + std::to_string(dims));
+    throw Error("", "render/table", "a TF table has 1 to 3 axes, not " + std::to_string(dims));
   std::size_t entries = 1;
   for (const auto& a : table.axes) entries *= static_cast<std::size_t>(a.bins > 0 ? a.bins : 0);
   if (entries == 0 || table.rgba.size() != entries)
-    throw Error("", "--tf", "the TF table holds " + std::to_string(table.rgba.size()) +
+    throw Error("", "render/table", "the TF table holds " + std::to_string(table.rgba.size()) +
                                 " entries, not the " + std::to_string(entries) + " its axes give");
   std::string kind;
   for (const auto& a : table.axes) kind += (kind.empty() ? "" : " × ") + std::string(tf::quantity_name(a.quantity));
@@ -41,14 +41,14 @@ AxisChannels resolve_axes(const tf::Table& table, const SampleChannels& channels
     const tf::Quantity q = table.axes[static_cast<std::size_t>(a)].quantity;
     out.channel[static_cast<std::size_t>(a)] = channels.channel(q);
     if (out.channel[static_cast<std::size_t>(a)] == nullptr)
-      throw Error("", "--tf", "the TF is over " + kind + ": the renderer has no " + tf::quantity_name(q));
+      throw Error("", "render/table", "the TF is over " + kind + ": the renderer has no " + tf::quantity_name(q));
   }
   return out;
 }
 
 void check_options(const RenderOptions& o) {
   const auto positive = [](double v) { return v > 0 && std::isfinite(v); };
-  if (!positive(o.step)) throw Error("", "--step", "must be > 0");
+  if (!positive(o.step)) throw Error("", "render/step_length", "must be > 0");
   if (!positive(o.reference_step)) throw Error("", "reference_step", "must be > 0");
   if (o.tile < 1) throw Error("", "tile", "must be ≥ 1 pixel");
   if (o.threads < 0) throw Error("", "threads", "must be ≥ 0 (0: oneTBB's default)");

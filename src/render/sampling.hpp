@@ -18,7 +18,7 @@ struct AxisChannels {
   int dims = 1;
   std::array<const std::vector<float>*, 3> channel{nullptr, nullptr, nullptr};
 };
-// Throws volsig::Error("", "--tf", …) when the table needs a channel that is missing
+// Throws volsig::Error("", "render/table", …) when the table needs a channel that is missing
 // ("the TF is over value × gradmag: the renderer has no gradmag").
 AxisChannels resolve_axes(const tf::Table& table, const SampleChannels& channels);
 

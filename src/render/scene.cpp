@@ -15,7 +15,7 @@ std::unique_ptr<Renderer> make_renderer(const Dataset& data, SampleChannels chan
 
 double step_time(const Dataset& data, std::size_t step) {
   if (step >= data.steps.size())
-    throw Error("", "--data-step", "expected a step below " + std::to_string(data.steps.size()));
+    throw Error("", "render/step", "expected a step below " + std::to_string(data.steps.size()));
   bool distinct = false;
   for (const ScalarField& s : data.steps)
     if (s.time != data.steps.front().time) distinct = true;

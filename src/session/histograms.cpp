@@ -60,6 +60,7 @@ stats::HistogramResult Session::Impl::histogram(const stats::HistogramRequest& r
         {.gradient = e.gradient_for(data), .bins_value = r.bins_x, .bins_gradmag = r.bins_y,
          .value_range = r.range_x, .gradmag_range = r.range_y});
     out.timings.histogram = since(t0);
+    out.fused = true;
     return out;
   }
 

@@ -12,7 +12,9 @@
 
 #include "channel_cache.hpp"
 #include "job_runner.hpp"
+#include "point_locator.hpp"
 #include "volsig/derivatives.hpp"
+#include "volsig/error.hpp"
 #include "volsig/neighbours.hpp"
 #include "volsig/session.hpp"
 #include "volsig/tf/bake.hpp"
@@ -31,7 +33,6 @@ struct GradientArrays {
   std::size_t degenerate = 0;  // mesh neighbourhoods solved by pseudo-inverse
 };
 
-class PointLocator;  // nearest mesh point (linking.cpp)
 
 }  // namespace session
 

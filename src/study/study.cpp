@@ -65,7 +65,7 @@ Plan plan(const StudyOptions& o) {
   Plan p;
   for (int n : o.only)
     if (n < 1 || n > 10)
-      throw Error("", "--only", "unknown section " + std::to_string(n) + " (expected 1..10)");
+      throw Error("", "study/only", "unknown section " + std::to_string(n) + " (expected 1..10)");
   for (int n = 1; n <= 10; ++n)
     if (o.only.empty() || std::find(o.only.begin(), o.only.end(), n) != o.only.end())
       p.sections.push_back(n);
@@ -90,7 +90,7 @@ StudyResult run_study(const StudyOptions& options) {
   if (!options.data_file.empty()) {
     data = io::read(options.data_file);
     if (data->steps.empty() || data->sample_count() == 0)
-      throw Error(options.data_file, "--data", "the dataset holds no samples");
+      throw Error(options.data_file, "study/data", "the dataset holds no samples");
     result.subject = options.data_file;
   } else {
     result.subject = "the blurred sphere";

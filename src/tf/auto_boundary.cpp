@@ -60,7 +60,7 @@ stats::HistogramRequest histogram_volume_request(int bins_value, int bins_gradma
 
 BoundaryAnalysis analyse_boundaries(const hist::Histogram& volume, double min_gradient) {
   if (!(min_gradient >= 0 && min_gradient < 1))
-    throw Error("", "--min-gradient", "expected a fraction of g_max in [0, 1)");
+    throw Error("", "tf/auto/min_gradient", "expected a fraction of g_max in [0, 1)");
   check_volume(volume);
   const hist::Axis &av = volume.axes[0], &ag = volume.axes[1], &ah = volume.axes[2];
   const int nv = av.bins, ng = ag.bins, nh = ah.bins;

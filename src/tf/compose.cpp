@@ -87,7 +87,7 @@ const Space& find_space_by_id_or_kind(const Document& d, const std::string& name
     if (s.kind() == name) return s;
   std::string known;
   for (const Space& s : d.spaces) known += (known.empty() ? "" : ", ") + s.id;
-  throw Error("", "--space", "no space '" + name + "' among the inputs' spaces (" + known + ")");
+  throw Error("", "tf/combine/space", "no space '" + name + "' among the inputs' spaces (" + known + ")");
 }
 
 }  // namespace
@@ -96,10 +96,10 @@ Document combine_documents(const std::vector<Document>& inputs, const std::vecto
                            const std::vector<double>& weights, const std::string& space) {
   if (inputs.size() < 2) throw Error("", "inputs", "an ensemble needs at least two documents");
   if (!(ops.size() == 1 || ops.size() == inputs.size() - 1))
-    throw Error("", "--op", "expected one operator, or one per input after the first (" +
+    throw Error("", "tf/combine/ops", "expected one operator, or one per input after the first (" +
                                 std::to_string(inputs.size() - 1) + ")");
   if (!weights.empty() && weights.size() != inputs.size())
-    throw Error("", "--weights", "expected " + std::to_string(inputs.size()) + " weights, got " +
+    throw Error("", "tf/combine/weights", "expected " + std::to_string(inputs.size()) + " weights, got " +
                                      std::to_string(weights.size()));
   Document out;
   std::vector<std::string> refs;
@@ -123,10 +123,10 @@ Document combine_documents(const std::vector<Document>& inputs, const std::vecto
 
 Document keyframe_documents(const std::vector<std::pair<double, Document>>& keys,
                             const std::vector<TransitionCurve>& curves) {
-  if (keys.empty()) throw Error("", "--key", "a timeline needs at least one key");
+  if (keys.empty()) throw Error("", "tf/keyframe/keys", "a timeline needs at least one key");
   const std::size_t intervals = keys.size() - 1;
   if (intervals > 0 && !(curves.size() == 1 || curves.size() == intervals))
-    throw Error("", "--curve", "expected one curve, or one per interval (" + std::to_string(intervals) + ")");
+    throw Error("", "tf/keyframe/curves", "expected one curve, or one per interval (" + std::to_string(intervals) + ")");
   Document out;
   Timeline tl;
   for (const auto& [time, doc] : keys)

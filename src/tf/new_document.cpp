@@ -8,7 +8,7 @@
 namespace volsig::tf {
 
 Document new_document(const Space& space, const std::vector<std::string>& presets) {
-  if (space.axes.empty()) throw Error("", "--space", "a space needs at least one axis");
+  if (space.axes.empty()) throw Error("", "tf/new/space", "a space needs at least one axis");
   Document doc;
   doc.spaces.push_back(space);
   TransferFunction t{.id = "tf", .space = space.id, .name = "", .body = Curve1D{}};
@@ -21,7 +21,7 @@ Document new_document(const Space& space, const std::vector<std::string>& preset
     t.body = std::move(c);
   } else {
     if (!presets.empty())
-      throw Error("", "--preset", "presets are 1D colour maps and opacity curves; this space is " +
+      throw Error("", "tf/new/presets", "presets are 1D colour maps and opacity curves; this space is " +
                                       space.kind());
     const SpaceAxis& y = space.axes[1];
     Widget w;

@@ -22,7 +22,13 @@ TEST(FieldFlags, EveryLibraryFieldHasItsFlag) {
       {"histogram/time_step", "--time"},      {"histogram/all_steps", "--all-steps"},
       {"derive/time_step", "--time"},         {"smooth/time_step", "--time"},
       {"smooth/levels", "--levels"},          {"render/time_step", "--time"},
-      {"render/table", "--tf"}};
+      {"render/table", "--tf"},               {"render/step", "--data-step"},
+      {"render/step_length", "--step"},       {"render/highlight", "--highlight"},
+      {"study/only", "--only"},               {"study/data", "--data"},
+      {"tf/auto/min_gradient", "--min-gradient"}, {"tf/new/space", "--space"},
+      {"tf/new/presets", "--preset"},         {"tf/combine/space", "--space"},
+      {"tf/combine/ops", "--op"},             {"tf/combine/weights", "--weights"},
+      {"tf/keyframe/keys", "--key"},          {"tf/keyframe/curves", "--curve"}};
   for (const auto& [field, flag] : table) EXPECT_EQ(flag_of(field), flag) << field;
   // Fields that are no option pass through: file fields, document paths, flags.
   for (const char* other : {"sizes", "spaces[0].axes", "--tf", "", "estimator/"})

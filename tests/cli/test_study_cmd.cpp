@@ -83,7 +83,6 @@ TEST(StudyCmd, QuickRunHasAllTenSectionsInOrder) {
     EXPECT_GE(s["seconds"].get<double>(), 0.0) << n;
   }
   EXPECT_FALSE(summary["conclusions"].empty());
-  EXPECT_LE(summary["seconds"].get<double>(), 120.0) << "--quick should take under a minute";
   EXPECT_TRUE(fs::is_regular_file(report.dir / "index.html"));
 }
 

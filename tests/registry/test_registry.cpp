@@ -18,8 +18,9 @@
 #include "volsig/registry.hpp"
 #include "volsig/smoothing.hpp"
 #include "volsig/tf.hpp"
-#include "volsig/tf_auto.hpp"
-#include "volsig/tf_interchange.hpp"
+#include "volsig/tf/auto_boundary.hpp"
+#include "volsig/tf/paraview.hpp"
+#include "volsig/tf/presets.hpp"
 
 namespace volsig {
 namespace {

@@ -311,7 +311,7 @@ TEST(GridRenderer, RejectsMissingChannelsAndBadGrids) {
     r.render(t2, options(8));
     ADD_FAILURE() << "no error";
   } catch (const volsig::Error& e) {
-    EXPECT_EQ(e.field(), "--tf");
+    EXPECT_EQ(e.field(), "render/table");
     EXPECT_NE(std::string(e.what()).find("no gradmag"), std::string::npos) << e.what();
   }
   RenderOptions o = options(8);

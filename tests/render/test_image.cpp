@@ -116,7 +116,7 @@ TEST(RenderTiles, CancelSkipsTheRemainingTiles) {
   for (const int k : {1, 5, 40}) {
     cancel = false;
     int calls = 0;
-    Image img;
+    RgbaFloatImage img;
     EXPECT_THROW(detail::for_each_tile(o, img, [&](int, int) {
                    if (++calls == k) cancel = true;
                    return std::array<float, 4>{};
@@ -126,7 +126,7 @@ TEST(RenderTiles, CancelSkipsTheRemainingTiles) {
   }
   // Set before the loop: no pixel is traced.
   int calls = 0;
-  Image img;
+  RgbaFloatImage img;
   EXPECT_THROW(detail::for_each_tile(o, img, [&](int, int) {
                  ++calls;
                  return std::array<float, 4>{};

@@ -263,7 +263,7 @@ TEST(MeshRenderer, TwoDimensionalTableUsesGradmagAxis) {
     (void)no_gradmag.render(t, plain_options(0, 0, 8));
     FAIL() << "expected volsig::Error";
   } catch (const Error& e) {
-    EXPECT_EQ(e.field(), "--tf");
+    EXPECT_EQ(e.field(), "render/table");
   }
 }
 

@@ -30,7 +30,7 @@ TEST(Scene, GridDatasetGetsTheGridCaster) {
   EXPECT_DOUBLE_EQ(r->reference_length(), d.grid().spacing[1]);  // the smallest spacing
   EXPECT_EQ(r->channels().value, ch.value);
   const RenderOptions o = test::plain_options(40, 25, 24);
-  EXPECT_EQ(r->render(ramp(), o).rgba, GridRenderer(d.grid(), ch).render(ramp(), o).rgba);
+  EXPECT_EQ(r->render(ramp(), o).pixels, GridRenderer(d.grid(), ch).render(ramp(), o).pixels);
 }
 
 TEST(Scene, MeshDatasetGetsTheMeshCaster) {
@@ -47,7 +47,7 @@ TEST(Scene, MeshDatasetGetsTheMeshCaster) {
   EXPECT_EQ(r->bounds(), d.mesh().bounds());
   EXPECT_DOUBLE_EQ(r->reference_length(), compute_edge_stats(d.mesh()).mean);
   const RenderOptions o = test::plain_options(40, 25, 24);
-  EXPECT_EQ(r->render(ramp(), o).rgba, MeshRenderer(d.mesh(), ch).render(ramp(), o).rgba);
+  EXPECT_EQ(r->render(ramp(), o).pixels, MeshRenderer(d.mesh(), ch).render(ramp(), o).pixels);
 }
 
 Dataset series(const std::vector<double>& times) {
@@ -75,7 +75,7 @@ TEST(Scene, StepTimesAreTheStepIndicesWhenTheTimesDoNotDiffer) {
     step_time(d, 4);
     ADD_FAILURE() << "no error for a step past the end";
   } catch (const Error& e) {
-    EXPECT_EQ(e.field(), "--data-step");
+    EXPECT_EQ(e.field(), "render/step");
   }
 }
 

@@ -42,12 +42,15 @@ TEST(SessionLinking, SelectsExactlyTheSamplesOfAValueRange) {
 }
 
 TEST(SessionLinking, PicksTheSurfaceOfTheSphere) {
-  // Opaque from f = 0.5 on: f = 0.5 exactly on the sphere r = R (METHODS.md §9). An
-  // orthographic view along +y through the centre meets it at y = 0.5 − R.
+  // f = (1 + erf(12 (r − R)/b))/2 rises from 0 inside to 1 outside and is ½ exactly on the
+  // sphere r = R (METHODS.md §9). Opaque where f ≤ ½: an orthographic view along +y through
+  // the centre first meets opacity at y = 0.5 − R.
   const synth::BlurredSphere sphere;
   for (const Dataset& data : {test::small_sphere_grid(64), test::small_sphere_mesh(20000)}) {
     auto session = Session::open(data);
-    session->set_document(test::step_document(0.5, 1.0f));
+    tf::Document doc = test::step_document(0.5, 1.0f);
+    std::get<tf::Curve1D>(doc.tfs[0].body).opacity = {{0, 1}, {0.5, 1}, {0.5, 0}, {1, 0}};
+    session->set_document(doc);
     RenderRequest r;
     r.camera.azimuth = 0;
     r.camera.elevation = 0;
@@ -64,10 +67,10 @@ TEST(SessionLinking, PicksTheSurfaceOfTheSphere) {
     EXPECT_NEAR(p->position[1], 0.5 - sphere.radius, 2 * spacing);
     EXPECT_NEAR(p->position[0], 0.5, 2 * spacing);
     EXPECT_NEAR(p->position[2], 0.5, 2 * spacing);
-    EXPECT_NEAR(p->value, 0.5, 0.25);  // a sample next to the surface, inside the blur
+    EXPECT_LE(p->value, 0.5);  // an opaque sample: the first one inside the surface
     EXPECT_EQ(p->bin_x, h.axes[0].bin(p->value));
     EXPECT_EQ(p->bin_y, h.axes[1].bin(p->gradmag));
-    // A corner pixel's ray misses the sphere: nothing is opaque there.
+    // A corner pixel's ray passes outside the sphere, where f > ½: nothing is opaque there.
     EXPECT_FALSE(session->pick(r, 0.5, 0.5).has_value());
   }
 }

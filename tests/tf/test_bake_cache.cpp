@@ -115,8 +115,8 @@ TEST(BakeCache, ReductionHistogramsArePartOfTheEnsemblesKey) {
   d.output = "r";
   validate(d);
   hist::Histogram h;
-  h.axes = {hist::Axis{.name = "value", .bins = 24, .min = 0, .max = 1},
-            hist::Axis{.name = "gradmag", .bins = 16, .min = 0, .max = 2}};
+  h.axes = {hist::Axis{.quantity = Quantity::value, .bins = 24, .min = 0, .max = 1},
+            hist::Axis{.quantity = Quantity::gradmag, .bins = 16, .min = 0, .max = 2}};
   h.counts.assign(24 * 16, 0);
   for (std::size_t i = 0; i < h.counts.size(); ++i) h.counts[i] = (i * 7) % 5;
   BakeRequest r;

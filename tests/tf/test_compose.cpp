@@ -67,7 +67,7 @@ TEST(Compose, NewDocument2DIsOneWidgetInTheMiddle) {
   EXPECT_EQ(wd[0].shape, WidgetShape::rectangle);
   EXPECT_EQ(wd[0].centre[1], 0);
   EXPECT_EQ(error_field([] { new_document(space("vg", {axis(Quantity::value, 0, 1, 4), axis(Quantity::gradmag, 0, 1, 4)}), {"viridis"}); }),
-            "--preset");
+            "tf/new/presets");
 }
 
 // --- merge --------------------------------------------------------------------------------
@@ -181,14 +181,14 @@ TEST(Compose, CombineKeepsTheFirstRangeMapAndChoosesTheSpace) {
   EXPECT_EQ(by_kind.space_of(by_kind.output).kind(), "value-gradmag");
   // By id.
   EXPECT_EQ(combine_documents(in, {Operator::add}, {}, "vg").ensembles[0].space, "vg");
-  EXPECT_EQ(error_field([&] { combine_documents(in, {Operator::add}, {}, "value-d2"); }), "--space");
+  EXPECT_EQ(error_field([&] { combine_documents(in, {Operator::add}, {}, "value-d2"); }), "tf/combine/space");
 }
 
 TEST(Compose, CombineChecksItsArguments) {
   const std::vector<Document> two = {single(fixtures::curve_a()), single(fixtures::curve_b())};
   EXPECT_EQ(error_field([&] { combine_documents({two[0]}, {Operator::add}, {}); }), "inputs");
-  EXPECT_EQ(error_field([&] { combine_documents(two, {}, {}); }), "--op");
-  EXPECT_EQ(error_field([&] { combine_documents(two, {Operator::add}, {1, 2, 3}); }), "--weights");
+  EXPECT_EQ(error_field([&] { combine_documents(two, {}, {}); }), "tf/combine/ops");
+  EXPECT_EQ(error_field([&] { combine_documents(two, {Operator::add}, {1, 2, 3}); }), "tf/combine/weights");
 }
 
 // --- keyframe_documents -------------------------------------------------------------------
@@ -221,8 +221,8 @@ TEST(Compose, KeyframeMakesOneKeyPerDocument) {
   at.time = 5;
   EXPECT_EQ(bake(d, at).rgba, bake(keys[2].second, {}).rgba);
 
-  EXPECT_EQ(error_field([&] { keyframe_documents({}, {ease}); }), "--key");
-  EXPECT_EQ(error_field([&] { keyframe_documents(keys, {ease, ease, ease}); }), "--curve");
+  EXPECT_EQ(error_field([&] { keyframe_documents({}, {ease}); }), "tf/keyframe/keys");
+  EXPECT_EQ(error_field([&] { keyframe_documents(keys, {ease, ease, ease}); }), "tf/keyframe/curves");
 }
 
 }  // namespace

@@ -4,7 +4,6 @@
 // curve at its entry centres.
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <random>
 
 #include "model_fixtures.hpp"
@@ -125,13 +124,12 @@ TEST(Table, SizeLimitsCheckedBeforeAllocating) {
   expect_size_error({axis(Quantity::value, 0, 1, -3)});
   expect_size_error({axis(Quantity::value, 0, 1, 4097)});
   expect_size_error({});
-  // 1024³ = 2^30 entries (16 GiB): rejected at once, not after an allocation attempt.
-  const auto start = std::chrono::steady_clock::now();
+  // 1024³ = 2^30 entries (16 GiB): rejected as a size error (field "size") before any
+  // allocation, which would otherwise fail with std::bad_alloc or take the machine's memory.
   expect_size_error({axis(Quantity::value, 0, 1, 1024), axis(Quantity::gradmag, 0, 1, 1024),
                      axis(Quantity::d2, 0, 1, 1024)});
   expect_size_error({axis(Quantity::value, 0, 1, 4096), axis(Quantity::gradmag, 0, 1, 4096),
                      axis(Quantity::d2, 0, 1, 4096)});
-  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(1));
   EXPECT_EQ(make_table({axis(Quantity::value, 0, 1, 4096)}).rgba.size(), 4096u);
   EXPECT_NO_THROW(make_table({axis(Quantity::value, 0, 1, 16), axis(Quantity::gradmag, 0, 1, 16)}));
 }

@@ -28,7 +28,7 @@ Space value_gradmag_space() {
 void expect_axes_of(const hist::Histogram& h, const Space& s) {
   ASSERT_EQ(h.axes.size(), s.axes.size());
   for (std::size_t a = 0; a < s.axes.size(); ++a) {
-    EXPECT_EQ(h.axes[a].name, quantity_name(s.axes[a].quantity)) << "axis " << a;
+    EXPECT_EQ(h.axes[a].quantity, s.axes[a].quantity) << "axis " << a;
     EXPECT_EQ(h.axes[a].bins, s.axes[a].bins) << "axis " << a;
     EXPECT_EQ(h.axes[a].min, s.axes[a].min) << "axis " << a;
     EXPECT_EQ(h.axes[a].max, s.axes[a].max) << "axis " << a;
@@ -38,7 +38,7 @@ void expect_axes_of(const hist::Histogram& h, const Space& s) {
 std::vector<hist::Axis> axes_of(const Space& s) {
   std::vector<hist::Axis> out;
   for (const SpaceAxis& a : s.axes)
-    out.push_back(hist::Axis{.name = quantity_name(a.quantity), .bins = a.bins, .min = a.min, .max = a.max});
+    out.push_back(hist::Axis{.quantity = a.quantity, .bins = a.bins, .min = a.min, .max = a.max});
   return out;
 }
 
