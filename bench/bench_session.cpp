@@ -60,17 +60,25 @@ std::string move_band(const Session& s, int i) {
   const double lo = x.min + (0.3 + 0.01 * i) * (x.max - x.min);
   const double hi = lo + 0.2 * (x.max - x.min);
   return R"([{"op": "replace", "path": "/tfs/0/opacity", "value": [[)" + std::to_string(x.min) + ", 0], [" +
-         std::to_string(lo) + ", 0], [" + std::to_string(hi) + ", 0.6], [" + std::to_string(x.max) + ", 0.6]]}])";
+         std::to_string(lo) + ", 0], [" + std::to_string(hi) + ", 0.6], [" + std::to_string(x.max) + ", 0.6]]}]";
 }
 
 struct Figures {
+  double gradient_hist = 0, memory_gradient = 0;  // the first histogram that stores ∇f
   double open_to_first = 0, edit_preview = 0, edit_full = 0, estimator_hist = 0, memory_ratio = 0;
   double cached_hist = 0;
 };
 
 Figures measure(std::unique_ptr<Session> session, int repeat, double float_volume, double rss_before) {
   Figures f;
+  // ∇f cached (the outlier filter needs the |∇f| array), before any render.
+  stats::HistogramRequest with_gradient;
+  with_gradient.estimator.outlier_sigmas = 10;
   auto t0 = Clock::now();
+  session->histogram(with_gradient);
+  f.gradient_hist = ms_since(t0);
+  f.memory_gradient = (resident_bytes() - rss_before) / float_volume;
+  t0 = Clock::now();
   session->render(view(512));
   f.open_to_first = ms_since(t0);
   std::vector<double> preview, full;
@@ -101,7 +109,8 @@ Figures measure(std::unique_ptr<Session> session, int repeat, double float_volum
   }
   f.estimator_hist = median(hist);
   {
-    stats::HistogramRequest r;  // the default estimator: ∇f cached by the renders
+    // The default estimator with the outlier filter: the |∇f| array, cached, is binned.
+    stats::HistogramRequest r = with_gradient;
     for (int i = 0; i < repeat; ++i) {
       t0 = Clock::now();
       session->histogram(r);
@@ -114,8 +123,9 @@ Figures measure(std::unique_ptr<Session> session, int repeat, double float_volum
 }
 
 void print(const char* what, const Figures& f, double voxels) {
-  std::printf("%-34s %10.1f %10.1f %10.1f %10.1f %10.1f %8.2f  (%.0f samples)\n", what, f.open_to_first,
-              f.edit_preview, f.edit_full, f.estimator_hist, f.cached_hist, f.memory_ratio, voxels);
+  std::printf("%-28s %9.1f %7.2f %9.1f %9.1f %9.1f %9.1f %9.1f %7.2f  (%.0f samples)\n", what, f.gradient_hist,
+              f.memory_gradient, f.open_to_first, f.edit_preview, f.edit_full, f.estimator_hist, f.cached_hist,
+              f.memory_ratio, voxels);
 }
 
 }  // namespace
@@ -138,8 +148,8 @@ int main(int argc, char** argv) {
   const int threads = env ? std::atoi(env) : 2;
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
   std::printf("session latencies, %d threads, milliseconds (median of %d)\n", threads, repeat);
-  std::printf("%-34s %10s %10s %10s %10s %10s %8s\n", "dataset", "open→512²", "edit→prev", "edit→512²",
-              "estimator", "cached", "mem/vol");
+  std::printf("%-28s %9s %7s %9s %9s %9s %9s %9s %7s\n", "dataset", "∇f hist", "mem/vol", "first", "edit→prev",
+              "edit→512²", "estimator", "cached", "mem/vol");
   {
     const double before = resident_bytes();
     Dataset d = synth::sphere_grid({}, n);
@@ -149,7 +159,7 @@ int main(int argc, char** argv) {
     auto s = Session::open(std::move(d));
     const double open_ms = ms_since(t0);
     Figures f = measure(std::move(s), repeat, volume, before);
-    f.open_to_first += open_ms;
+    f.gradient_hist += open_ms;
     print(("sphere " + std::to_string(n) + "^3 (grid)").c_str(), f, voxels);
   }
   if (std::filesystem::exists(xyz) && std::filesystem::exists(q)) {
@@ -163,14 +173,16 @@ int main(int argc, char** argv) {
     const double volume = static_cast<double>(s->dataset().sample_count()) * sizeof(float);
     const double samples = static_cast<double>(s->dataset().sample_count());
     Figures f = measure(std::move(s), repeat, volume, before);
-    f.open_to_first += open_ms;
+    f.gradient_hist += open_ms;
     print("Blunt Fin, Density (mesh)", f, samples);
   } else {
     std::printf("Blunt Fin not found at %s: mesh figures skipped\n", xyz.c_str());
   }
-  std::printf("columns: open→512²: open + first full 512² frame; edit→prev: TF edit → 256² preview\n"
-              "(every 4th pixel traced); edit→512²: TF edit → full 512² frame; estimator: a new gradient\n"
-              "estimator → value × |∇f| histogram (nothing cached for it); cached: the same histogram\n"
-              "with ∇f cached; mem/vol: resident memory added by the session ÷ the float volume.\n");
+  std::printf("columns: ∇f hist: open + the first histogram that stores ∇f (value × |∇f| with the\n"
+              "outlier filter), then mem/vol: resident memory added by the session ÷ the float volume;\n"
+              "first: the first full 512² frame (channels, renderer set-up, bake, render); edit→prev: TF\n"
+              "edit → 256² preview (every 4th pixel traced); edit→512²: TF edit → full 512² frame;\n"
+              "estimator: a new gradient estimator → value × |∇f| histogram; cached: the outlier-filtered\n"
+              "histogram from the cached ∇f; mem/vol: resident memory after all of it.\n");
   return 0;
 }

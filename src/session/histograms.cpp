@@ -45,11 +45,12 @@ stats::HistogramResult Session::Impl::histogram(const stats::HistogramRequest& r
   stats::HistogramResult out;
   if (need_gradient) out.gradient = deriv::gradient_name(e.gradient_for(data));
 
-  // Grids, value × |∇f| of one step with nothing that needs the |∇f| array: when ∇f is not
-  // cached yet, one fused pass answers sooner than computing it (docs/PERFORMANCE.md).
+  // Grids, value × |∇f| of one step with nothing that needs the |∇f| array: one fused
+  // stencil pass answers sooner than binning even a cached ∇f (docs/PERFORMANCE.md: about
+  // 3× on 256³), and stores nothing.
   if (data.structured() && steps.size() == 1 && r.x == Quantity::value &&
       r.y == std::optional<Quantity>(Quantity::gradmag) && !r.z && !e.outlier_sigmas &&
-      !percentile(r.range_x) && !percentile(r.range_y) && !has_gradient(steps[0], e)) {
+      !percentile(r.range_x) && !percentile(r.range_y)) {
     auto t0 = Clock::now();
     const session::ArrayPtr v = values(steps[0], e, job);
     out.timings.smooth = since(t0);
