@@ -132,8 +132,9 @@ std::shared_ptr<Job<T>> Session::Impl::start(std::function<T(detail::JobState&)>
       [state, promise, work = std::move(work)] {
         try {
           state->check();
-          promise->set_value(work(*state));
-          state->report("done", 1.0);
+          T result = work(*state);
+          state->report("done", 1.0);  // before the result, so a waiter sees it
+          promise->set_value(std::move(result));
         } catch (...) {
           promise->set_exception(std::current_exception());
         }
