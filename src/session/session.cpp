@@ -167,39 +167,27 @@ void Session::apply(const std::string& json_patch, const std::string& label) {
   impl_->notify(c);
 }
 
-bool Session::undo() {
-  Change c{.kind = Change::Kind::undo};
+// Undo (forward = false) or redo one edit; subscribers hear the patch that was applied.
+bool Session::Impl::step_history(bool forward) {
+  Change c{.kind = forward ? Change::Kind::redo : Change::Kind::undo};
   {
-    std::unique_lock lock(impl_->document_mutex);
-    tf::Editor& e = *impl_->editor;
-    if (!e.can_undo()) return false;
-    const tf::Edit& edit = e.edits()[e.position() - 1];
+    std::unique_lock lock(document_mutex);
+    tf::Editor& e = *editor;
+    if (forward ? !e.can_redo() : !e.can_undo()) return false;
+    const tf::Edit& edit = e.edits()[forward ? e.position() : e.position() - 1];
     c.label = edit.label;
-    c.patch = edit.inverse;
-    e.undo();
-    impl_->snapshot = std::make_shared<const tf::Document>(e.document());
-    c.revision = ++impl_->revision;
+    c.patch = forward ? edit.forward : edit.inverse;
+    if (forward) e.redo();
+    else e.undo();
+    snapshot = std::make_shared<const tf::Document>(e.document());
+    c.revision = ++revision;
   }
-  impl_->notify(c);
+  notify(c);
   return true;
 }
 
-bool Session::redo() {
-  Change c{.kind = Change::Kind::redo};
-  {
-    std::unique_lock lock(impl_->document_mutex);
-    tf::Editor& e = *impl_->editor;
-    if (!e.can_redo()) return false;
-    const tf::Edit& edit = e.edits()[e.position()];
-    c.label = edit.label;
-    c.patch = edit.forward;
-    e.redo();
-    impl_->snapshot = std::make_shared<const tf::Document>(e.document());
-    c.revision = ++impl_->revision;
-  }
-  impl_->notify(c);
-  return true;
-}
+bool Session::undo() { return impl_->step_history(false); }
+bool Session::redo() { return impl_->step_history(true); }
 
 bool Session::can_undo() const {
   std::shared_lock lock(impl_->document_mutex);

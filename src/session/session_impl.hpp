@@ -81,6 +81,7 @@ struct Session::Impl {
   std::shared_ptr<const tf::Document> snapshot;
   std::uint64_t revision = 0;
   void notify(const Change& change);
+  bool step_history(bool forward);  // undo (false) or redo (true)
   std::mutex subscribers_mutex;
   std::map<std::size_t, std::function<void(const Change&)>> subscribers;
   std::size_t next_subscriber = 1;

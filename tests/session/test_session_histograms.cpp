@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "session_fixtures.hpp"
+#include "support/histogram_checks.hpp"
 #include "volsig/error.hpp"
 
 namespace volsig {
@@ -12,17 +13,7 @@ namespace {
 
 void expect_same(const hist::Histogram& a, const hist::Histogram& b, const std::string& what) {
   SCOPED_TRACE(what);
-  ASSERT_EQ(a.axes.size(), b.axes.size());
-  for (std::size_t i = 0; i < a.axes.size(); ++i) {
-    EXPECT_EQ(a.axes[i].quantity, b.axes[i].quantity);
-    EXPECT_EQ(a.axes[i].bins, b.axes[i].bins);
-    EXPECT_DOUBLE_EQ(a.axes[i].min, b.axes[i].min);
-    EXPECT_DOUBLE_EQ(a.axes[i].max, b.axes[i].max);
-  }
-  EXPECT_EQ(a.counts, b.counts);
-  EXPECT_EQ(a.samples, b.samples);
-  EXPECT_EQ(a.out_of_range, b.out_of_range);
-  EXPECT_EQ(a.excluded, b.excluded);
+  test::expect_same_histogram(a, b);
   EXPECT_GT(a.samples, 0u);
 }
 

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "support/histogram_checks.hpp"
 #include "support/test_support.hpp"
 #include "volsig/error.hpp"
 #include "volsig/statistics.hpp"
@@ -39,21 +40,7 @@ HistogramResult from_arrays(const Dataset& data, const HistogramRequest& r) {
   return histogram_of_arrays(r, a.values, a.derivatives.gradmag, a.derivatives.d2);
 }
 
-void expect_same(const hist::Histogram& a, const hist::Histogram& b) {
-  ASSERT_EQ(a.axes.size(), b.axes.size());
-  for (std::size_t i = 0; i < a.axes.size(); ++i) {
-    SCOPED_TRACE("axis " + std::to_string(i));
-    EXPECT_EQ(a.axes[i].quantity, b.axes[i].quantity);
-    EXPECT_EQ(a.axes[i].bins, b.axes[i].bins);
-    EXPECT_EQ(a.axes[i].min, b.axes[i].min);
-    EXPECT_EQ(a.axes[i].max, b.axes[i].max);
-  }
-  EXPECT_EQ(a.samples, b.samples);
-  EXPECT_EQ(a.out_of_range, b.out_of_range);
-  EXPECT_EQ(a.nonfinite, b.nonfinite);
-  EXPECT_EQ(a.excluded, b.excluded);
-  EXPECT_EQ(a.counts, b.counts);
-}
+void expect_same(const hist::Histogram& a, const hist::Histogram& b) { test::expect_same_histogram(a, b); }
 
 std::vector<HistogramRequest> requests() {
   std::vector<HistogramRequest> rs;
