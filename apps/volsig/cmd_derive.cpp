@@ -122,14 +122,15 @@ void register_smooth(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("--time", st->time, "Time step index (default 0)");
   cmd->add_option("-o,--output", st->output, "Output file")->required();
   cmd->callback([st, &global] {
-    Dataset data = read_input(st->inputs, st->in, global.quiet);
+    const auto session = Session::open(read_input(st->inputs, st->in, global.quiet), {.warm_up = false});
+    const Dataset& data = session->dataset();
     std::vector<float> smoothed;
     {
       Progress p("smoothing", global.quiet);
-      smoothed = stats::smooth(data, st->time, st->levels, st->k);
+      smoothed = session->smoothed(st->time, {.k = st->k, .smooth_levels = st->levels});
     }
     ScalarField f = with_values(data.steps[st->time], std::move(smoothed));
-    Dataset out{.geometry = std::move(data.geometry), .steps = {std::move(f)}, .source = data.source};
+    Dataset out{.geometry = data.geometry, .steps = {std::move(f)}, .source = data.source};
     io::write(out, st->output);
     if (!global.quiet) std::cerr << "volsig: wrote " << st->output << "\n";
   });

@@ -59,9 +59,9 @@ void run_new(const NewState& st, bool quiet) {
   if (!st.from.empty()) {
     if (!st.range_x.empty() || !st.range_y.empty() || !st.range_z.empty())
       throw Error("", "--range-x", "give either --from FILE or ranges, not both");
-    const Dataset data = read_input(st.from, st.data.in, quiet);
+    const auto session = open_session(st.from, st.data, quiet);
     Progress p("histogramming " + st.from.front(), quiet);
-    space = tf::space_from_data(data, st.space, *quantities, bins, base_request(st.data));
+    space = tf::space_of(st.space, session->histogram(tf::request_for(*quantities, bins, base_request(st.data))).histogram);
   } else {
     space.id = st.space;
     const std::string* ranges[3] = {&st.range_x, &st.range_y, &st.range_z};
@@ -197,9 +197,9 @@ void run_range_map(const RangeMapState& st, bool quiet) {
   } else if (!st.equalize.empty()) {
     const tf::Space& space = doc.space_of(doc.output);
     tf::Space value{.id = "value", .axes = {space.axes[0]}};
-    const Dataset data = read_input(st.equalize, st.data.in, quiet);
+    const auto session = open_session(st.equalize, st.data, quiet);
     Progress p("histogramming " + st.equalize.front(), quiet);
-    map = tf::equalize(tf::histogram_over(data, value, base_request(st.data)));
+    map = tf::equalize(session->histogram_over(value, st.data.step.value_or(0)));
   }
   if (st.key) {
     if (!doc.timeline) throw Error(st.input, "timeline", "--key needs a document with a timeline");

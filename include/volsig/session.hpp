@@ -180,6 +180,8 @@ class Session {
                                                               std::size_t step = 0);
   // The per-sample arrays of one step (for `volsig derive`), from the cache.
   stats::DeriveResult derive(const stats::DeriveRequest& request);
+  // One step's values after the estimator's smoothing (for `volsig smooth`).
+  std::vector<float> smoothed(std::size_t step, const stats::EstimatorOptions& estimator);
 
   // --- the TF document ------------------------------------------------------------------
   std::shared_ptr<const tf::Document> document() const;  // an immutable snapshot

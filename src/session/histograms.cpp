@@ -149,4 +149,14 @@ stats::DeriveResult Session::derive(const stats::DeriveRequest& request) {
   return out;
 }
 
+std::vector<float> Session::smoothed(std::size_t step, const stats::EstimatorOptions& estimator) {
+  const Dataset& d = impl_->data;
+  if (step >= d.steps.size())
+    throw Error(d.source, "smooth/time_step", "expected a step below " + std::to_string(d.steps.size()));
+  if (estimator.smooth_levels < 0 || estimator.smooth_levels > stats::kMaxSmoothLevels)
+    throw Error("", "smooth/levels", "expected 0 to " + std::to_string(stats::kMaxSmoothLevels) + " levels");
+  estimator.validate(d);
+  return *impl_->values(step, estimator);
+}
+
 }  // namespace volsig

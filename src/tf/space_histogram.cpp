@@ -9,13 +9,11 @@
 
 namespace volsig::tf {
 
-namespace {
-
 stats::HistogramRequest request_for(const std::vector<Quantity>& quantities,
                                     const std::vector<int>& bins,
                                     const stats::HistogramRequest& base) {
   if (quantities.empty() || quantities.size() > 3 || bins.size() != quantities.size())
-    throw std::logic_error("request_for: quantities and bins differ");
+    throw Error("", "tf/space/bins", "expected 1 to 3 quantities with one bin count each");
   stats::HistogramRequest r = base;
   r.x = quantities[0];
   r.y = quantities.size() > 1 ? std::optional(quantities[1]) : std::nullopt;
@@ -27,7 +25,12 @@ stats::HistogramRequest request_for(const std::vector<Quantity>& quantities,
   return r;
 }
 
-}  // namespace
+Space space_of(std::string id, const hist::Histogram& h) {
+  Space s{.id = std::move(id), .axes = {}};
+  for (const hist::Axis& a : h.axes)
+    s.axes.push_back({.quantity = a.quantity, .min = a.min, .max = a.max, .bins = a.bins});
+  return s;
+}
 
 stats::HistogramRequest request_over(const Space& space, const stats::HistogramRequest& base) {
   std::vector<Quantity> q;
@@ -69,13 +72,7 @@ std::map<std::string, hist::Histogram> reduction_histograms(const Document& doc,
 
 Space space_from_data(const Dataset& data, std::string id, const std::vector<Quantity>& quantities,
                       const std::vector<int>& bins, const stats::HistogramRequest& base) {
-  const stats::HistogramRequest r = request_for(quantities, bins, base);
-  const hist::Histogram h = stats::compute_histogram(data, r).histogram;
-  Space s{.id = std::move(id), .axes = {}};
-  for (std::size_t i = 0; i < quantities.size(); ++i)
-    s.axes.push_back({.quantity = quantities[i], .min = h.axes[i].min, .max = h.axes[i].max,
-                      .bins = h.axes[i].bins});
-  return s;
+  return space_of(std::move(id), stats::compute_histogram(data, request_for(quantities, bins, base)).histogram);
 }
 
 }  // namespace volsig::tf

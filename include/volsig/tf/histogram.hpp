@@ -29,6 +29,13 @@ std::map<std::string, hist::Histogram> reduction_histograms(const Document& doc,
                                                              const Dataset& data,
                                                              const stats::HistogramRequest& base = {});
 
+// The request behind space_from_data: `quantities` with `bins`, automatic ranges (|∇f|
+// from 0), the estimator and time step of `base`.
+stats::HistogramRequest request_for(const std::vector<Quantity>& quantities, const std::vector<int>& bins,
+                                    const stats::HistogramRequest& base = {});
+// The space whose axes are a histogram's (quantities, ranges, bins).
+Space space_of(std::string id, const hist::Histogram& h);
+
 // A space over `quantities` whose ranges are the data's (automatic, as `volsig hist`;
 // |∇f| axes start at 0) with the given bins per axis.
 Space space_from_data(const Dataset& data, std::string id, const std::vector<Quantity>& quantities,
