@@ -142,7 +142,7 @@ struct Pick {
   std::size_t sample = 0;         // grid node or mesh point index
   Vec3 position{};                // world position of that sample
   double depth = 0;               // distance from the eye along the ray
-  double value = 0, gradmag = 0;  // the sample's channels (gradmag: NaN without ∇f)
+  double value = 0, gradmag = 0;  // the sample's value and |∇f| (current estimator)
   int bin_x = -1, bin_y = -1;     // its bin in the given histogram's first two axes
 };
 
