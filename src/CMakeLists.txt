@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
 # Layers, lowest first (docs/ARCHITECTURE.md): core → io, synth → hist → deriv → picture
-# → stats → study, tf → render → session, registry → apps. Each layer is its own static
+# → stats → study, tf → render → session, registry → server → apps. Each layer is its own static
 # library and links only the layers below.
 add_subdirectory(core)
 add_subdirectory(io)
@@ -14,8 +14,9 @@ add_subdirectory(tf)
 add_subdirectory(render)
 add_subdirectory(session)
 add_subdirectory(registry)
+add_subdirectory(server)
 
 add_library(volsig INTERFACE)
 target_link_libraries(volsig INTERFACE volsig_core volsig_io volsig_synth volsig_hist
   volsig_deriv volsig_picture volsig_stats volsig_study volsig_tf volsig_render
-  volsig_session volsig_registry)
+  volsig_session volsig_registry volsig_server)

@@ -16,10 +16,11 @@ add_executable(volsig_cli
   tf_cli.cpp
   cmd_render.cpp
   cmd_methods.cpp
+  cmd_serve.cpp
   stats_options.cpp
   field_flags.cpp
 )
 set_target_properties(volsig_cli PROPERTIES OUTPUT_NAME volsig)
 target_compile_definitions(volsig_cli PRIVATE VOLSIG_VERSION="${PROJECT_VERSION}")
-target_link_libraries(volsig_cli PRIVATE volsig CLI11::CLI11 nlohmann_json::nlohmann_json
+target_link_libraries(volsig_cli PRIVATE volsig volsig_server CLI11::CLI11 nlohmann_json::nlohmann_json
   volsig_warnings)

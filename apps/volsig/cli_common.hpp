@@ -66,5 +66,6 @@ void register_study(CLI::App& app, const GlobalOptions& global);
 void register_tf(CLI::App& app, const GlobalOptions& global);
 void register_render(CLI::App& app, const GlobalOptions& global);  // render, animate
 void register_methods(CLI::App& app, const GlobalOptions& global);
+void register_serve(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace volsig::cli

@@ -3,7 +3,6 @@
 #include <cmath>
 #include <iomanip>
 #include <iostream>
-#include <nlohmann/json.hpp>
 
 #include "cli_common.hpp"
 #include "volsig/summary.hpp"
@@ -11,38 +10,6 @@
 namespace volsig::cli {
 
 namespace {
-
-nlohmann::json number_or_null(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
-}
-
-nlohmann::json to_json(const DatasetSummary& s, const std::string& file) {
-  using nlohmann::json;
-  json j;
-  j["file"] = file;
-  j["kind"] = kind_name(s.kind);
-  j["dims"] = s.dims ? json{(*s.dims)[0], (*s.dims)[1], (*s.dims)[2]} : json(nullptr);
-  j["points"] = s.points;
-  j["cells"] = s.cells;
-  j["bounds"] = json::array();
-  for (double b : s.bounds) j["bounds"].push_back(number_or_null(b));
-  j["spacing"] = s.spacing ? json{(*s.spacing)[0], (*s.spacing)[1], (*s.spacing)[2]}
-                           : json(nullptr);
-  j["range"] = {number_or_null(s.range.min), number_or_null(s.range.max)};
-  j["mean"] = number_or_null(s.range.mean);
-  j["nonfinite"] = s.range.nonfinite;
-  j["original_type"] = std::string(scalar_type_name(s.original_type));
-  j["original_range"] = {number_or_null(s.original_range.min),
-                         number_or_null(s.original_range.max)};
-  j["association"] = s.association == Association::point ? "point" : "cell_averaged";
-  j["time_steps"] = s.time_steps;
-  j["times"] = s.times;
-  j["mean_edge"] = s.edges.mean;
-  j["max_edge"] = s.edges.max;
-  j["edges"] = s.edges.edges;
-  j["array"] = s.array;
-  return j;
-}
 
 void print_text(const DatasetSummary& s, const std::string& file) {
   auto& o = std::cout;
@@ -91,7 +58,7 @@ void register_info(CLI::App& app, const GlobalOptions& global) {
     const DatasetSummary s = summarize(data);
     const std::string file = st->inputs.size() == 1 ? st->inputs.front() : data.source;
     if (st->json)
-      std::cout << to_json(s, file).dump(2) << "\n";
+      std::cout << summary_json(s, file) << "\n";
     else
       print_text(s, file);
   });

@@ -54,6 +54,7 @@ int main(int argc, char** argv) {
   volsig::cli::register_tf(app, global);
   volsig::cli::register_render(app, global);
   volsig::cli::register_methods(app, global);
+  volsig::cli::register_serve(app, global);
 
   try {
     app.parse(argc, argv);

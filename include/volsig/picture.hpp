@@ -37,6 +37,10 @@ Rgb8Image render_histogram(const hist::Histogram& h, const HistogramPictureOptio
 
 // Writes atomically (PNG through libpng).
 void write_png(const Rgb8Image& img, const std::filesystem::path& path);
+// The same PNG bytes in memory (for the designer's server): RGB8, or RGBA8 pixels as
+// write_png_rgba takes them. volsig::Error (field "image") on an empty image.
+std::vector<std::uint8_t> encode_png(const Rgb8Image& img);
+std::vector<std::uint8_t> encode_png_rgba(int width, int height, const std::vector<std::uint8_t>& rgba);
 // RGBA8 pixels (4 bytes each, not premultiplied), rows top to bottom, written atomically
 // as an RGBA PNG (TF tables, tf/picture.hpp). Throws volsig::Error when rgba does not hold
 // width × height pixels.

@@ -121,6 +121,11 @@ struct RenderRequest {
   int preview_subsample = 4;         // Quality::preview traces every n-th pixel: 2, 4 or 8
   std::optional<render::Region> highlight;  // samples of a value × |∇f| region, drawn over
   render::HighlightStyle highlight_style;
+  // A newer render cancels the older ones of its lane only: each of the designer's tabs
+  // is a lane, so one tab's drag does not starve another's frames. kOwnLane: cancelled by
+  // nothing but itself (a one-off request).
+  std::uint64_t lane = 0;
+  static constexpr std::uint64_t kOwnLane = ~std::uint64_t{0};
 };
 
 // preview: every n-th pixel traced in x and y (RenderRequest::preview_subsample), the rest
@@ -191,7 +196,8 @@ class Session {
   void set_document(tf::Editor editor);
   // One operation (a JSON Patch, tf/document.hpp); volsig::Error (field: the JSON path)
   // and nothing changes when the result does not validate.
-  void apply(const std::string& json_patch, const std::string& label = {});
+  // merge: join the last edit when it has the same label (tf::Editor::apply).
+  void apply(const std::string& json_patch, const std::string& label = {}, bool merge = false);
   bool undo();
   bool redo();
   bool can_undo() const;
@@ -203,8 +209,8 @@ class Session {
   void unsubscribe(std::size_t id);
 
   // --- rendering ------------------------------------------------------------------------
-  // Renders at the given quality. A later render() or render_job() call cancels this one
-  // (it then throws volsig::Cancelled) within one tile.
+  // Renders at the given quality. A later render() or render_job() call of the same lane
+  // cancels this one (it then throws volsig::Cancelled) within one tile.
   Frame render(const RenderRequest& request, Quality quality = Quality::full);
   // The preview frame, then the full one, each passed to on_frame as it is ready; the
   // job's result is the full frame.

@@ -29,5 +29,8 @@ struct DatasetSummary {
 };
 
 DatasetSummary summarize(const Dataset& data);
+// As `volsig info --json` prints it: one JSON object (2-space indent), `file` as given;
+// non-finite numbers are null.
+std::string summary_json(const DatasetSummary& summary, const std::string& file);
 
 }  // namespace volsig

@@ -8,9 +8,10 @@ add_library(volsig_core STATIC
   dataset.cpp
   atomic_file.cpp
   summary.cpp
+  summary_json.cpp
   quantity.cpp
   image.cpp
 )
 target_include_directories(volsig_core PUBLIC ${PROJECT_SOURCE_DIR}/include)
-target_link_libraries(volsig_core PUBLIC TBB::tbb PRIVATE volsig_warnings)
+target_link_libraries(volsig_core PUBLIC TBB::tbb PRIVATE nlohmann_json::nlohmann_json volsig_warnings)
 target_link_libraries(volsig_core PUBLIC volsig_sanitize)

@@ -12,6 +12,7 @@
 #include <csetjmp>
 #include <cstdio>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 
@@ -88,7 +89,37 @@ void write_pixels(const Pixels& px, std::size_t bytes, const std::filesystem::pa
   out.commit();
 }
 
+// Encodes into memory: open_memstream (POSIX) gives encode() a FILE* over a growing buffer.
+std::vector<std::uint8_t> encode_pixels(const Pixels& px, std::size_t bytes) {
+  if (px.width <= 0 || px.height <= 0 ||
+      bytes != static_cast<std::size_t>(px.channels) * static_cast<std::size_t>(px.width) *
+                   static_cast<std::size_t>(px.height))
+    throw Error("", "image", "image is empty or its pixel buffer does not match its size");
+  char* buffer = nullptr;
+  std::size_t size = 0;
+  std::FILE* file = open_memstream(&buffer, &size);
+  if (file == nullptr) throw Error("", "image", std::string("cannot open a memory stream: ") + std::strerror(errno));
+  PngErrors errors{};
+  const bool ok = encode(file, &px, &errors);
+  const bool closed = std::fclose(file) == 0;
+  std::vector<std::uint8_t> out;
+  if (ok && closed) out.assign(buffer, buffer + size);
+  std::free(buffer);
+  if (!ok) throw Error("", "image", std::string("PNG encoding failed: ") + errors.message);
+  if (!closed) throw Error("", "image", "PNG encoding failed: out of memory");
+  return out;
+}
+
 }  // namespace
+
+std::vector<std::uint8_t> encode_png(const Rgb8Image& img) {
+  return encode_pixels({img.width, img.height, 3, reinterpret_cast<const std::uint8_t*>(img.pixels.data())},
+                       3 * img.pixels.size());
+}
+
+std::vector<std::uint8_t> encode_png_rgba(int width, int height, const std::vector<std::uint8_t>& rgba) {
+  return encode_pixels({width, height, 4, rgba.data()}, rgba.size());
+}
 
 void write_png(const Rgb8Image& img, const std::filesystem::path& path) {
   // Rgb8 is three packed bytes (image.hpp), so the pixels are libpng's RGB rows.

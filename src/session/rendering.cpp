@@ -9,11 +9,14 @@
 
 namespace volsig {
 
-std::shared_ptr<std::atomic<bool>> Session::Impl::supersede(std::shared_ptr<std::atomic<bool>> next) {
+std::shared_ptr<std::atomic<bool>> Session::Impl::supersede(std::uint64_t lane,
+                                                            std::shared_ptr<std::atomic<bool>> next) {
   if (!next) next = std::make_shared<std::atomic<bool>>(false);
+  if (lane == RenderRequest::kOwnLane) return next;
   std::lock_guard lock(render_mutex);
-  if (current_render) current_render->store(true);
-  current_render = next;
+  auto& current = current_render[lane];
+  if (current) current->store(true);
+  current = next;
   return next;
 }
 
@@ -123,7 +126,7 @@ Frame Session::Impl::render(const RenderRequest& r, Quality quality,
 }
 
 Frame Session::render(const RenderRequest& request, Quality quality) {
-  return impl_->render(request, quality, impl_->supersede(), nullptr);
+  return impl_->render(request, quality, impl_->supersede(request.lane), nullptr);
 }
 
 std::shared_ptr<Job<Frame>> Session::render_job(const RenderRequest& request,
@@ -131,7 +134,7 @@ std::shared_ptr<Job<Frame>> Session::render_job(const RenderRequest& request,
   Impl* impl = impl_.get();
   // The job's own flag is the render's: Job::cancel() and a newer render both stop it.
   auto state = std::make_shared<detail::JobState>();
-  std::shared_ptr<std::atomic<bool>> cancel = impl->supersede({state, &state->cancelled});
+  std::shared_ptr<std::atomic<bool>> cancel = impl->supersede(request.lane, {state, &state->cancelled});
   return impl->start<Frame>(
       [impl, request, cancel, on_frame](detail::JobState& job) {
         Frame preview = impl->render(request, Quality::preview, cancel, &job);

@@ -69,7 +69,8 @@ Session::Impl::~Impl() {
 Session::Session(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 Session::~Session() {
   std::lock_guard lock(impl_->render_mutex);
-  if (impl_->current_render) impl_->current_render->store(true);
+  for (auto& [lane, flag] : impl_->current_render)
+    if (flag) flag->store(true);
 }
 
 std::unique_ptr<Session> Session::open(Dataset data, const SessionOptions& options) {
@@ -156,11 +157,11 @@ void Session::set_document(tf::Editor editor) {
   impl_->notify(c);
 }
 
-void Session::apply(const std::string& json_patch, const std::string& label) {
+void Session::apply(const std::string& json_patch, const std::string& label, bool merge) {
   Change c{.kind = Change::Kind::edit, .label = label, .patch = json_patch};
   {
     std::unique_lock lock(impl_->document_mutex);
-    impl_->editor->apply(json_patch, label);  // throws and changes nothing when invalid
+    impl_->editor->apply(json_patch, label, merge);  // throws and changes nothing when invalid
     impl_->snapshot = std::make_shared<const tf::Document>(impl_->editor->document());
     c.revision = ++impl_->revision;
   }

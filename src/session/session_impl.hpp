@@ -93,12 +93,13 @@ struct Session::Impl {
                const std::shared_ptr<std::atomic<bool>>& cancel, detail::JobState* job);
   // Installs `next` (a fresh flag when null) as the current render's flag and sets the
   // previous one: the render it belonged to stops within one tile.
-  std::shared_ptr<std::atomic<bool>> supersede(std::shared_ptr<std::atomic<bool>> next = nullptr);
+  std::shared_ptr<std::atomic<bool>> supersede(std::uint64_t lane,
+                                               std::shared_ptr<std::atomic<bool>> next = nullptr);
   std::size_t step_of(const RenderRequest& request) const;
   std::mutex bake_mutex;
   tf::BakeCache bake_cache;
   std::mutex render_mutex;
-  std::shared_ptr<std::atomic<bool>> current_render;
+  std::map<std::uint64_t, std::shared_ptr<std::atomic<bool>>> current_render;  // by lane
 
   // --- linking (linking.cpp) ---
   std::vector<std::size_t> select(const render::Region& region, std::size_t step,

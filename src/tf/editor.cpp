@@ -58,10 +58,21 @@ json patch_value(const std::string& text, const std::string& field) {
 
 Editor::Editor(Document doc) : doc_(std::move(doc)) { validate(doc_); }
 
-void Editor::apply(const std::string& json_patch, const std::string& label) {
+void Editor::apply(const std::string& json_patch, const std::string& label, bool merge) {
   const json patch = patch_value(json_patch, "patch");
   const json before = detail::document_to_json(doc_);
   Document next = patched(before, patch, "patch");
+  if (merge && position_ > 0 && position_ == edits_.size() && edits_.back().label == label) {
+    // One undo step for a whole drag: the joined edit runs from the document before the
+    // last edit straight to the new one (a diff each way, so its size stays that of one).
+    const json start = detail::document_to_json(
+        patched(before, patch_value(edits_.back().inverse, "inverse"), "inverse"));
+    const json end = detail::document_to_json(next);
+    edits_.back().forward = dump(json::diff(start, end));
+    edits_.back().inverse = dump(json::diff(end, start));
+    doc_ = std::move(next);
+    return;
+  }
   const json inverse = json::diff(detail::document_to_json(next), before);
   edits_.resize(position_);  // the redo tail is dropped
   edits_.push_back({.label = label, .forward = dump(patch), .inverse = dump(inverse)});

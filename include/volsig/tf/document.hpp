@@ -40,7 +40,9 @@ class Editor {
   // Applies a JSON Patch (text) to the document. The result must validate; otherwise
   // volsig::Error (field: the JSON path of the problem) and nothing changes. Discards the
   // redo tail, as every editor does.
-  void apply(const std::string& json_patch, const std::string& label = {});
+  void apply(const std::string& json_patch, const std::string& label = {}, bool merge = false);
+  // merge: when the last edit has the same label and nothing was undone since, this edit
+  // joins it, so one undo step takes back a whole drag (the designer's pointer moves).
   bool can_undo() const { return position_ > 0; }
   bool can_redo() const { return position_ < edits_.size(); }
   bool undo();  // false when there is nothing to undo
