@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: MIT
-# The two set-up commands of README.md: `make run` and `make test`.
+# The two set-up commands of README.md: `make run` (the designer) and `make test`.
 BUILD      ?= build
 SAN_BUILD  ?= build-sanitize
 # Warnings are errors everywhere: one set of compiler flags for local builds and CI, so
@@ -10,7 +10,7 @@ CTEST_JOBS ?= 2
 # another folder (CI) reuses the objects of the last build.
 export CCACHE_BASEDIR ?= $(CURDIR)
 
-.PHONY: all deps configure build run test test-sanitize bench clean
+.PHONY: all deps configure build run demo test test-sanitize bench clean
 
 all: build
 
@@ -23,7 +23,13 @@ configure: deps
 build: configure
 	@cmake --build $(BUILD)
 
+# The designer on the built-in demo data; prints the URL to open (PORT=0: any free port).
+PORT ?= 8080
 run: build
+	@$(BUILD)/apps/volsig/volsig serve --port $(PORT)
+
+# The batch showcase: every stage on the demo data, pictures in out/demo.
+demo: build
 	@$(BUILD)/apps/volsig/volsig demo -o out/demo
 
 test: build

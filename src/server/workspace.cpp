@@ -41,18 +41,6 @@ std::string kind_of(const fs::path& p) {
   return "grid";
 }
 
-// The first bin edge where the cumulative count reaches `fraction` of the samples.
-double quantile_edge(const hist::Histogram& h, double fraction) {
-  const hist::Axis& a = h.axes[0];
-  const double target = fraction * static_cast<double>(h.samples);
-  double sum = 0;
-  for (int b = 0; b < a.bins; ++b) {
-    sum += static_cast<double>(h.counts[static_cast<std::size_t>(b)]);
-    if (sum >= target) return a.min + (a.max - a.min) * (b + 1) / a.bins;
-  }
-  return a.max;
-}
-
 }  // namespace
 
 tf::Document default_document(Session& session) {
@@ -70,20 +58,23 @@ tf::Document default_document(Session& session) {
   };
   tf::Document doc;
   doc.name = fs::path(session.dataset().source).filename().string();
-  auto [value, value_histogram] = space_over("value", {Quantity::value}, {256});
-  doc.spaces.push_back(value);
-  doc.spaces.push_back(space_over("value-gradmag", {Quantity::value, Quantity::gradmag}, {256, 128}).first);
-  doc.spaces.push_back(space_over("value-d2", {Quantity::value, Quantity::d2}, {256, 128}).first);
+  const tf::Space value = space_over("value", {Quantity::value}, {256}).first;
+  const tf::Space gradient = space_over("value-gradmag", {Quantity::value, Quantity::gradmag}, {256, 128}).first;
+  doc.spaces = {value, gradient, space_over("value-d2", {Quantity::value, Quantity::d2}, {256, 128}).first};
 
+  // The 1D curve starts transparent (a ramp would fog every volume whose bulk is bright,
+  // the outside of the demo sphere too); the boundary shows through Kniss's triangle
+  // over value × |∇f|, as `volsig tf new` places it.
   const tf::SpaceAxis& axis = value.axes[0];
   tf::Curve1D curve;
   tf::apply_preset(curve, "viridis", axis.min, axis.max);
-  double start = quantile_edge(value_histogram, 0.4);
-  if (!(start < axis.max)) start = axis.min + 0.4 * (axis.max - axis.min);
-  curve.opacity = {{axis.min, 0}, {start, 0}, {axis.max, 0.6f}};
+  curve.opacity = {{axis.min, 0}, {axis.max, 0}};
   doc.tfs.push_back({.id = "curve", .space = "value", .name = "1D curve", .body = curve});
-  doc.tfs.push_back({.id = "widgets", .space = "value-gradmag", .name = "value × |∇f| widgets",
-                     .body = tf::WidgetSet{}});
+  tf::TransferFunction widgets = tf::new_document(gradient).tfs.front();
+  widgets.id = "widgets";
+  widgets.space = gradient.id;
+  widgets.name = "value × |∇f| widgets";
+  doc.tfs.push_back(std::move(widgets));
   doc.tfs.push_back({.id = "widgets-d2", .space = "value-d2", .name = "value × f'' widgets",
                      .body = tf::WidgetSet{}});
   doc.ensembles.push_back({.id = "design", .space = "value-gradmag", .name = "design",
