@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Document operations (docs/SERVER.md "Document operations"): one-shot edits, and drags.
-// A drag sends its edits with one label; the first has "coalesce": false and the rest
-// "coalesce": true, so the server keeps the whole drag as one undo step. At most one edit
+// A drag sends its edits with one label; the first goes without "merge" and the rest with
+// "merge": true, so the server joins them into one undo step. At most one edit
 // of a drag is in flight: a newer one replaces the one waiting (each carries absolute
 // values, so skipping intermediate ones loses nothing).
 import { postJSON } from './api.js';
@@ -11,7 +11,6 @@ export class Edits {
   constructor(app) {
     this.app = app;
     this.drag = null;
-    this.coalesceTaken = true; // cleared if the server refuses the member
   }
 
   transport(op) {
@@ -71,17 +70,11 @@ export class Edits {
     d.pending = null;
     d.inflight = true;
     const op = { op: 'patch', patch, label: d.label };
-    if (this.coalesceTaken) op.coalesce = !d.first;
+    if (!d.first) op.merge = true;
     d.first = false;
     this.transport(op).then(
       () => clearError(d.where),
       (e) => {
-        if (e.field === 'coalesce' && this.coalesceTaken) {
-          // A server without coalescing: every move becomes its own undo step.
-          this.coalesceTaken = false;
-          if (!d.pending) d.pending = patch;
-          return;
-        }
         d.failed = true;
         d.pending = null;
         showError(d.where, d.label, e);

@@ -119,7 +119,7 @@ export class Jobs {
 
   trySend(msg) {
     try {
-      this.app.socket.send(msg);
+      this.app.socket.sendRaw(msg);
     } catch {
       // Not connected: nothing is running on the server for this tab any more.
     }

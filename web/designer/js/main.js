@@ -23,6 +23,7 @@ class App {
     this.datasets = [];
     this.datasetPath = '';
     this.info = null;
+    this.steps = null; // time steps of the dataset
     this.step = 0;
     this.tool = 'select';
     this.started = false;
@@ -57,7 +58,8 @@ class App {
   // A whole state (GET /api/state, POST /api/open): dataset, document, estimator, info.
   async applyState(state) {
     this.datasets = state.datasets || this.datasets;
-    this.datasetPath = state.dataset?.path || state.dataset?.file || (typeof state.dataset === 'string' ? state.dataset : this.datasetPath);
+    if (typeof state.dataset === 'string') this.datasetPath = state.dataset;
+    if (typeof state.steps === 'number') this.steps = state.steps;
     this.panels.fillDatasets(this.datasets, this.datasetPath);
     this.info = state.info ? this.panels.showInfo(state.info) : await this.panels.loadInfo();
     const isMesh = this.isMesh();
@@ -81,7 +83,7 @@ class App {
   }
 
   timeSteps() {
-    return Math.max(1, Number(this.info?.time_steps) || 1);
+    return Math.max(1, Number(this.steps ?? this.info?.time_steps) || 1);
   }
 
   // {document, revision, can_undo, can_redo, undo_label, redo_label} from HTTP or a push.

@@ -237,7 +237,7 @@ export class Panels {
       e.preventDefault();
       const body = {
         gradient: byId('est-gradient').value || null,
-        second: byId('est-second').value || null,
+        second: byId('est-second').value || undefined,
         neighbourhood: byId('est-neighbourhood').value,
         k: Number(byId('est-k').value),
         smooth: Number(byId('est-smooth').value),
@@ -275,9 +275,10 @@ export class Panels {
   fillMethodChoices(isMesh) {
     const fits = (e) => !e.applies_to || e.applies_to === 'all' || e.applies_to === (isMesh ? 'meshes' : 'grids');
     const grad = byId('est-gradient');
-    grad.replaceChildren(...this.entries('gradient').filter(fits).map((e) => option(e.name, e.name)));
+    // null asks for the dataset's default estimator (prewitt on grids, knn-wls on meshes).
+    grad.replaceChildren(option('', 'default'), ...this.entries('gradient').filter(fits).map((e) => option(e.name, e.name)));
     const second = byId('est-second');
-    second.replaceChildren(option('', 'none'), ...this.entries('second-derivative').filter(fits).map((e) => option(e.name, e.name)));
+    second.replaceChildren(...this.entries('second-derivative').filter(fits).map((e) => option(e.name, e.name)));
     const nb = byId('est-neighbourhood');
     nb.replaceChildren(...this.entries('neighbourhood').map((e) => option(e.name, e.name)));
     nb.disabled = !isMesh;
@@ -295,6 +296,8 @@ export class Panels {
       el.value = v === null ? '' : String(v);
     };
     set('est-gradient', est.gradient);
+    const auto = byId('est-gradient').options[0];
+    if (auto && auto.value === '') auto.textContent = est.gradient_used ? `default (${est.gradient_used})` : 'default';
     set('est-second', est.second);
     set('est-neighbourhood', est.neighbourhood);
     set('est-k', est.k);

@@ -230,9 +230,10 @@ export class RenderView {
     } else if (d.mode === 'zoom') {
       c.zoom = Math.min(50, Math.max(0.05, d.camera.zoom * Math.exp(-dy * ZOOM_PER_PIXEL)));
     } else {
-      // pan is in units of the view's half-height; dragging right moves the picture right.
+      // pan is in bounding-sphere radii, divided by the zoom on the server (x right, y up);
+      // dragging right moves the picture right, so the look-at point moves left.
       const half = Math.max(1, this.canvas.clientHeight / 2);
-      c.pan = [d.camera.pan[0] - dx / half / d.camera.zoom, d.camera.pan[1] + dy / half / d.camera.zoom];
+      c.pan = [d.camera.pan[0] - dx / half, d.camera.pan[1] + dy / half];
     }
     this.camera = c;
     this.request('preview');

@@ -91,6 +91,12 @@ export class Socket {
     return id;
   }
 
+  // Sends a message as it is, its id included (a `cancel` names the histogram's id).
+  sendRaw(message) {
+    if (!this.open) throw new ApiError('not connected to the server');
+    this.ws.send(JSON.stringify(message));
+  }
+
   // Sends a message answered by an ack (edits): resolves with the ack, rejects with the
   // server's error for it.
   call(message) {

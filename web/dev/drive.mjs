@@ -1,0 +1,90 @@
+// SPDX-License-Identifier: MIT
+// A hand tool for developing the designer page (not a test): opens it in Debian's headless
+// Chromium at 1280×800, drives a few gestures and saves screenshots to look at.
+//   node web/dev/drive.mjs URL_WITH_TOKEN OUT_DIR
+import { chromium } from '../../tests/browser/node_modules/playwright-core/index.mjs';
+
+const [url, out = '/tmp/page-shots'] = process.argv.slice(2);
+const browser = await chromium.launch({
+  executablePath: '/usr/bin/chromium',
+  args: ['--headless', '--no-sandbox', '--disable-gpu', '--no-first-run', '--disable-background-networking',
+    '--disable-component-update', '--disable-sync'],
+});
+const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+const log = [];
+page.on('console', (m) => log.push(`console.${m.type()}: ${m.text()}`));
+page.on('pageerror', (e) => log.push(`pageerror: ${e.message}`));
+page.on('requestfailed', (r) => log.push(`requestfailed: ${r.url()} ${r.failure()?.errorText}`));
+const shot = async (name) => page.screenshot({ path: `${out}/${name}.png` });
+const state = () => page.evaluate(() => ({
+  ready: window.volsigDesigner?.ready,
+  revision: window.volsigDesigner?.revision,
+  error: document.getElementById('error').textContent,
+  kind: document.getElementById('histogram-canvas').dataset.kind,
+  samples: document.getElementById('histogram-canvas').dataset.samples,
+  frames: document.getElementById('render-canvas').dataset.frames,
+  quality: document.getElementById('render-canvas').dataset.quality,
+  points: document.getElementById('curve-canvas').dataset.points,
+  undo: document.getElementById('undo').title,
+  status: document.getElementById('status').textContent,
+  ms: document.getElementById('frame-ms').textContent,
+}));
+
+try {
+  await page.goto(url);
+  await page.waitForFunction(() => window.volsigDesigner?.ready, null, { timeout: 30000 }).catch(() => log.push('not ready in 30 s'));
+  console.log('loaded', await state());
+  await shot('01-loaded');
+
+  // Draw a rectangle widget on the 2D histogram.
+  const h = await page.locator('#histogram-canvas').boundingBox();
+  await page.click('#tool-rectangle');
+  await page.mouse.move(h.x + h.width * 0.3, h.y + h.height * 0.3);
+  await page.mouse.down();
+  for (let i = 1; i <= 8; ++i) await page.mouse.move(h.x + h.width * (0.3 + 0.03 * i), h.y + h.height * (0.3 + 0.03 * i));
+  await page.mouse.up();
+  await page.waitForTimeout(1500);
+  console.log('after widget', await state());
+  await page.mouse.move(h.x + h.width * 0.5, h.y + h.height * 0.7);
+  await shot('02-widget');
+
+  // Add an opacity point on the curve and drag it.
+  const c = await page.locator('#curve-canvas').boundingBox();
+  await page.mouse.move(c.x + c.width * 0.5, c.y + 40);
+  await page.mouse.down();
+  for (let i = 1; i <= 6; ++i) await page.mouse.move(c.x + c.width * 0.5 + 4 * i, c.y + 40 - 2 * i);
+  await page.mouse.up();
+  await page.waitForTimeout(1500);
+  console.log('after curve', await state());
+  await shot('03-curve');
+
+  // Orbit the render view.
+  const r = await page.locator('#render-canvas').boundingBox();
+  await page.mouse.move(r.x + r.width / 2, r.y + r.height / 2);
+  await page.mouse.down();
+  for (let i = 1; i <= 10; ++i) await page.mouse.move(r.x + r.width / 2 + 8 * i, r.y + r.height / 2 + 3 * i);
+  await page.mouse.up();
+  await page.waitForTimeout(2500);
+  console.log('after orbit', await state());
+  await shot('04-orbit');
+
+  await page.keyboard.press('Control+z');
+  await page.waitForTimeout(1000);
+  console.log('after undo', await state());
+
+  await page.selectOption('#hist-kind', 'value');
+  await page.waitForTimeout(1500);
+  await shot('05-value');
+  await page.click('#presets');
+  await page.waitForTimeout(500);
+  await shot('06-presets');
+  await page.keyboard.press('Escape');
+  await page.click('#tab-estimator');
+  await shot('07-estimator');
+  await page.click('#tab-info');
+  await shot('08-info');
+  console.log('final', await state());
+} finally {
+  console.log(log.join('\n'));
+  await browser.close();
+}
