@@ -25,9 +25,10 @@ export class Edits {
 
   // One operation; errors are shown in `where` (a .msg id) and rethrown.
   async submit(op, where, context) {
+    this.app.render.markInput();
     try {
       const ack = await this.transport(op);
-      clearError(where);
+      clearError(where, true);
       return ack;
     } catch (e) {
       showError(where, context || op.label || op.op, e);
@@ -73,7 +74,7 @@ export class Edits {
     if (!d.first) op.merge = true;
     d.first = false;
     this.transport(op).then(
-      () => clearError(d.where),
+      () => clearError(d.where, true),
       (e) => {
         d.failed = true;
         d.pending = null;

@@ -21,10 +21,12 @@ export function showError(where, context, err) {
   console.warn(`[volsig] ${text}`);
 }
 
-export function clearError(where) {
+// A success of `where`: its message goes; so does the bar's when `where` put it there, or
+// when `userAction` is set (a later operation the user asked for succeeded).
+export function clearError(where, userAction = false) {
   const near = where && document.getElementById(where);
   if (near) near.textContent = '';
-  if (barOwner === where) {
+  if (barOwner === where || userAction) {
     document.getElementById('error').textContent = '';
     barOwner = null;
   }

@@ -172,10 +172,11 @@ export class HistogramView {
     ctx.fillStyle = BACKGROUND;
     ctx.fillRect(0, 0, w, h);
     const frame = this.frame();
-    if (!frame || !this.hist) {
+    if (!frame || !this.hist || this.hist.kind !== this.kind) {
+      // A new kind: nothing of the old one lines up with its axes.
       ctx.fillStyle = '#8a909c';
       ctx.font = '13px system-ui, sans-serif';
-      ctx.fillText('waiting for the histogram…', MARGIN.left + 8, MARGIN.top + 20);
+      ctx.fillText(`computing the ${this.kind} histogram…`, MARGIN.left + 8, MARGIN.top + 20);
       return;
     }
     const lut = COLORMAPS[this.mapSelect.value] || COLORMAPS.viridis;
@@ -374,7 +375,7 @@ export class HistogramView {
 
   onDoubleClick(e) {
     const p = this.pos(e);
-    if (this.is2D && this.widgets.hit(p)) return;
+    if (this.is2D && this.widgets.hit(p) >= 0) return;
     this.reset();
   }
 

@@ -43,6 +43,7 @@ class App {
   }
 
   async start() {
+    this.socket.connect();
     await this.panels.loadMethods();
     try {
       const state = await getJSON('/api/state');
@@ -52,7 +53,6 @@ class App {
       showError('hist-msg', 'loading the state', e);
     }
     this.panels.loadPresets();
-    this.socket.connect();
   }
 
   // A whole state (GET /api/state, POST /api/open): dataset, document, estimator, info.
@@ -137,9 +137,12 @@ class App {
       clearError('connection');
     });
     s.on('hello', async (msg) => {
+      const first = !this.helloSeen;
+      this.helloSeen = true;
+      if (!this.started) return; // start() asks for everything once the state is in
       // After a reconnect the document may have moved on: read it again, then redo the
       // requests that the drop lost.
-      if (this.started && (msg.revision !== this.revision || msg.dataset !== this.datasetPath)) {
+      if (msg.revision !== this.revision || msg.dataset !== this.datasetPath) {
         try {
           const state = await getJSON('/api/state');
           await this.applyState(state);
@@ -148,11 +151,10 @@ class App {
           showError('hist-msg', 'loading the state', e);
         }
       }
-      if (this.started) {
-        if (!this.hist.hist || this.jobs.busy() === false) this.hist.requestNow();
-        this.curve.invalidateHistogram();
-        this.render.request('progressive');
-      }
+      if (first) return;
+      this.hist.requestNow();
+      this.curve.invalidateHistogram();
+      this.render.request('progressive');
     });
     s.on('close', ({ code, wasOpen }) => {
       this.connection.textContent = 'disconnected: reconnecting…';
@@ -169,12 +171,24 @@ class App {
 
   onChange(msg) {
     this.applyDocumentState(msg);
+    // A large document (a sampled 2D TF) is left out of the push: read it once.
+    if (!msg.document && msg.kind !== 'dataset') this.fetchDocument(msg.revision);
     if (msg.kind === 'dataset') {
       getJSON('/api/state').then((state) => this.applyState(state), (e) => showError('hist-msg', 'loading the state', e));
       return;
     }
     if (msg.kind === 'estimator') this.estimatorChanged();
     this.render.request(this.edits.dragging || this.render.dragging ? 'preview' : 'progressive');
+  }
+
+  async fetchDocument(revision) {
+    try {
+      const state = await getJSON('/api/document');
+      clearError('hist-msg');
+      if (state.revision >= revision && state.revision >= this.revision) this.applyDocumentState(state);
+    } catch (e) {
+      showError('hist-msg', 'reading the document', e);
+    }
   }
 
   estimatorChanged() {

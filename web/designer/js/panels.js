@@ -36,7 +36,7 @@ export class Panels {
       const path = e.target.value;
       try {
         const state = await postJSON('/api/open', { path });
-        clearError('hist-msg');
+        clearError('hist-msg', true);
         app.applyState(state);
       } catch (err) {
         showError('hist-msg', `open ${path}`, err);
@@ -245,9 +245,10 @@ export class Panels {
       };
       const button = byId('est-apply');
       button.disabled = true;
+      this.app.render.markInput();
       try {
         const answer = await postJSON('/api/estimator', body);
-        clearError('est-msg');
+        clearError('est-msg', true);
         this.fillEstimator(answer.estimator);
         this.app.estimatorChanged();
       } catch (err) {

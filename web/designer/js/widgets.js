@@ -210,15 +210,16 @@ export class WidgetLayer {
       this.begin({ mode: e.altKey ? 'soft' : 'resize', handle, start, p, f }, 'resize widget');
       return true;
     }
+    // A drawing tool draws even over other widgets: the user chose it for that.
+    const tool = this.app.tool;
+    if (tool !== 'select') {
+      this.drag = { mode: 'draw', shape: tool, start, p, f, tfId: tf.id, added: false, preview: null };
+      return true;
+    }
     const i = this.hit(p);
     if (i >= 0) {
       this.select(i);
       this.begin({ mode: e.altKey ? 'soft' : 'move', start, p, f }, e.altKey ? 'widget softness' : 'move widget');
-      return true;
-    }
-    const tool = this.app.tool;
-    if (tool !== 'select') {
-      this.drag = { mode: 'draw', shape: tool, start, p, f, tfId: tf.id, added: false, preview: null };
       return true;
     }
     return false;
