@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // A hand tool for developing the designer page (not a test): opens it in Debian's headless
 // Chromium at 1280×800, drives a few gestures and saves screenshots to look at.
-//   node web/dev/drive.mjs URL_WITH_TOKEN OUT_DIR [basic|more]
+//   node web/dev/drive.mjs URL_WITH_TOKEN OUT_DIR [basic|more|files]
 import { chromium } from '../../tests/browser/node_modules/playwright-core/index.mjs';
 
 const [url, out = '/tmp/page-shots', scenario = 'basic'] = process.argv.slice(2);
@@ -143,12 +143,42 @@ async function more() {
   await shot('17-d2');
 }
 
+async function files() {
+  // Save and export are downloads; load replaces the document (one undoable edit).
+  const saved = page.waitForEvent('download');
+  await page.keyboard.press('Control+s');
+  const d1 = await saved;
+  const path = `${out}/saved.tf.json`;
+  await d1.saveAs(path);
+  console.log('saved', d1.suggestedFilename());
+  const exported = page.waitForEvent('download', { timeout: 3000 }).catch(() => null);
+  await page.click('#export');
+  const d2 = await exported;
+  console.log('exported', d2 ? d2.suggestedFilename() : `nothing: ${(await state()).error}`);
+  const fs = await import('node:fs');
+  const doc = JSON.parse(fs.readFileSync(path, 'utf8'));
+  doc.name = 'loaded by drive.mjs';
+  doc.output = 'curve';
+  fs.writeFileSync(`${out}/load.tf.json`, JSON.stringify(doc));
+  await page.setInputFiles('#load', `${out}/load.tf.json`);
+  await page.waitForTimeout(1500);
+  console.log('loaded file', await state(), await page.evaluate(() => [window.volsigDesigner.document.name, window.volsigDesigner.document.output]));
+  fs.writeFileSync(`${out}/bad.tf.json`, JSON.stringify({ ...doc, output: 'nope' }));
+  await page.setInputFiles('#load', `${out}/bad.tf.json`);
+  await page.waitForTimeout(1000);
+  console.log('bad file', await state());
+  await page.keyboard.press('Control+z');
+  await page.waitForTimeout(1000);
+  console.log('undone', await page.evaluate(() => window.volsigDesigner.document.output));
+  await shot('21-files');
+}
+
 try {
   await page.goto(url);
   await page.waitForFunction(() => window.volsigDesigner?.ready, null, { timeout: 30000 }).catch(() => log.push('not ready in 30 s'));
   console.log('loaded', await state());
   await shot('01-loaded');
-  await (scenario === 'more' ? more() : basic());
+  await ({ more, files, basic }[scenario] || basic)();
   console.log('final', await state());
 } finally {
   console.log(log.join('\n'));

@@ -7,6 +7,8 @@
 import { postJSON } from './api.js';
 import { showError, clearError } from './errors.js';
 
+const WS_EDIT_LIMIT = 900 * 1024; // bytes of JSON, under the server's 1 MiB message cap
+
 export class Edits {
   constructor(app) {
     this.app = app;
@@ -15,7 +17,10 @@ export class Edits {
 
   transport(op) {
     const { socket } = this.app;
-    if (socket.open) return socket.call({ type: 'edit', ...op });
+    // WebSocket messages are capped at 1 MiB (docs/SERVER.md "Sizes"); a large document
+    // (a loaded file with sampled TFs) goes over HTTP, which takes 8 MiB.
+    const small = op.op !== 'replace' || JSON.stringify(op).length < WS_EDIT_LIMIT;
+    if (socket.open && small) return socket.call({ type: 'edit', ...op });
     // Without the WebSocket the HTTP answer carries the document; no change push comes.
     return postJSON('/api/document', op).then((state) => {
       this.app.applyDocumentState(state, op.label || op.op);

@@ -125,7 +125,10 @@ export class HistogramView {
         if (kind !== this.kind) return;
         this.hist = { ...hist, kind };
         this.image = null;
-        if (auto && !this.userRange) this.view = this.rangeOf(hist);
+        if (auto && !this.userRange) {
+          this.view = this.rangeOf(hist);
+          this.app.histogramViewChanged();
+        }
         this.draw();
         this.app.histogramDrawn();
       },
