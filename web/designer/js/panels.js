@@ -282,8 +282,11 @@ export class Panels {
     second.replaceChildren(...this.entries('second-derivative').filter(fits).map((e) => option(e.name, e.name)));
     const nb = byId('est-neighbourhood');
     nb.replaceChildren(...this.entries('neighbourhood').map((e) => option(e.name, e.name)));
-    nb.disabled = !isMesh;
-    byId('est-k').disabled = !isMesh;
+    // k and the neighbourhood shape only mesh estimators; they stay editable (the server
+    // keeps them for a mesh opened later) and say so.
+    const note = isMesh ? '' : ' (used by mesh estimators only)';
+    nb.title = `neighbours of a mesh sample${note}`;
+    byId('est-k').title = `neighbours per sample${note}`;
   }
 
   fillEstimator(est) {
