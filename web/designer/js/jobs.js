@@ -15,11 +15,17 @@ export class Jobs {
     this.label = document.getElementById('job-label');
     this.cancelButton = document.getElementById('cancel');
     this.estimator = null; // the estimator's own progress, when the server reports it
+    // Ids we cancelled: the job may have ended meanwhile, and the server's "no histogram
+    // with this id" for the cancel is then expected, not an error to show.
+    this.cancelled = new Set();
     this.cancelButton.addEventListener('click', () => this.cancelAll());
     const { socket } = app;
     socket.on('binary:histogram', (parsed) => this.answer(parsed));
     socket.on('progress', (msg) => this.onProgress(msg));
-    socket.on('cancelled', (msg) => this.finish(msg.id, null, new Superseded('cancelled')));
+    socket.on('cancelled', (msg) => {
+      this.cancelled.delete(msg.id);
+      this.finish(msg.id, null, new Superseded('cancelled'));
+    });
     socket.on('close', () => {
       for (const [slot, job] of this.slots) {
         this.slots.delete(slot);
@@ -88,6 +94,7 @@ export class Jobs {
 
   // An `error` message for one of our ids; true when it was ours.
   fail(msg) {
+    if (this.cancelled.delete(msg.id)) return true;
     if (this.slotOf(msg.id) === null) return false;
     this.finish(msg.id, null, new ApiError(msg.error, msg.field));
     return true;
@@ -118,6 +125,10 @@ export class Jobs {
   }
 
   trySend(msg) {
+    if (msg.type === 'cancel') {
+      this.cancelled.add(msg.id);
+      if (this.cancelled.size > 256) this.cancelled.delete(this.cancelled.values().next().value);
+    }
     try {
       this.app.socket.sendRaw(msg);
     } catch {
