@@ -27,6 +27,8 @@ using tcp = net::ip::tcp;
 
 namespace {
 
+constexpr std::size_t kReadChunk = 64u << 10;
+
 Request to_request(const http::request<http::string_body>& req) {
   Request r;
   r.method = std::string(req.method_string());
@@ -83,13 +85,14 @@ json message_id(const json& j) {
 
 class WsSession : public Socket, public std::enable_shared_from_this<WsSession> {
  public:
-  WsSession(tcp::socket&& socket, Hub& hub, net::thread_pool& workers)
-      : ws_(std::move(socket)), hub_(hub), workers_(workers), edits_(workers.get_executor()),
+  WsSession(tcp::socket&& socket, Hub& hub, net::thread_pool& workers, net::thread_pool& editor)
+      : ws_(std::move(socket)), hub_(hub), workers_(workers), edits_(editor.get_executor()),
         lane_(hub.next_lane()) {}
 
   void run(http::request<http::string_body> req) {
     ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
-    ws_.read_message_max(kMaxMessageBytes);
+    // The 1 MiB limit is checked in on_read, which closes gracefully; this is a backstop.
+    ws_.read_message_max(4 * kMaxMessageBytes);
     ws_.async_accept(req, beast::bind_front_handler(&WsSession::on_accept, shared_from_this()));
   }
 
@@ -112,13 +115,21 @@ class WsSession : public Socket, public std::enable_shared_from_this<WsSession> 
   }
 
   void do_read() {
-    ws_.async_read(buffer_, beast::bind_front_handler(&WsSession::on_read, shared_from_this()));
+    ws_.async_read_some(buffer_, kReadChunk, beast::bind_front_handler(&WsSession::on_read, shared_from_this()));
   }
 
   void on_read(beast::error_code ec, std::size_t) {
-    // A message over read_message_max closes the socket with code 1009 (too big) inside
-    // Beast; any error ends this session.
-    if (ec) return;
+    if (ec) return;  // closed, or broken: this session ends
+    if (buffer_.size() > kMaxMessageBytes) {
+      // A graceful close with 1009 (too big): async_close reads and drops the rest of
+      // the message until the client's close frame, so the client sees the code rather
+      // than a reset connection (which Beast's own read_message_max limit would give).
+      buffer_.consume(buffer_.size());
+      ws_.async_close(websocket::close_reason(websocket::close_code::too_big, "message over 1 MiB"),
+                      [self = shared_from_this()](beast::error_code) {});
+      return;
+    }
+    if (!ws_.is_message_done()) return do_read();
     std::string text = beast::buffers_to_string(buffer_.data());
     buffer_.consume(buffer_.size());
     if (!ws_.got_text()) {
@@ -153,8 +164,9 @@ class WsSession : public Socket, public std::enable_shared_from_this<WsSession> 
     }
   }
 
-  // Edits run one after another on the worker pool (a strand): their order is the
-  // order they were sent in, and a slow operation does not stall this socket's reads.
+  // Edits run one after another (a strand) on the editing thread, apart from the render
+  // and histogram workers: their order is the order they were sent in, a busy renderer
+  // does not delay them, and they do not stall this socket's reads.
   void edit(const json& id, json m) {
     auto self = shared_from_this();
     net::post(edits_, [self, id, m = std::move(m)] {
@@ -184,25 +196,17 @@ class WsSession : public Socket, public std::enable_shared_from_this<WsSession> 
       if (seq != self->render_seq_.load()) return;
       self->send(frame_message(id, f, fmt, ms, bytes), true, true);
     };
-    if (spec.quality == "progressive") {
-      auto job = session->render_job(spec.request, deliver);
-      // The job's errors (not cancellations) reach the page: wait for it on the pool.
-      net::post(workers_, [self, id, job] {
-        try {
-          job->get();
-        } catch (const Cancelled&) {
-        } catch (const Error& e) {
-          self->error(id, e.detail().empty() ? e.what() : e.detail(), e.field());
-        } catch (const std::exception& e) {
-          self->error(id, std::string("render failed: ") + e.what(), "");
-        }
-      });
-      return;
-    }
+    // Progressive: the preview, then the full frame, one after the other on the pool; a
+    // newer request of this socket's lane cancels whichever of them is running.
+    const bool progressive = spec.quality == "progressive";
     const Quality q = spec.quality == "preview" ? Quality::preview : Quality::full;
-    net::post(workers_, [self, id, session, request = spec.request, q, deliver, seq] {
-      if (seq != self->render_seq_.load()) return;  // superseded before it started
+    net::post(workers_, [self, id, session, request = spec.request, q, progressive, deliver, seq] {
       try {
+        if (progressive) {
+          if (seq != self->render_seq_.load()) return;  // superseded before it started
+          deliver(session->render(request, Quality::preview));
+        }
+        if (seq != self->render_seq_.load()) return;
         deliver(session->render(request, q));
       } catch (const Cancelled&) {
       } catch (const Error& e) {
@@ -258,7 +262,9 @@ class WsSession : public Socket, public std::enable_shared_from_this<WsSession> 
   void cancel(const json& id) {
     std::lock_guard lock(jobs_mutex_);
     const auto it = histograms_.find(id.dump());
-    if (it == histograms_.end()) throw Error("", "id", "no histogram with this id is running");
+    // A cancel that crossed its histogram's answer is not an error: the answer says so.
+    if (it == histograms_.end())
+      return send_text(json{{"type", "cancelled"}, {"id", id}, {"running", false}}.dump());
     it->second->cancel();  // the poll sends "cancelled"
   }
 
@@ -306,8 +312,8 @@ class WsSession : public Socket, public std::enable_shared_from_this<WsSession> 
 
 class HttpSession : public std::enable_shared_from_this<HttpSession> {
  public:
-  HttpSession(tcp::socket&& socket, Hub& hub, net::thread_pool& workers)
-      : stream_(std::move(socket)), hub_(hub), workers_(workers) {}
+  HttpSession(tcp::socket&& socket, Hub& hub, net::thread_pool& workers, net::thread_pool& editor)
+      : stream_(std::move(socket)), hub_(hub), workers_(workers), editor_(editor) {}
 
   void run() {
     net::dispatch(stream_.get_executor(), beast::bind_front_handler(&HttpSession::do_read, shared_from_this()));
@@ -334,7 +340,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
     if (auto denied = hub_.check_access(r)) return reply(*denied, req.version(), false);
     if (websocket::is_upgrade(req)) {
       if (r.path != "/api/ws") return reply(error_response(404, "WebSockets are at /api/ws", "path"), req.version(), false);
-      std::make_shared<WsSession>(stream_.release_socket(), hub_, workers_)->run(std::move(req));
+      std::make_shared<WsSession>(stream_.release_socket(), hub_, workers_, editor_)->run(std::move(req));
       return;
     }
     const unsigned version = req.version();
@@ -372,12 +378,14 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   std::optional<http::request_parser<http::string_body>> parser_;
   Hub& hub_;
   net::thread_pool& workers_;
+  net::thread_pool& editor_;
 };
 
 class Listener : public std::enable_shared_from_this<Listener> {
  public:
-  Listener(net::io_context& ioc, tcp::acceptor& acceptor, Hub& hub, net::thread_pool& workers)
-      : ioc_(ioc), acceptor_(acceptor), hub_(hub), workers_(workers) {}
+  Listener(net::io_context& ioc, tcp::acceptor& acceptor, Hub& hub, net::thread_pool& workers,
+           net::thread_pool& editor)
+      : ioc_(ioc), acceptor_(acceptor), hub_(hub), workers_(workers), editor_(editor) {}
 
   void accept() {
     acceptor_.async_accept(net::make_strand(ioc_), beast::bind_front_handler(&Listener::on_accept, shared_from_this()));
@@ -386,7 +394,13 @@ class Listener : public std::enable_shared_from_this<Listener> {
  private:
   void on_accept(beast::error_code ec, tcp::socket socket) {
     if (ec == net::error::operation_aborted) return;  // stopped
-    if (!ec) std::make_shared<HttpSession>(std::move(socket), hub_, workers_)->run();
+    if (!ec) {
+      // Frames and acks are small writes back to back: without TCP_NODELAY, Nagle's
+      // algorithm holds each behind the client's delayed ACK (40 ms on Linux).
+      beast::error_code ignored;
+      socket.set_option(tcp::no_delay(true), ignored);
+      std::make_shared<HttpSession>(std::move(socket), hub_, workers_, editor_)->run();
+    }
     accept();
   }
 
@@ -394,12 +408,14 @@ class Listener : public std::enable_shared_from_this<Listener> {
   tcp::acceptor& acceptor_;
   Hub& hub_;
   net::thread_pool& workers_;
+  net::thread_pool& editor_;
 };
 
 }  // namespace
 
-void start_listener(net::io_context& ioc, tcp::acceptor& acceptor, Hub& hub, net::thread_pool& workers) {
-  std::make_shared<Listener>(ioc, acceptor, hub, workers)->accept();
+void start_listener(net::io_context& ioc, tcp::acceptor& acceptor, Hub& hub, net::thread_pool& workers,
+                    net::thread_pool& editor) {
+  std::make_shared<Listener>(ioc, acceptor, hub, workers, editor)->accept();
 }
 
 }  // namespace volsig::server::detail

@@ -11,8 +11,9 @@
 namespace volsig::server::detail {
 
 // Accepts connections on an endpoint and serves each (HTTP, upgraded to a WebSocket on
-// /api/ws).
+// /api/ws). `workers` run API requests, renders and histograms; `editor` runs the
+// WebSockets' document edits in order.
 void start_listener(boost::asio::io_context& ioc, boost::asio::ip::tcp::acceptor& acceptor, Hub& hub,
-                    boost::asio::thread_pool& workers);
+                    boost::asio::thread_pool& workers, boost::asio::thread_pool& editor);
 
 }  // namespace volsig::server::detail

@@ -72,6 +72,7 @@ struct Server::Impl {
   net::io_context ioc;
   tcp::acceptor acceptor{ioc};
   std::unique_ptr<net::thread_pool> workers;
+  std::unique_ptr<net::thread_pool> editor;  // one thread: document edits
   std::vector<std::thread> threads;
   std::uint16_t port = 0;
   bool stopped = false;
@@ -104,7 +105,8 @@ Server::Server(Options options) : impl_(std::make_unique<Impl>()) {
   s.workspace = std::make_unique<detail::Workspace>(s.options, [hub](const detail::json& m) { hub->broadcast(m); });
   s.hub->set_workspace(s.workspace.get());
   s.workers = std::make_unique<net::thread_pool>(static_cast<std::size_t>(std::max(1, s.options.worker_threads)));
-  detail::start_listener(s.ioc, s.acceptor, *s.hub, *s.workers);
+  s.editor = std::make_unique<net::thread_pool>(1);
+  detail::start_listener(s.ioc, s.acceptor, *s.hub, *s.workers, *s.editor);
 }
 
 Server::~Server() { stop(); }
@@ -139,6 +141,7 @@ void Server::stop() {
     if (t.joinable() && t.get_id() != std::this_thread::get_id()) t.join();
   // Work already posted finishes (its autosaves included) before the workspace goes.
   s.workers->join();
+  s.editor->join();
 }
 
 }  // namespace volsig::server

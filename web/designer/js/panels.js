@@ -47,12 +47,13 @@ export class Panels {
     byId('redo').addEventListener('click', () => app.redo());
     byId('save').addEventListener('click', () => this.save());
     byId('export').addEventListener('click', async () => {
-      const node = app.doc?.output || '';
+      // No node: the server exports the output when it is 1D, else the 1D curve (ParaView
+      // presets are 1D; docs/SERVER.md).
       try {
-        await download(`/api/export/paraview?node=${encodeURIComponent(node)}`, `${node || 'output'}.json`);
+        await download('/api/export/paraview', 'volsig.paraview.json');
         clearError('output-msg');
       } catch (err) {
-        showError('output-msg', `export ${node}`, err);
+        showError('output-msg', 'export', err);
       }
     });
     byId('load').addEventListener('change', async (e) => {
