@@ -171,8 +171,18 @@ class WsSession : public Socket, public std::enable_shared_from_this<WsSession> 
     auto self = shared_from_this();
     net::post(edits_, [self, id, m = std::move(m)] {
       try {
-        const json state = self->hub_.workspace().operate(m);
-        self->send_text(json{{"type", "ack"}, {"id", id}, {"revision", state["revision"]}}.dump());
+        const std::uint64_t revision = self->hub_.workspace().operate(m);
+        self->send_text(json{{"type", "ack"}, {"id", id}, {"revision", revision}}.dump());
+        // An edit may carry the render it wants to see (a drag): started here, it saves
+        // the page the round trip of the change push and its own render request.
+        if (const auto r = m.find("render"); r != m.end() && r->is_object()) {
+          const json render_id = r->contains("id") ? (*r)["id"] : id;
+          try {
+            self->render(render_id, *r);
+          } catch (const Error& e) {
+            self->error(render_id, e.detail().empty() ? e.what() : e.detail(), "render." + e.field());
+          }
+        }
       } catch (const Error& e) {
         self->error(id, e.detail().empty() ? e.what() : e.detail(), e.field());
       } catch (const std::exception& e) {

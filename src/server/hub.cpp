@@ -172,7 +172,10 @@ Response Hub::api(const Request& r) {
   if (route("POST", "/api/open")) return json_response(w.open(body()));
   if (route("GET", "/api/info")) return json_response(w.info());
   if (route("GET", "/api/document")) return json_response(w.document_state());
-  if (route("POST", "/api/document")) return json_response(w.operate(body()));
+  if (route("POST", "/api/document")) {
+    w.operate(body());
+    return json_response(w.document_state());
+  }
   if (route("GET", "/api/document/file")) {
     std::string name = fs::path(w.dataset()).filename().string();
     return download(w.document_file(), "application/json", name + ".tf.json");

@@ -177,8 +177,8 @@ void Workspace::open_dataset(const std::string& relative) {
   }
   Session* raw = session.get();
   session->subscribe([this, raw, relative](const Change& c) {
-    autosave(*raw, relative);
-    json message = change_message(*raw, c);
+    const std::string saved = autosave(*raw, relative);
+    json message = change_message(saved, raw->revision(), c);
     {
       std::lock_guard lock(mutex_);
       if (session_.get() != raw) return;  // a dataset no longer shown
@@ -189,19 +189,20 @@ void Workspace::open_dataset(const std::string& relative) {
   relative_ = relative;
 }
 
-void Workspace::autosave(Session& session, const std::string& relative) {
+std::string Workspace::autosave(Session& session, const std::string& relative) {
   // The session's state now (not the change's): whichever thread saves last writes the
   // newest document, and the rename makes each write all or nothing.
   std::lock_guard lock(save_mutex_);
   const fs::path path = document_path(relative);
   fs::create_directories(path.parent_path());
-  write_file_atomically(path, session.save_document());
+  std::string saved = session.save_document();
+  write_file_atomically(path, saved);
+  return saved;
 }
 
-json Workspace::change_message(const Session& session, const Change& c) const {
+json Workspace::change_message(const std::string& saved, std::uint64_t revision, const Change& c) const {
   static const char* kinds[] = {"edit", "undo", "redo", "replace", "estimator"};
-  json m = document_state();
-  (void)session;
+  json m = state_of(saved, revision);
   m["type"] = "change";
   m["kind"] = kinds[static_cast<int>(c.kind)];
   m["label"] = c.label;
@@ -210,14 +211,17 @@ json Workspace::change_message(const Session& session, const Change& c) const {
 
 json Workspace::document_state() const {
   const std::shared_ptr<Session> s = session();
-  const std::string saved = s->save_document();
+  return state_of(s->save_document(), s->revision());
+}
+
+json Workspace::state_of(const std::string& saved, std::uint64_t revision) const {
   json full = json::parse(saved);
   json history = full["history"];
   full.erase("history");
   const auto& edits = history["edits"];
   const std::size_t position = history["position"].get<std::size_t>();
   return json{{"document", std::move(full)},
-              {"revision", s->revision()},
+              {"revision", revision},
               {"can_undo", position > 0},
               {"can_redo", position < edits.size()},
               {"undo_label", position > 0 ? edits[position - 1].value("label", "") : ""},
@@ -293,7 +297,7 @@ void Workspace::replace_document(Session& session, const tf::Document& next, con
   session.apply(json::diff(before, after).dump(), label);
 }
 
-json Workspace::operate(const json& op) {
+std::uint64_t Workspace::operate(const json& op) {
   const std::shared_ptr<Session> s = session();
   const std::string kind = required_string(op, "", "op");
   if (kind == "patch") {
@@ -379,7 +383,7 @@ json Workspace::operate(const json& op) {
     throw Error("", "op", "unknown operation '" + kind +
                               "': expected patch, undo, redo, replace, preset, output or auto-boundary");
   }
-  return document_state();
+  return s->revision();
 }
 
 json Workspace::set_estimator(const json& body) {

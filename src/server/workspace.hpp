@@ -39,8 +39,8 @@ class Workspace {
   // that is not a dataset, or one that does not read.
   json open(const json& body);
   // One document operation (docs/SERVER.md); merge joins a drag's edits into one undo
-  // step. Returns document_state().
-  json operate(const json& op);
+  // step. Returns the revision after it.
+  std::uint64_t operate(const json& op);
   json set_estimator(const json& body);
 
   std::string export_paraview(const std::string& node) const;
@@ -53,8 +53,11 @@ class Workspace {
 
  private:
   void open_dataset(const std::string& relative);  // under mutex_
-  void autosave(Session& session, const std::string& relative);
-  json change_message(const Session& session, const Change& change) const;
+  // Writes the session's document with its history; returns that text.
+  std::string autosave(Session& session, const std::string& relative);
+  json change_message(const std::string& saved, std::uint64_t revision, const Change& change) const;
+  // document_state() of a saved document text.
+  json state_of(const std::string& saved, std::uint64_t revision) const;
   std::filesystem::path document_path(const std::string& relative) const;
   std::filesystem::path presets_dir() const;
   void replace_document(Session& session, const tf::Document& next, const std::string& label);

@@ -77,6 +77,7 @@ export class Edits {
     d.inflight = true;
     const op = { op: 'patch', patch, label: d.label };
     if (!d.first) op.merge = true;
+    if (this.app.socket.open) op.render = this.app.render.dragFrame();
     d.first = false;
     this.transport(op).then(
       () => clearError(d.where, true),

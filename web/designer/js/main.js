@@ -178,6 +178,9 @@ class App {
       return;
     }
     if (msg.kind === 'estimator') this.estimatorChanged();
+    // This tab's drag edits carry their own renders (Edits.pump): a request here would
+    // only supersede them.
+    if (this.edits.dragging && this.socket.open) return;
     this.render.request(this.edits.dragging || this.render.dragging ? 'preview' : 'progressive');
   }
 

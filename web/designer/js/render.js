@@ -107,6 +107,15 @@ export class RenderView {
     });
   }
 
+  // The render a drag's edit carries (docs/SERVER.md "WebSocket"): the server renders
+  // the edited document at once, without the round trip through the change push.
+  dragFrame() {
+    const id = this.app.socket.claimId();
+    this.latest = id;
+    this.sentAt.set(id, this.inputTime);
+    return { ...this.body('preview'), id };
+  }
+
   send(quality) {
     const body = this.body(quality);
     const at = this.inputTime;

@@ -83,6 +83,11 @@ export class Socket {
     this.emit(msg.type, msg);
   }
 
+  // An id for a message that travels inside another (a drag edit's render).
+  claimId() {
+    return this.nextId++;
+  }
+
   // Sends a message and returns its id.
   send(message) {
     const id = this.nextId++;
