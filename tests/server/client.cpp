@@ -36,6 +36,14 @@ void run_all(net::io_context& ioc) {
   ioc.run();
 }
 
+// Runs handlers until `done` holds. A WebSocket keeps a timer of its own armed (the idle
+// timeout), so its io_context never runs out of work: run() would not return.
+void run_until(net::io_context& ioc, const std::function<bool()>& done) {
+  ioc.restart();
+  while (!done())
+    if (ioc.run_one() == 0) break;
+}
+
 }  // namespace
 
 // --- HTTP -----------------------------------------------------------------------------
@@ -224,9 +232,12 @@ WsClient::WsClient(std::uint16_t port, const std::string& token, const Options& 
   set_up(ws, headers);
   const std::string target = options.token_in_query ? "/api/ws?token=" + token : "/api/ws";
   websocket::response_type res;
-  ws.async_handshake(res, "127.0.0.1:" + std::to_string(port), target,
-                     [&](beast::error_code e) { ec = e; });
-  run_all(impl_->ioc);
+  bool shaken = false;
+  ws.async_handshake(res, "127.0.0.1:" + std::to_string(port), target, [&](beast::error_code e) {
+    ec = e;
+    shaken = true;
+  });
+  run_until(impl_->ioc, [&] { return shaken; });
   if (ec)
     throw std::runtime_error("WebSocket handshake: " + ec.message() + " (HTTP " +
                              std::to_string(res.result_int()) + ")");
@@ -244,15 +255,23 @@ void WsClient::send_text(const std::string& text) {
   auto& ws = impl_->ws;
   ws.text(true);
   beast::error_code ec;
-  ws.async_write(net::buffer(text), [&](beast::error_code e, std::size_t) { ec = e; });
-  run_all(impl_->ioc);
+  bool written = false;
+  ws.async_write(net::buffer(text), [&](beast::error_code e, std::size_t) {
+    ec = e;
+    written = true;
+  });
+  run_until(impl_->ioc, [&] { return written; });
   if (ec) throw std::runtime_error("WebSocket write: " + ec.message());
 }
 
 WsMessage WsClient::read() {
   beast::error_code ec;
-  impl_->ws.async_read(impl_->buffer, [&](beast::error_code e, std::size_t) { ec = e; });
-  run_all(impl_->ioc);
+  bool got = false;
+  impl_->ws.async_read(impl_->buffer, [&](beast::error_code e, std::size_t) {
+    ec = e;
+    got = true;
+  });
+  run_until(impl_->ioc, [&] { return got; });
   return impl_->message(ec);
 }
 
@@ -277,10 +296,12 @@ bool WsClient::exchange(const std::vector<std::string>& messages,
   auto& ws = impl_->ws;
   ws.text(true);
   std::size_t next = 0;
-  bool stopped = false, done = false;
+  bool stopped = false, done = false, writing = false, reading = false;
   std::function<void()> write_next = [&] {
     if (next >= messages.size() || stopped) return;
+    writing = true;
     ws.async_write(net::buffer(messages[next]), [&](beast::error_code e, std::size_t) {
+      writing = false;
       if (e) {
         stopped = true;
         return;
@@ -290,7 +311,9 @@ bool WsClient::exchange(const std::vector<std::string>& messages,
     });
   };
   std::function<void()> read_next = [&] {
+    reading = true;
     ws.async_read(impl_->buffer, [&](beast::error_code e, std::size_t) {
+      reading = false;
       WsMessage m = impl_->message(e);
       if (m.closed) stopped = true;
       if (on_message(m)) {
@@ -302,7 +325,7 @@ bool WsClient::exchange(const std::vector<std::string>& messages,
   };
   write_next();
   read_next();
-  run_all(impl_->ioc);
+  run_until(impl_->ioc, [&] { return !reading && !writing; });
   return done;
 }
 
@@ -310,18 +333,22 @@ WsMessage WsClient::send_and_read(const std::string& text) {
   auto& ws = impl_->ws;
   ws.text(true);
   beast::error_code read_ec;
-  ws.async_write(net::buffer(text), [](beast::error_code, std::size_t) {});
-  ws.async_read(impl_->buffer, [&](beast::error_code e, std::size_t) { read_ec = e; });
-  run_all(impl_->ioc);
+  bool written = false, got = false;
+  ws.async_write(net::buffer(text), [&](beast::error_code, std::size_t) { written = true; });
+  ws.async_read(impl_->buffer, [&](beast::error_code e, std::size_t) {
+    read_ec = e;
+    got = true;
+  });
+  run_until(impl_->ioc, [&] { return got && written; });
   return impl_->message(read_ec);
 }
 
 void WsClient::close() {
   auto& ws = impl_->ws;
   if (!ws.is_open()) return;
-  beast::error_code ec;
-  ws.async_close(websocket::close_code::normal, [&](beast::error_code e) { ec = e; });
-  run_all(impl_->ioc);
+  bool closed = false;
+  ws.async_close(websocket::close_code::normal, [&](beast::error_code) { closed = true; });
+  run_until(impl_->ioc, [&] { return closed; });
 }
 
 int ws_handshake_status(std::uint16_t port, const std::string& target,
@@ -333,13 +360,17 @@ int ws_handshake_status(std::uint16_t port, const std::string& target,
   if (ec) return 0;
   set_up(ws, headers);
   websocket::response_type res;
-  ws.async_handshake(res, "127.0.0.1:" + std::to_string(port), target,
-                     [&](beast::error_code e) { ec = e; });
-  run_all(ioc);
+  bool shaken = false;
+  ws.async_handshake(res, "127.0.0.1:" + std::to_string(port), target, [&](beast::error_code e) {
+    ec = e;
+    shaken = true;
+  });
+  run_until(ioc, [&] { return shaken; });
   const int status = static_cast<int>(res.result_int());
   if (!ec) {
-    ws.async_close(websocket::close_code::normal, [](beast::error_code) {});
-    run_all(ioc);
+    bool closed = false;
+    ws.async_close(websocket::close_code::normal, [&](beast::error_code) { closed = true; });
+    run_until(ioc, [&] { return closed; });
   }
   return status;
 }
