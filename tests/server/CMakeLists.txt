@@ -11,6 +11,9 @@ volsig_add_test(test_server LIBS volsig_server volsig_synth volsig_io volsig_sta
   test_websocket.cpp
   test_autosave.cpp
 )
+# Beast is header-only: the client must see it configured exactly as src/server does, or
+# the two copies of its inline functions differ (an ODR violation that crashes).
+target_compile_definitions(test_server PRIVATE BOOST_BEAST_USE_STD_STRING_VIEW BOOST_ASIO_NO_DEPRECATED)
 # ServerApi.InfoIsVolsigInfo compares /api/info with `volsig info --json`.
 add_dependencies(test_server volsig_cli)
 

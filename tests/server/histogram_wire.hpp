@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 // The binary histogram of docs/SERVER.md ("Histogram request"), the same over HTTP and
-// WebSocket: uint32 n, n bytes of space-padded JSON header (n a multiple of 8), padding
-// to 8-byte alignment, then float64 counts, x fastest, all little-endian.
+// WebSocket: uint32 n, n bytes of space-padded JSON header (4 + n a multiple of 8), then
+// from byte 4 + n the float64 counts, x fastest, all little-endian.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -30,16 +30,13 @@ inline WireHistogram decode_histogram(const std::string& bytes) {
   }
   auto byte = [&](std::size_t i) { return static_cast<std::uint32_t>(static_cast<unsigned char>(bytes[i])); };
   const std::uint32_t n = byte(0) | byte(1) << 8 | byte(2) << 16 | byte(3) << 24;
-  EXPECT_EQ(n % 8, 0u) << "header length " << n;
-  if (4 + static_cast<std::size_t>(n) > bytes.size()) {
+  const std::size_t start = 4 + static_cast<std::size_t>(n);
+  EXPECT_EQ(start % 8, 0u) << "header length " << n << ": the counts are not 8-byte aligned";
+  if (start > bytes.size()) {
     ADD_FAILURE() << "header length " << n << " beyond " << bytes.size() << " bytes";
     return out;
   }
-  out.header = Json::parse(bytes.substr(4, n));
-  const std::size_t start = (4 + static_cast<std::size_t>(n) + 7) / 8 * 8;
-  EXPECT_EQ(start, 8 + static_cast<std::size_t>(n));
-  for (std::size_t i = 4 + n; i < start && i < bytes.size(); ++i)
-    EXPECT_EQ(bytes[i], ' ') << "padding byte " << i << " is not a space";
+  out.header = Json::parse(bytes.substr(4, n));  // the padding is JSON whitespace
   EXPECT_EQ((bytes.size() - start) % 8, 0u) << "counts are not whole float64s";
   out.counts.resize((bytes.size() - start) / 8);
   static_assert(sizeof(double) == 8);

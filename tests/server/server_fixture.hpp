@@ -100,8 +100,8 @@ class ServerTest : public ::testing::Test {
   std::unique_ptr<HttpClient> http_;
 };
 
-// A widget over value × |∇f| of the default document's `widgets` space, covering the
-// middle of the value range and the lower |∇f| half: the sphere's boundary arc.
+// A rectangle over value × |∇f| of the default document's `widgets` space, covering the
+// middle 70 % of the value range and the whole |∇f| axis: most of the sphere's boundary arc.
 inline Json middle_widget(const Json& document, double opacity = 0.9) {
   const Json* space = nullptr;
   for (const Json& s : document.at("spaces"))

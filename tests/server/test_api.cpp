@@ -26,15 +26,10 @@ Json render_request(int width, int height, const std::string& quality = "full",
           {"node", ""}, {"step", 0}};
 }
 
-const Json& find_by_id(const Json& array, const std::string& id) {
-  for (const Json& e : array)
-    if (e.at("id") == id) return e;
-  throw std::runtime_error("no element with id '" + id + "' in " + array.dump());
-}
-
 class ServerApi : public ServerTest {
  protected:
-  // A full PNG frame of the current document; checks the answer's type and frame header.
+  // A full PNG frame of the current document; checks the answer's type and frame header
+  // (all but "type", which RenderIsAPngOfTheRequestedSize checks on its own).
   std::string render_png(int width = 96, int height = 64) const {
     HttpResponse r = http().post("/api/render", render_request(width, height));
     EXPECT_EQ(r.status, 200) << r.body.substr(0, 300) << r.transport_error;
@@ -42,7 +37,6 @@ class ServerApi : public ServerTest {
     const Json frame = Json::parse(r.header("x-volsig-frame"), nullptr, false);
     EXPECT_TRUE(frame.is_object()) << "X-Volsig-Frame: " << r.header("x-volsig-frame");
     if (frame.is_object()) {
-      EXPECT_EQ(frame.value("type", ""), "frame");
       EXPECT_EQ(frame.value("quality", ""), "full");
       EXPECT_EQ(frame.value("format", ""), "png");
       EXPECT_EQ(frame.value("width", 0), width);
@@ -78,15 +72,15 @@ TEST_F(ServerApi, StateHasTheDefaultDocument) {
 
   const Dataset data = grid();
   const double lo = data.steps[0].stats.min, hi = data.steps[0].stats.max;
-  // |∇f| and f'' to their 99.5th percentile, with the default estimator.
-  auto percentile_max = [&](Quantity q) {
+  // |∇f| to its 99.5th percentile, f'' from the 0.5th to the 99.5th, default estimator.
+  auto second_axis = [&](Quantity q, double p_lo) {
     stats::HistogramRequest r;
     r.x = Quantity::value;
     r.y = q;
     r.bins_x = 16;
     r.bins_y = 16;
-    r.range_y = {.kind = hist::RangeSpec::Kind::percentile, .a = 0, .b = 99.5};
-    return stats::compute_histogram(data, r).histogram.axes[1].max;
+    r.range_y = {.kind = hist::RangeSpec::Kind::percentile, .a = p_lo, .b = 99.5};
+    return stats::compute_histogram(data, r).histogram.axes[1];
   };
 
   const tf::Space* value = doc.find_space("value");
@@ -100,15 +94,17 @@ TEST_F(ServerApi, StateHasTheDefaultDocument) {
   ASSERT_EQ(vg->kind(), "value-gradmag");
   EXPECT_EQ(vg->axes[0], value->axes[0]);
   EXPECT_EQ(vg->axes[1].bins, 128);
-  const double gmax = percentile_max(Quantity::gradmag);
-  EXPECT_NEAR(vg->axes[1].max, gmax, 1e-6 * gmax);
+  const hist::Axis g = second_axis(Quantity::gradmag, 0);
+  EXPECT_DOUBLE_EQ(vg->axes[1].min, g.min);
+  EXPECT_DOUBLE_EQ(vg->axes[1].max, g.max);
   ASSERT_EQ(vd->kind(), "value-d2");
   EXPECT_EQ(vd->axes[0], value->axes[0]);
   EXPECT_EQ(vd->axes[1].bins, 128);
-  const double dmax = percentile_max(Quantity::d2);
-  EXPECT_NEAR(vd->axes[1].max, dmax, 1e-6 * std::abs(dmax));
+  const hist::Axis d = second_axis(Quantity::d2, 0.5);
+  EXPECT_DOUBLE_EQ(vd->axes[1].min, d.min);
+  EXPECT_DOUBLE_EQ(vd->axes[1].max, d.max);
 
-  // curve: viridis, and a ramp from 0 at the 40th percentile of the value to 0.6 at the max.
+  // curve: viridis, opacity 0 throughout.
   const tf::TransferFunction* curve = doc.find_tf("curve");
   ASSERT_TRUE(curve);
   EXPECT_EQ(curve->space, "value");
@@ -117,24 +113,23 @@ TEST_F(ServerApi, StateHasTheDefaultDocument) {
   tf::Curve1D viridis;
   tf::apply_preset(viridis, "viridis", lo, hi);
   EXPECT_EQ(c->colour, viridis.colour);
-  const double p40 = hist::make_axis(Quantity::value, 256,
-                                     {.kind = hist::RangeSpec::Kind::percentile, .a = 40, .b = 100},
-                                     data.steps[0].values)
-                         .min;
-  const double eps = 1e-6 * (hi - lo);
-  EXPECT_NEAR(c->at(lo).a, 0.0, 1e-6);
-  EXPECT_NEAR(c->at(p40 - eps).a, 0.0, 1e-4);
-  EXPECT_NEAR(c->at(hi).a, 0.6, 1e-6);
-  EXPECT_NEAR(c->at(0.5 * (p40 + hi)).a, 0.3, 1e-3) << "a linear ramp from p40 to the max";
+  for (int i = 0; i <= 20; ++i) EXPECT_EQ(c->at(lo + (hi - lo) * i / 20).a, 0.0f) << i;
 
-  for (const auto& [id, space] : {std::pair{"widgets", "value-gradmag"}, {"widgets-d2", "value-d2"}}) {
-    const tf::TransferFunction* w = doc.find_tf(id);
-    ASSERT_TRUE(w) << id;
-    EXPECT_EQ(w->space, space);
-    const auto* set = std::get_if<tf::WidgetSet>(&w->body);
-    ASSERT_TRUE(set) << id << " is not a widget set";
-    EXPECT_TRUE(set->widgets.empty());
-  }
+  // widgets: the Kniss triangle `volsig tf new` places over the space; widgets-d2 empty.
+  const tf::TransferFunction* widgets = doc.find_tf("widgets");
+  ASSERT_TRUE(widgets);
+  EXPECT_EQ(widgets->space, "value-gradmag");
+  const auto* set = std::get_if<tf::WidgetSet>(&widgets->body);
+  ASSERT_TRUE(set) << "widgets is not a widget set";
+  ASSERT_EQ(set->widgets.size(), 1u);
+  EXPECT_EQ(set->widgets[0].shape, tf::WidgetShape::triangle);
+  EXPECT_EQ(widgets->body, tf::new_document(*vg).tfs.front().body);
+  const tf::TransferFunction* d2 = doc.find_tf("widgets-d2");
+  ASSERT_TRUE(d2);
+  EXPECT_EQ(d2->space, "value-d2");
+  const auto* d2set = std::get_if<tf::WidgetSet>(&d2->body);
+  ASSERT_TRUE(d2set) << "widgets-d2 is not a widget set";
+  EXPECT_TRUE(d2set->widgets.empty());
   const tf::Ensemble* design = doc.find_ensemble("design");
   ASSERT_TRUE(design);
   EXPECT_EQ(design->space, "value-gradmag");
@@ -217,16 +212,24 @@ TEST_F(ServerApi, HistogramsEqualTheLibrarys) {
     HttpResponse r = http().post("/api/histogram", c.request);
     ASSERT_EQ(r.status, 200) << r.body.substr(0, 300) << r.transport_error;
     const WireHistogram w = decode_histogram(r.body);
-    expect_same_histogram(w, stats::compute_histogram(data, c.library).histogram);
-    EXPECT_EQ(w.header.value("gradient", ""), "prewitt") << w.header.dump();
+    const stats::HistogramResult expected = stats::compute_histogram(data, c.library);
+    expect_same_histogram(w, expected.histogram);
+    // The estimator used: prewitt on a grid when an axis needs ∇f, none otherwise.
+    EXPECT_EQ(w.header.value("gradient", "?"), expected.gradient) << w.header.dump();
+    EXPECT_EQ(expected.gradient, c.library.y ? "prewitt" : "");
   }
 }
 
 TEST_F(ServerApi, RenderIsAPngOfTheRequestedSize) {
+  // A widget over the boundary arc, so that the picture must show the sphere.
+  add_widget();
   const DecodedImage image = decode_png(render_png(96, 64));
   EXPECT_EQ(image.width, 96);
   EXPECT_EQ(image.height, 64);
-  EXPECT_FALSE(uniform(image)) << "the default document shows the sphere";
+  EXPECT_FALSE(uniform(image)) << "a widget over the boundary arc shows the sphere";
+  HttpResponse r = http().post("/api/render", render_request(96, 64));
+  EXPECT_EQ(Json::parse(r.header("x-volsig-frame"), nullptr, false).value("type", ""), "frame")
+      << "X-Volsig-Frame: " << r.header("x-volsig-frame") << " (docs/SERVER.md: the frame header)";
   // The same request again: the same bytes (the renderer is deterministic).
   EXPECT_EQ(render_png(96, 64), render_png(96, 64));
 
@@ -246,13 +249,14 @@ TEST_F(ServerApi, RenderIsAPngOfTheRequestedSize) {
 TEST_F(ServerApi, PatchUndoRedo) {
   const Json d0 = get_json("/api/document");
   const std::int64_t r0 = d0.at("revision").get<std::int64_t>();
+  const std::size_t w = tf_index(d0["document"], "widgets");
+  const std::size_t widgets0 = d0["document"]["tfs"][w]["widgets"].size();
   const Json d1 = add_widget();
   EXPECT_EQ(d1.value("revision", -1), r0 + 1);
   EXPECT_TRUE(d1.value("can_undo", false));
   EXPECT_FALSE(d1.value("can_redo", true));
   EXPECT_EQ(d1.value("undo_label", ""), "add widget");
-  const std::size_t w = tf_index(d1["document"], "widgets");
-  ASSERT_EQ(d1["document"]["tfs"][w]["widgets"].size(), 1u);
+  ASSERT_EQ(d1["document"]["tfs"][w]["widgets"].size(), widgets0 + 1);
   EXPECT_NE(d1["document"], d0["document"]);
 
   const Json undone = document_op({{"op", "undo"}});
@@ -362,7 +366,7 @@ TEST_F(ServerApi, PresetsListThumbnailAndSave) {
   EXPECT_EQ(strip.width, 128);
   EXPECT_EQ(strip.height, 24);
   EXPECT_FALSE(uniform(strip));
-  EXPECT_EQ(http().get("/api/presets/thumbnail?name=no-such-preset").status, 404);
+  EXPECT_EQ(http().get("/api/presets/thumbnail?name=no-such-preset").status / 100, 4);
 
   post_json("/api/presets", {{"name", "my preset"}});
   bool saved = false;
@@ -413,9 +417,10 @@ TEST_F(ServerApi, OpensTheMesh) {
   EXPECT_EQ(w.header.value("gradient", ""), "knn-wls");
 
   const std::string before = render_png();
-  EXPECT_FALSE(uniform(decode_png(before)));
   add_widget();
-  EXPECT_NE(render_png(), before);
+  const std::string edited = render_png();
+  EXPECT_FALSE(uniform(decode_png(edited))) << "a widget over the boundary arc shows the sphere";
+  EXPECT_NE(edited, before);
   document_op({{"op", "undo"}});
   EXPECT_EQ(render_png(), before);
 

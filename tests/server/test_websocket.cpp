@@ -25,7 +25,7 @@ Json render_message(std::int64_t id, int width, int height, const std::string& q
           {"node", ""}, {"step", 0}};
 }
 
-// A binary frame message: the header as a histogram's, the image bytes where counts are.
+// A binary frame message: the header as a histogram's, the image bytes from byte 4 + n.
 struct WireFrame {
   Json header;
   std::string image;
@@ -35,9 +35,9 @@ WireFrame decode_frame(const std::string& bytes) {
   if (bytes.size() < 8) return f;
   auto byte = [&](std::size_t i) { return static_cast<std::uint32_t>(static_cast<unsigned char>(bytes[i])); };
   const std::uint32_t n = byte(0) | byte(1) << 8 | byte(2) << 16 | byte(3) << 24;
-  EXPECT_EQ(n % 8, 0u);
+  EXPECT_EQ((4 + n) % 8, 0u);
   f.header = Json::parse(bytes.substr(4, n));
-  f.image = bytes.substr((4 + static_cast<std::size_t>(n) + 7) / 8 * 8);
+  f.image = bytes.substr(4 + static_cast<std::size_t>(n));
   return f;
 }
 
