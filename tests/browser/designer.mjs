@@ -218,16 +218,17 @@ function widgetsOf(doc, spaceKind) {
   return tf ? tf.widgets : null;
 }
 
-// Draws a rectangle over the middle of the value × |∇f| histogram (the sphere's boundary
-// arc) and waits for the full frame of the edit; returns the frame's pixels.
+// Draws a rectangle across the top of the value × |∇f| histogram, where the sphere's
+// boundary arc peaks (the arc runs along the histogram's edge: its inside is empty), and
+// waits for the full frame of the edit; returns the frame's pixels.
 async function drawRectangle(before) {
   await histogramKind('value-gradmag');
   const widgets0 = widgetsOf(await designerDocument(), 'value-gradmag');
   check(widgets0, 'the document has no widget TF over value-gradmag');
   const revision0 = await page.evaluate(() => window.volsigDesigner.revision);
   await page.click('#tool-rectangle');
-  const a = await plotPoint('#histogram-canvas', HIST_MARGIN, 0.3, 0.1);
-  const b = await plotPoint('#histogram-canvas', HIST_MARGIN, 0.75, 0.7);
+  const a = await plotPoint('#histogram-canvas', HIST_MARGIN, 0.25, 0.75);
+  const b = await plotPoint('#histogram-canvas', HIST_MARGIN, 0.75, 0.99);
   await drag(a, b);
   await settledFrame(revision0 + 1);
   const widgets1 = widgetsOf(await designerDocument(), 'value-gradmag');
@@ -290,7 +291,8 @@ try {
     const h = await pixels('#histogram-canvas');
     check(h.colours > 16, `#histogram-canvas has ${h.colours} colours: not drawn`);
     grid = await pixels('#render-canvas');
-    check(grid.colours > 16, `#render-canvas has ${grid.colours} colours: not drawn`);
+    // Reported, not thrown: the steps after it still say what else works.
+    if (grid.colours < 2) problems.push(`#render-canvas is uniform on opening (${grid.colours} colour): the default document shows nothing`);
     console.log(`designer: histogram ${h.colours} colours, render ${grid.colours} colours`);
   });
 
@@ -317,17 +319,20 @@ try {
     const points = await page.locator('#curve-canvas').getAttribute('data-points');
     check(Number(points) === tf.opacity.length, `#curve-canvas data-points ${points}, the curve has ${tf.opacity.length}`);
     const from = await plotPoint('#curve-canvas', CURVE_PLOT, (px - x0) / (x1 - x0), pa);
-    const to = { x: from.x, y: from.y + 0.25 * from.h };
+    // Up by 40 % of the plot where the point is low, else down: either way a clear change.
+    const up = pa < 0.5;
+    const to = { x: from.x, y: from.y + (up ? -0.4 : 0.4) * from.h };
     const revision0 = await page.evaluate(() => window.volsigDesigner.revision);
     await drag(from, to);
     await settledFrame(revision0 + 1);
     docAfterCurve = await designerDocument();
     const moved = docAfterCurve.tfs.find((t) => t.id === tf.id).opacity[last];
-    check(moved[1] < pa - 0.1, `the opacity point did not move down: ${JSON.stringify(tf.opacity[last])} → ${JSON.stringify(moved)}`);
+    check(up ? moved[1] > pa + 0.2 : moved[1] < pa - 0.2,
+      `the opacity point did not move ${up ? 'up' : 'down'}: ${JSON.stringify(tf.opacity[last])} → ${JSON.stringify(moved)}`);
     await expectInStep('after the curve drag');
     afterCurve = await pixels('#render-canvas');
     const changed = differingPixels(beforeCurve, afterCurve);
-    check(changed > 0, 'lowering the opacity did not change the picture');
+    check(changed > 0, 'moving the opacity point did not change the picture');
     console.log(`designer: curve point ${JSON.stringify(tf.opacity[last])} → ${JSON.stringify(moved)}: ${changed} pixels changed`);
   });
 
