@@ -202,6 +202,8 @@ class Session {
   bool redo();
   bool can_undo() const;
   bool can_redo() const;
+  std::string undo_label() const;  // the label of the edit undo() takes back ("" if none)
+  std::string redo_label() const;
   std::string save_document() const;  // the document with its history (tf::Editor::save)
   // Subscribers are called after each change, outside the session's locks, on the thread
   // that made the change. Returns an id for unsubscribe().

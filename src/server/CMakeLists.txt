@@ -12,6 +12,13 @@ add_custom_command(OUTPUT ${VOLSIG_PAGE_CPP}
   DEPENDS ${VOLSIG_PAGE_FILES} ${PROJECT_SOURCE_DIR}/cmake/embed_files.cmake
   COMMENT "Embedding the designer's page")
 
+# Beast is header-only: every target that includes it must see it configured the same
+# way (two differently configured copies of its inline functions in one binary are an ODR
+# violation that crashes), so the configuration is one INTERFACE target.
+add_library(volsig_beast INTERFACE)
+target_include_directories(volsig_beast SYSTEM INTERFACE ${Boost_INCLUDE_DIRS})
+target_compile_definitions(volsig_beast INTERFACE BOOST_BEAST_USE_STD_STRING_VIEW BOOST_ASIO_NO_DEPRECATED)
+
 add_library(volsig_server STATIC
   server.cpp
   connection.cpp
@@ -22,8 +29,5 @@ add_library(volsig_server STATIC
   ${VOLSIG_PAGE_CPP}
 )
 target_include_directories(volsig_server PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_include_directories(volsig_server SYSTEM PRIVATE ${Boost_INCLUDE_DIRS})
-# Beast's own headers only: no Boost library is linked.
-target_compile_definitions(volsig_server PRIVATE BOOST_BEAST_USE_STD_STRING_VIEW BOOST_ASIO_NO_DEPRECATED)
 target_link_libraries(volsig_server PUBLIC volsig_session volsig_registry volsig_synth volsig_io
-  PRIVATE nlohmann_json::nlohmann_json PkgConfig::TURBOJPEG volsig_picture Threads::Threads volsig_warnings)
+  PRIVATE volsig_beast nlohmann_json::nlohmann_json PkgConfig::TURBOJPEG volsig_picture Threads::Threads volsig_warnings)

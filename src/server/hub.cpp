@@ -202,7 +202,7 @@ Response Hub::api(const Request& r) {
     const std::vector<std::uint8_t> bytes = encode_frame(f, format);
     Response out{.content_type = format == "png" ? "image/png" : "image/jpeg",
                  .body = std::string(bytes.begin(), bytes.end())};
-    out.headers.push_back({"X-Volsig-Frame", json{{"quality", spec.quality}, {"format", format},
+    out.headers.push_back({"X-Volsig-Frame", json{{"type", "frame"}, {"quality", spec.quality}, {"format", format},
                                                   {"width", f.image.width}, {"height", f.image.height},
                                                   {"revision", f.revision}, {"step", f.step}, {"ms", ms},
                                                   {"samples", f.stats.samples}}.dump()});

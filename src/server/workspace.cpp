@@ -181,8 +181,8 @@ void Workspace::open_dataset(const std::string& relative) {
   }
   Session* raw = session.get();
   session->subscribe([this, raw, relative](const Change& c) {
-    const std::string saved = autosave(*raw, relative);
-    json message = change_message(saved, raw->revision(), c);
+    autosave(*raw, relative);
+    json message = change_message(*raw, c);
     {
       std::lock_guard lock(mutex_);
       if (session_.get() != raw) return;  // a dataset no longer shown
@@ -193,43 +193,36 @@ void Workspace::open_dataset(const std::string& relative) {
   relative_ = relative;
 }
 
-std::string Workspace::autosave(Session& session, const std::string& relative) {
+void Workspace::autosave(Session& session, const std::string& relative) {
   // The session's state now (not the change's): whichever thread saves last writes the
   // newest document, and the rename makes each write all or nothing.
   std::lock_guard lock(save_mutex_);
   const fs::path path = document_path(relative);
   fs::create_directories(path.parent_path());
-  std::string saved = session.save_document();
-  write_file_atomically(path, saved);
-  return saved;
+  write_file_atomically(path, session.save_document());
 }
 
-json Workspace::change_message(const std::string& saved, std::uint64_t revision, const Change& c) const {
+json Workspace::change_message(const Session& session, const Change& c) const {
   static const char* kinds[] = {"edit", "undo", "redo", "replace", "estimator"};
-  json m = state_of(saved, revision);
+  json m = state_of(session);
   m["type"] = "change";
   m["kind"] = kinds[static_cast<int>(c.kind)];
   m["label"] = c.label;
   return m;
 }
 
-json Workspace::document_state() const {
-  const std::shared_ptr<Session> s = session();
-  return state_of(s->save_document(), s->revision());
-}
+json Workspace::document_state() const { return state_of(*session()); }
 
-json Workspace::state_of(const std::string& saved, std::uint64_t revision) const {
-  json full = json::parse(saved);
-  json history = full["history"];
-  full.erase("history");
-  const auto& edits = history["edits"];
-  const std::size_t position = history["position"].get<std::size_t>();
-  return json{{"document", std::move(full)},
+json Workspace::state_of(const Session& s) const {
+  // From the snapshot and the editor's own flags, not from save_document(): the history
+  // can be thousands of edits long, and this runs after every one.
+  const std::uint64_t revision = s.revision();
+  return json{{"document", json::parse(tf::serialise_document(*s.document()))},
               {"revision", revision},
-              {"can_undo", position > 0},
-              {"can_redo", position < edits.size()},
-              {"undo_label", position > 0 ? edits[position - 1].value("label", "") : ""},
-              {"redo_label", position < edits.size() ? edits[position].value("label", "") : ""},
+              {"can_undo", s.can_undo()},
+              {"can_redo", s.can_redo()},
+              {"undo_label", s.undo_label()},
+              {"redo_label", s.redo_label()},
               {"dataset", dataset()}};
 }
 
@@ -254,7 +247,13 @@ json Workspace::datasets() const {
     }
     if (it.depth() >= 3) it.disable_recursion_pending();
     if (!it->is_regular_file(ec) || !readable_extension(p)) continue;
-    add(p.lexically_relative(root_).generic_string());
+    const std::string rel = p.lexically_relative(root_).generic_string();
+    try {
+      resolve(rel, "path");  // a symbolic link that leads out is not offered
+    } catch (const Error&) {
+      continue;
+    }
+    add(rel);
   }
   return list;
 }

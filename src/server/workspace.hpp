@@ -53,11 +53,10 @@ class Workspace {
 
  private:
   void open_dataset(const std::string& relative);  // under mutex_
-  // Writes the session's document with its history; returns that text.
-  std::string autosave(Session& session, const std::string& relative);
-  json change_message(const std::string& saved, std::uint64_t revision, const Change& change) const;
-  // document_state() of a saved document text.
-  json state_of(const std::string& saved, std::uint64_t revision) const;
+  // Writes the session's document with its history.
+  void autosave(Session& session, const std::string& relative);
+  json change_message(const Session& session, const Change& change) const;
+  json state_of(const Session& session) const;  // document_state() of a session
   std::filesystem::path document_path(const std::string& relative) const;
   std::filesystem::path presets_dir() const;
   void replace_document(Session& session, const tf::Document& next, const std::string& label);

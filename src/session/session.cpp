@@ -199,6 +199,17 @@ bool Session::can_redo() const {
   return impl_->editor->can_redo();
 }
 
+std::string Session::undo_label() const {
+  std::shared_lock lock(impl_->document_mutex);
+  const tf::Editor& e = *impl_->editor;
+  return e.can_undo() ? e.edits()[e.position() - 1].label : std::string();
+}
+std::string Session::redo_label() const {
+  std::shared_lock lock(impl_->document_mutex);
+  const tf::Editor& e = *impl_->editor;
+  return e.can_redo() ? e.edits()[e.position()].label : std::string();
+}
+
 std::string Session::save_document() const {
   std::shared_lock lock(impl_->document_mutex);
   return impl_->editor->save();

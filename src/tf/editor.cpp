@@ -97,14 +97,22 @@ bool Editor::redo() {
 }
 
 std::string Editor::save() const {
-  json j = detail::document_to_json(doc_);
-  json edits = json::array();
-  for (const auto& e : edits_)
-    edits.push_back(json{{"label", e.label},
-                         {"forward", patch_value(e.forward, "forward")},
-                         {"inverse", patch_value(e.inverse, "inverse")}});
-  j["history"] = json{{"edits", std::move(edits)}, {"position", position_}};
-  return detail::pretty(j);
+  // The history's patches are written as they are stored (compact JSON text, made by
+  // dump() above): parsing each one back on every save would make the designer's
+  // autosave, which runs after every edit, quadratic in the length of a session.
+  std::string out = detail::pretty(detail::document_to_json(doc_));
+  const std::size_t close = out.rfind('}');
+  out.erase(close);
+  while (!out.empty() && (out.back() == '\n' || out.back() == ' ')) out.pop_back();
+  out += ",\n  \"history\": {\"edits\": [";
+  for (std::size_t i = 0; i < edits_.size(); ++i) {
+    const Edit& e = edits_[i];
+    out += i == 0 ? "\n    " : ",\n    ";
+    out += "{\"label\": " + dump(json(e.label)) + ", \"forward\": " + e.forward + ", \"inverse\": " + e.inverse + "}";
+  }
+  out += edits_.empty() ? "], " : "\n  ], ";
+  out += "\"position\": " + std::to_string(position_) + "}\n}\n";
+  return out;
 }
 
 namespace {

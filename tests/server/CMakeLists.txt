@@ -1,9 +1,8 @@
 # SPDX-License-Identifier: MIT
 # The designer's server (docs/SERVER.md), in-process on a free port, through a small
 # Boost.Beast client of the tests' own (client.hpp).
-find_package(Boost 1.74 REQUIRED)
 volsig_add_test(test_server LIBS volsig_server volsig_synth volsig_io volsig_stats volsig_tf
-  volsig_registry Boost::headers PNG::PNG nlohmann_json::nlohmann_json Threads::Threads SOURCES
+  volsig_registry volsig_beast PNG::PNG nlohmann_json::nlohmann_json Threads::Threads SOURCES
   client.cpp
   png_decode.cpp
   test_access.cpp
@@ -11,9 +10,7 @@ volsig_add_test(test_server LIBS volsig_server volsig_synth volsig_io volsig_sta
   test_websocket.cpp
   test_autosave.cpp
 )
-# Beast is header-only: the client must see it configured exactly as src/server does, or
-# the two copies of its inline functions differ (an ODR violation that crashes).
-target_compile_definitions(test_server PRIVATE BOOST_BEAST_USE_STD_STRING_VIEW BOOST_ASIO_NO_DEPRECATED)
+# volsig_beast: the client sees Beast configured exactly as src/server does.
 # ServerApi.InfoIsVolsigInfo compares /api/info with `volsig info --json`.
 add_dependencies(test_server volsig_cli)
 

@@ -115,7 +115,7 @@ TEST_F(ServerApi, StateHasTheDefaultDocument) {
   EXPECT_EQ(c->colour, viridis.colour);
   for (int i = 0; i <= 20; ++i) EXPECT_EQ(c->at(lo + (hi - lo) * i / 20).a, 0.0f) << i;
 
-  // widgets: the Kniss triangle `volsig tf new` places over the space; widgets-d2 empty.
+  // widgets: a Kniss triangle; widgets-d2 empty.
   const tf::TransferFunction* widgets = doc.find_tf("widgets");
   ASSERT_TRUE(widgets);
   EXPECT_EQ(widgets->space, "value-gradmag");
@@ -123,7 +123,13 @@ TEST_F(ServerApi, StateHasTheDefaultDocument) {
   ASSERT_TRUE(set) << "widgets is not a widget set";
   ASSERT_EQ(set->widgets.size(), 1u);
   EXPECT_EQ(set->widgets[0].shape, tf::WidgetShape::triangle);
-  EXPECT_EQ(widgets->body, tf::new_document(*vg).tfs.front().body);
+  // As `tf new` places it, but up to the top of the |∇f| axis, so that it meets the
+  // boundary's arc where it peaks (mid-value): the default document shows the boundary.
+  tf::WidgetSet expected = std::get<tf::WidgetSet>(tf::new_document(*vg).tfs.front().body);
+  expected.widgets[0].half[1] = vg->axes[1].max;
+  EXPECT_EQ(*set, expected);
+  const double apex[2] = {0.5 * (vg->axes[0].min + vg->axes[0].max), 0.9 * vg->axes[1].max};
+  EXPECT_GT(set->widgets[0].at(apex, 2).a, 0.0f) << "the triangle misses the arc's top";
   const tf::TransferFunction* d2 = doc.find_tf("widgets-d2");
   ASSERT_TRUE(d2);
   EXPECT_EQ(d2->space, "value-d2");
@@ -218,6 +224,11 @@ TEST_F(ServerApi, HistogramsEqualTheLibrarys) {
     EXPECT_EQ(w.header.value("gradient", "?"), expected.gradient) << w.header.dump();
     EXPECT_EQ(expected.gradient, c.library.y ? "prewitt" : "");
   }
+}
+
+TEST_F(ServerApi, DefaultDocumentShowsTheBoundary) {
+  // A new user's first picture: the default triangle meets the sphere's boundary arc.
+  EXPECT_FALSE(uniform(decode_png(render_png(96, 64)))) << "the default document renders nothing";
 }
 
 TEST_F(ServerApi, RenderIsAPngOfTheRequestedSize) {
