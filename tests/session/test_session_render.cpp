@@ -58,6 +58,29 @@ TEST(SessionRender, ANewerRenderCancelsAnOlderOneMidWay) {
   EXPECT_EQ(fresh->render(small_view()).image.pixels, small.image.pixels);
 }
 
+TEST(SessionRender, RendersOfOtherLanesAreNotCancelled) {
+  // Two designer tabs: one's new render must not cancel the other's.
+  const Dataset data = test::small_sphere_grid(48);
+  auto session = Session::open(data);
+  session->set_document(test::step_document(0.3, 0.02f));
+  session->render(small_view(8));
+  RenderRequest big = small_view(320);
+  big.step_length = 0.03;  // long enough to be still running when the others come
+  big.lane = 1;
+  auto job = session->render_job(big);
+  for (int i = 0; i < 2000 && job->progress().stage != "rendering"; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  RenderRequest other = small_view(16);
+  other.lane = 2;
+  session->render(other);
+  other.lane = RenderRequest::kOwnLane;
+  session->render(other);
+  EXPECT_NO_THROW(job->get());  // lanes 2 and kOwnLane leave lane 1 alone
+  auto second = session->render_job(big);
+  session->render(small_view(8));  // lane 0 (the default) leaves lane 1 alone too
+  EXPECT_NO_THROW(second->get());
+}
+
 TEST(SessionRender, ACancelledJobStopsAndAnEarlierOneIsNotWaitedFor) {
   auto session = Session::open(test::small_sphere_grid(32));
   session->set_document(test::step_document(0.3, 0.05f));

@@ -284,6 +284,35 @@ TEST(Editor, ApplyAfterUndoDropsTheRedoTail) {
   EXPECT_EQ(ed.document().ensembles[0].members[0].weight, 0.9);
 }
 
+TEST(Editor, MergedEditsAreOneUndoStep) {
+  // A drag: the first edit plain, the rest merged with the same label.
+  Editor ed(test::small_document());
+  ed.apply(patch::set_weight(ed.document(), "e", 0, 0.7), "before");
+  const Document start = ed.document();
+  ed.apply(patch::set_weight(ed.document(), "e", 1, 0.1), "drag");
+  for (double w : {0.2, 0.3, 0.45}) ed.apply(patch::set_weight(ed.document(), "e", 1, w), "drag", true);
+  const Document end = ed.document();
+  EXPECT_EQ(end.ensembles[0].members[1].weight, 0.45);
+  EXPECT_EQ(ed.edits().size(), 2u);
+  ASSERT_TRUE(ed.undo());
+  EXPECT_EQ(ed.document(), start);  // the whole drag, in one step
+  ASSERT_TRUE(ed.redo());
+  EXPECT_EQ(ed.document(), end);
+  // Another label, or an edit after an undo, starts a step of its own.
+  ed.apply(patch::set_weight(ed.document(), "e", 0, 0.5), "other", true);
+  EXPECT_EQ(ed.edits().size(), 3u);
+  ASSERT_TRUE(ed.undo());
+  ed.apply(patch::set_weight(ed.document(), "e", 0, 0.6), "drag", true);
+  EXPECT_EQ(ed.edits().size(), 3u);
+  EXPECT_EQ(ed.edits().back().label, "drag");
+  ASSERT_TRUE(ed.undo());
+  EXPECT_EQ(ed.document(), end);
+  // Saved and loaded, the merged history still walks both ways.
+  Editor loaded = Editor::load(ed.save());
+  ASSERT_TRUE(loaded.undo());
+  EXPECT_EQ(loaded.document(), start);
+}
+
 TEST(Editor, BuildersRejectUnknownIds) {
   const Document d = test::small_document();
   EXPECT_THROW(patch::set_weight(d, "nope", 0, 1), Error);
