@@ -61,7 +61,14 @@ std::vector<std::string> ensure_demo_data(const fs::path& dir) {
   if (!fs::exists(dir / grid)) io::write(synth::sphere_grid(sphere, 128), dir / grid);
   if (!fs::exists(dir / mesh))
     io::write(synth::sphere_mesh(sphere, synth::PointDistribution::boundary, 20000, 1), dir / mesh);
-  return {grid, mesh};
+  // A time series (the pulse, METHODS.md §9), for the CoV and time histograms: its steps
+  // first, the .pvd that lists them last, so a .pvd present means a complete series.
+  const std::string series = "pulse/pulse.pvd";
+  if (!fs::exists(dir / series)) {
+    fs::create_directories(dir / "pulse");
+    io::write_series(synth::pulse_series({.grid = 64, .steps = 16}), (dir / series).string());
+  }
+  return {grid, mesh, series};
 }
 
 struct Server::Impl {
@@ -69,10 +76,12 @@ struct Server::Impl {
   std::string token;
   std::unique_ptr<detail::Hub> hub;
   std::unique_ptr<detail::Workspace> workspace;
-  net::io_context ioc;
-  tcp::acceptor acceptor{ioc};
+  // The pools are declared before the io_context so that they outlive it: its handlers
+  // still hold connections, whose strands live in the editing pool.
   std::unique_ptr<net::thread_pool> workers;
   std::unique_ptr<net::thread_pool> editor;  // one thread: document edits
+  net::io_context ioc;
+  tcp::acceptor acceptor{ioc};
   std::vector<std::thread> threads;
   std::uint16_t port = 0;
   bool stopped = false;

@@ -255,7 +255,23 @@ json Workspace::datasets() const {
     }
     add(rel);
   }
-  return list;
+  // A series file stands for its steps: the files a .pvd lists beside it
+  // (<stem>_<NNN>.vti, io::write_series) are not offered one by one.
+  std::vector<std::string> series;
+  for (const json& d : list)
+    if (d["kind"] == "series") {
+      const fs::path p(d["path"].get<std::string>());
+      series.push_back((p.parent_path() / p.stem()).generic_string() + "_");
+    }
+  json kept = json::array();
+  for (json& d : list) {
+    const std::string p = d["path"].get<std::string>();
+    const bool step = d["kind"] != "series" && std::any_of(series.begin(), series.end(), [&](const std::string& s) {
+      return p.rfind(s, 0) == 0 && std::find(listed_.begin(), listed_.end(), p) == listed_.end();
+    });
+    if (!step) kept.push_back(std::move(d));
+  }
+  return kept;
 }
 
 json Workspace::info() const {
@@ -320,7 +336,10 @@ std::uint64_t Workspace::operate(const json& op) {
     try {
       s->apply(patch->dump(), string_member(op, "", "label", "edit"), bool_member(op, "", "merge", false));
     } catch (const Error& e) {
-      throw Error("", e.field().empty() ? "patch" : "document" + (e.field().starts_with("/") || e.field().starts_with("[") ? "" : std::string(".")) + e.field(), e.detail());
+      // The editor names a failed operation "patch[i]" and a member that does not validate
+      // by its path in the document ("tfs[0].opacity[2][1]").
+      const std::string& f = e.field();
+      throw Error("", f.empty() ? "patch" : f.starts_with("patch") ? f : "document." + f, e.detail());
     }
   } else if (kind == "undo") {
     s->undo();

@@ -238,13 +238,15 @@ TEST_F(ServerAccess, InvalidPatchIs400AndChangesNothing) {
                        {"value", {0.5, 7.0}}}}}}
           .dump());
   expect_status(r, 400, "opacity 7");
-  EXPECT_NE(r.error_field(), "") << r.body;
+  // The member that does not validate, by its path in the document.
+  EXPECT_EQ(r.error_field(), "document.tfs[" + std::to_string(curve) + "].opacity[0][1]") << r.body;
   // A path that is not in the document.
   HttpResponse missing = with_token(
       "POST", "/api/document", {},
       Json{{"op", "patch"}, {"patch", {{{"op", "replace"}, {"path", "/tfs/99/name"}, {"value", "x"}}}}}
           .dump());
   expect_status(missing, 400, "missing path");
+  EXPECT_EQ(missing.error_field(), "patch[0]") << missing.body;  // the operation that failed
   const Json after = get_json("/api/document");
   EXPECT_EQ(after["document"], before["document"]);
   EXPECT_EQ(after["revision"], before["revision"]);

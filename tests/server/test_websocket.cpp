@@ -237,11 +237,15 @@ TEST_F(ServerWebSocket, ThousandEditsAtOnce) {
   std::int64_t revision = start.at("revision").get<std::int64_t>();
   std::uint64_t rss_after_first = 0;
 
-  for (int batch = 0; batch < 2; ++batch) {
+  // Under the sanitizers (every allocation and copy checked, about 50× slower here) one
+  // batch of 100 edits is enough to find memory errors; the release build sends 2 × 1,000.
+  const int batches = kSanitized ? 1 : 2;
+  const int count = kSanitized ? 100 : 1000;
+  for (int batch = 0; batch < batches; ++batch) {
     SCOPED_TRACE("batch " + std::to_string(batch));
     const int first_id = 1000 * (batch + 1);
     std::vector<std::string> messages;
-    for (int i = 0; i < 1000; ++i)
+    for (int i = 0; i < count; ++i)
       messages.push_back(Json{{"type", "edit"}, {"id", first_id + i}, {"op", "patch"}, {"label", "opacity"},
                               {"patch", {{{"op", "replace"}, {"path", path}, {"value", value_of(first_id + i)}}}}}
                              .dump());
@@ -262,12 +266,12 @@ TEST_F(ServerWebSocket, ThousandEditsAtOnce) {
         if (type == "ack") acked[id] = j.value("revision", std::int64_t{-1});
         else errors[id] = j.value("error", "");
       }
-      return acked.size() + errors.size() >= 1000;
+      return acked.size() + errors.size() >= static_cast<std::size_t>(count);
     });
     ASSERT_FALSE(closed) << "the server closed the socket";
     ASSERT_TRUE(done);
     EXPECT_TRUE(twice.empty()) << twice.size() << " ids answered twice";
-    for (int i = 0; i < 1000; ++i)
+    for (int i = 0; i < count; ++i)
       EXPECT_TRUE(acked.count(first_id + i) || errors.count(first_id + i)) << "no answer for " << first_id + i;
     if (!errors.empty()) std::cerr << errors.size() << " edits refused, e.g.: " << errors.begin()->second << "\n";
     ASSERT_FALSE(acked.empty());
@@ -285,7 +289,8 @@ TEST_F(ServerWebSocket, ThousandEditsAtOnce) {
 
     if (batch == 0) rss_after_first = resident_bytes();
   }
-  if (kSanitized) GTEST_SKIP() << "memory figures under the sanitizers are not the program's own";
+  // Memory figures under the sanitizers (shadow memory, quarantine) are not the program's.
+  if (kSanitized) return;
   const std::uint64_t rss_after_second = resident_bytes();
   const std::int64_t growth = static_cast<std::int64_t>(rss_after_second) - static_cast<std::int64_t>(rss_after_first);
   EXPECT_LT(growth, std::int64_t{64} << 20) << "resident memory grew by " << growth / (1 << 20)
