@@ -38,6 +38,9 @@ try {
   await page.waitForFunction(() => document.getElementById('histogram-canvas').dataset.kind === 'value-gradmag',
     null, { timeout: 120000 });
   await page.click('#tool-select');
+  // As a person would: look at the histogram a moment, so that the work opening the view
+  // started (finer histograms, the estimator's warm-up) is done before the drag.
+  await page.waitForTimeout(3000);
 
   // Frames drawn and pointer events, both on the page's clock (performance.now()).
   await page.evaluate(() => {

@@ -12,6 +12,10 @@ const DEG_PER_PIXEL = 0.4;
 const ZOOM_PER_PIXEL = 0.01;
 const ZOOM_PER_WHEEL_PIXEL = 0.0015;
 const MAX_SIDE = 1024; // the largest frame asked for, in pixels per side
+// Frames while dragging trace every n-th pixel (n = 2, 4 or 8), chosen as VTK's desired
+// update rate does: coarser when the last one took the server longer than the budget,
+// finer when it took much less, so a drag stays near one frame per pointer event.
+const DRAG_FRAME_BUDGET_MS = 20;
 
 export class RenderView {
   constructor(app) {
@@ -29,6 +33,7 @@ export class RenderView {
     this.drag = null;
     this.pendingQuality = null;
     this.inputTime = performance.now();
+    this.dragSubsample = 4;
     app.socket.on('binary:frame', (parsed) => this.onFrame(frameOf(parsed)));
     this.shading.addEventListener('change', () => this.request('progressive'));
     this.stepLength.addEventListener('change', () => this.request('progressive'));
@@ -88,6 +93,7 @@ export class RenderView {
       step: this.app.step,
     };
     if (Number.isFinite(step) && step > 0) body.step_length = step;
+    if (quality === 'preview') body.preview_subsample = this.dragSubsample;
     return body;
   }
 
@@ -161,6 +167,10 @@ export class RenderView {
   }
 
   async onFrame(frame) {
+    if (frame.quality === 'preview' && Number.isFinite(frame.ms) && (this.dragging || this.app.edits.dragging)) {
+      if (frame.ms > DRAG_FRAME_BUDGET_MS && this.dragSubsample < 8) this.dragSubsample *= 2;
+      else if (frame.ms < DRAG_FRAME_BUDGET_MS / 4 && this.dragSubsample > 2) this.dragSubsample /= 2;
+    }
     if (frame.id !== this.latest) return; // an older request's frame: a newer one is coming
     if (frame.quality === 'preview' && this.drawnFull.has(frame.id)) return;
     let bitmap;
