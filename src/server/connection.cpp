@@ -13,6 +13,7 @@
 #include <boost/beast/websocket.hpp>
 #include <chrono>
 #include <deque>
+#include <exception>
 #include <iostream>
 
 #include "volsig/error.hpp"
@@ -144,6 +145,22 @@ class WsSession : public Socket, public std::enable_shared_from_this<WsSession> 
     send_text(json{{"type", "error"}, {"id", id}, {"error", message}, {"field", field}}.dump());
   }
 
+  // Sends the page what went wrong with message `id` (called in a catch block, on any
+  // thread): a library error with its field (under `field_prefix`), anything else as an
+  // internal error; a cancellation is no error.
+  void report(const json& id, const std::exception_ptr& failure, const std::string& field_prefix = {}) {
+    try {
+      std::rethrow_exception(failure);
+    } catch (const Cancelled&) {
+    } catch (const Error& e) {
+      error(id, e.detail().empty() ? e.what() : e.detail(), field_prefix + e.field());
+    } catch (const std::exception& e) {
+      error(id, std::string("internal error: ") + e.what(), "");
+    } catch (...) {
+      error(id, "internal error", "");
+    }
+  }
+
   void handle(const std::string& text) {
     json m = json::parse(text, nullptr, false);
     if (m.is_discarded() || !m.is_object()) return error(nullptr, "the message is not a JSON object", "");
@@ -157,10 +174,8 @@ class WsSession : public Socket, public std::enable_shared_from_this<WsSession> 
       if (type == "cancel") return cancel(id);
       if (type == "edit") return edit(id, std::move(m));
       return error(id, "unknown message type '" + type + "': expected render, histogram, cancel or edit", "type");
-    } catch (const Error& e) {
-      return error(id, e.detail().empty() ? e.what() : e.detail(), e.field());
-    } catch (const std::exception& e) {
-      return error(id, std::string("internal error: ") + e.what(), "");
+    } catch (...) {
+      report(id, std::current_exception());
     }
   }
 
@@ -179,14 +194,12 @@ class WsSession : public Socket, public std::enable_shared_from_this<WsSession> 
           const json render_id = r->contains("id") ? (*r)["id"] : id;
           try {
             self->render(render_id, *r);
-          } catch (const Error& e) {
-            self->error(render_id, e.detail().empty() ? e.what() : e.detail(), "render." + e.field());
+          } catch (...) {
+            self->report(render_id, std::current_exception(), "render.");
           }
         }
-      } catch (const Error& e) {
-        self->error(id, e.detail().empty() ? e.what() : e.detail(), e.field());
-      } catch (const std::exception& e) {
-        self->error(id, std::string("internal error: ") + e.what(), "");
+      } catch (...) {
+        self->report(id, std::current_exception());
       }
     });
   }
@@ -218,11 +231,8 @@ class WsSession : public Socket, public std::enable_shared_from_this<WsSession> 
         }
         if (seq != self->render_seq_.load()) return;
         deliver(session->render(request, q));
-      } catch (const Cancelled&) {
-      } catch (const Error& e) {
-        self->error(id, e.detail().empty() ? e.what() : e.detail(), e.field());
-      } catch (const std::exception& e) {
-        self->error(id, std::string("render failed: ") + e.what(), "");
+      } catch (...) {
+        self->report(id, std::current_exception());
       }
     });
   }
@@ -262,10 +272,8 @@ class WsSession : public Socket, public std::enable_shared_from_this<WsSession> 
       send(histogram_message(id, h, ms), true, false);
     } catch (const Cancelled&) {
       send_text(json{{"type", "cancelled"}, {"id", id}}.dump());
-    } catch (const Error& e) {
-      error(id, e.detail().empty() ? e.what() : e.detail(), e.field());
-    } catch (const std::exception& e) {
-      error(id, std::string("histogram failed: ") + e.what(), "");
+    } catch (...) {
+      report(id, std::current_exception());
     }
   }
 

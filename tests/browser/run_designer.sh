@@ -18,22 +18,7 @@ fi
 volsig=$1
 out=$2
 here=$(cd "$(dirname "$0")" && pwd)
-chromium=${VOLSIG_CHROMIUM:-/usr/bin/chromium}
-
-if ! command -v node >/dev/null 2>&1; then
-    echo "browser test skipped: node is not on PATH (scripts/install-deps installs nodejs)"
-    exit 77
-fi
-if [ ! -x "$chromium" ]; then
-    echo "browser test skipped: $chromium is absent (scripts/install-deps installs chromium)"
-    exit 77
-fi
-
-if [ ! -d "$here/node_modules/playwright-core" ]; then
-    echo "installing playwright-core (package-lock.json) in $here"
-    # playwright-core downloads no browser; the variable makes sure of it.
-    (cd "$here" && PLAYWRIGHT_SKIP_BROWSER_DOWNLOAD=1 npm ci --no-audit --no-fund)
-fi
+. "$here/browser_prelude.sh"
 
 rm -rf "$out"
 mkdir -p "$out/cache"
