@@ -9,6 +9,11 @@ CTEST_JOBS ?= 2
 # ccache keys on absolute paths unless told the tree's root: with it, a fresh clone in
 # another folder (CI) reuses the objects of the last build.
 export CCACHE_BASEDIR ?= $(CURDIR)
+# With -g (the sanitizer build is RelWithDebInfo) ccache also hashes the working folder,
+# for the debug info's compilation directory, so every fresh clone missed the cache for
+# the whole sanitizer build (most of CI's time): the debug info of an object from the
+# cache names the folder that first compiled it, which is harmless.
+export CCACHE_NOHASHDIR ?= true
 
 .PHONY: all deps configure build run demo test test-sanitize bench clean
 
