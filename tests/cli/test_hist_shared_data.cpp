@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Issue 3: every dataset in ../shared/data gets a value × |∇f| and a value × f''
+// Every dataset in ../shared/data gets a value × |∇f| and a value × f''
 // histogram without error; meshes report degenerate neighbourhoods instead of NaN.
 #include <nlohmann/json.hpp>
 

@@ -49,7 +49,7 @@ INSTANTIATE_TEST_SUITE_P(Formats, GridMemory, ::testing::Values(".nrrd", ".vti")
                          [](const auto& info) { return std::string(info.param + 1); });
 
 TEST(HistMemory, ValueGradientHistogramOf256CubedWithin1Point3FloatSizes) {
-  // Issue 3: "peak memory of the 256³ histogram run at most 1.3× the volume's float size"
+  // The bound: the 256³ histogram run peaks at most 1.3× the volume's float size
   // (beyond what the program needs for a tiny volume). The fused path keeps no gradient
   // volume; the compressed .vti is read slab by slab.
   if (test::kSanitized) GTEST_SKIP() << "memory is not measurable under AddressSanitizer";
