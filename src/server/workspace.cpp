@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <optional>
 
 #include "volsig/atomic_file.hpp"
@@ -39,6 +38,12 @@ std::string kind_of(const fs::path& p) {
   if (ext == ".pvd") return "series";
   if (ext == ".vtk") return "vtk";
   return "grid";
+}
+
+std::optional<tf::PresetInfo> builtin_preset(const std::string& name) {
+  for (const tf::PresetInfo& p : tf::presets())
+    if (p.name == name) return p;
+  return std::nullopt;
 }
 
 }  // namespace
@@ -357,11 +362,8 @@ std::uint64_t Workspace::operate(const json& op) {
     replace_document(*s, next, string_member(op, "", "label", "load document"));
   } else if (kind == "preset") {
     const std::string name = required_string(op, "", "name");
-    const fs::path saved = presets_dir() / (name + ".tf.json");
-    bool builtin = false;
-    for (const tf::PresetInfo& p : tf::presets()) builtin = builtin || p.name == name;
     tf::Document next = *s->document();
-    if (builtin) {
+    if (builtin_preset(name)) {
       const std::string id = string_member(op, "", "tf", "curve");
       auto it = std::find_if(next.tfs.begin(), next.tfs.end(), [&](const tf::TransferFunction& t) { return t.id == id; });
       if (it == next.tfs.end() || !std::holds_alternative<tf::Curve1D>(it->body))
@@ -369,9 +371,7 @@ std::uint64_t Workspace::operate(const json& op) {
       const tf::SpaceAxis& axis = next.space_of(id).axes[0];
       tf::apply_preset(std::get<tf::Curve1D>(it->body), name, axis.min, axis.max);
     } else {
-      if (name.find('/') != std::string::npos || name.starts_with(".") || !fs::exists(saved))
-        throw Error("", "name", "no preset is called '" + name + "'");
-      next = tf::load_document_file(saved).document();
+      next = saved_preset(name);
     }
     replace_document(*s, next, "preset " + name);
   } else if (kind == "output") {
@@ -451,25 +451,28 @@ json Workspace::presets() const {
   return list;
 }
 
+tf::Document Workspace::saved_preset(const std::string& name) const {
+  const fs::path file = presets_dir() / (name + ".tf.json");
+  std::error_code ec;
+  if (name.empty() || name.find_first_of("/\\") != std::string::npos || name.starts_with(".") ||
+      !fs::exists(file, ec))
+    throw Error("", "name", "no preset is called '" + name + "'");
+  return tf::load_document_file(file).document();
+}
+
 std::vector<std::uint8_t> Workspace::preset_thumbnail(const std::string& name) const {
   constexpr int kWidth = 128, kHeight = 24;
   tf::Curve1D curve;
   std::optional<tf::Document> saved;
-  bool builtin = false;
-  for (const tf::PresetInfo& p : tf::presets()) builtin = builtin || p.name == name;
   double min = 0, max = 1;
-  if (builtin) {
-    // Opacity presets are in Hounsfield units: their thumbnail spans −1000 … 2000 HU.
-    for (const tf::PresetInfo& p : tf::presets())
-      if (p.name == name && p.kind == "opacity") min = -1000, max = 2000;
-    if (min == 0) curve.opacity = {{0, 1}, {1, 1}};
+  if (const auto preset = builtin_preset(name)) {
+    // Opacity presets are in Hounsfield units: their thumbnail spans −1000 … 2000 HU;
+    // colour maps are shown opaque over [0, 1].
+    if (preset->kind == "opacity") min = -1000, max = 2000;
+    else curve.opacity = {{0, 1}, {1, 1}};
     tf::apply_preset(curve, name, min, max);
   } else {
-    const fs::path file = presets_dir() / (name + ".tf.json");
-    std::error_code ec;
-    if (name.find('/') != std::string::npos || name.starts_with(".") || !fs::exists(file, ec))
-      throw Error("", "name", "no preset is called '" + name + "'");
-    saved = tf::load_document_file(file).document();
+    saved = saved_preset(name);
   }
   // A saved document's output baked at kWidth entries along value; a 2D or 3D node shows,
   // per value, its most opaque entry across the other axes (as plot_timeline does).
@@ -485,7 +488,7 @@ std::vector<std::uint8_t> Workspace::preset_thumbnail(const std::string& name) c
       // A node that needs histograms for its reductions: its thumbnail stays blank.
     }
   }
-  std::vector<std::uint8_t> rgba(static_cast<std::size_t>(kWidth) * kHeight * 3);
+  Rgb8Image img(kWidth, kHeight);
   for (int x = 0; x < kWidth; ++x) {
     tf::Rgba c{0, 0, 0, 0};
     if (!saved) c = curve.at(min + (max - min) * (x + 0.5) / kWidth);
@@ -496,16 +499,13 @@ std::vector<std::uint8_t> Workspace::preset_thumbnail(const std::string& name) c
     for (int y = 0; y < kHeight; ++y) {
       // Colour × opacity over a checkerboard, as tf::plot_tf draws the colour bar.
       const float check = ((x / 6 + y / 6) % 2) ? 0.8f : 0.55f;
-      const float col[3] = {c.r, c.g, c.b};
-      for (int k = 0; k < 3; ++k) {
-        const float v = c.a * col[k] + (1 - c.a) * check;
-        rgba[(static_cast<std::size_t>(y) * kWidth + x) * 3 + k] =
-            static_cast<std::uint8_t>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255));
-      }
+      const auto byte = [&](float colour) {
+        const float v = c.a * colour + (1 - c.a) * check;
+        return static_cast<std::uint8_t>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255));
+      };
+      img.at(x, y) = Rgb8{byte(c.r), byte(c.g), byte(c.b)};
     }
   }
-  Rgb8Image img(kWidth, kHeight);
-  std::memcpy(img.pixels.data(), rgba.data(), rgba.size());
   return picture::encode_png(img);
 }
 
@@ -514,8 +514,7 @@ json Workspace::save_preset(const json& body) {
   if (name.empty() || name.size() > 64 || name.starts_with(".") ||
       name.find_first_of("/\\\0", 0, 3) != std::string::npos)
     throw Error("", "name", "must be 1–64 characters, without '/', '\\' or a leading '.'");
-  for (const tf::PresetInfo& p : tf::presets())
-    if (p.name == name) throw Error("", "name", "'" + name + "' is a built-in preset's name");
+  if (builtin_preset(name)) throw Error("", "name", "'" + name + "' is a built-in preset's name");
   fs::create_directories(presets_dir());
   tf::save_document_file(*session()->document(), presets_dir() / (name + ".tf.json"));
   return presets();

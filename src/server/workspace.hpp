@@ -59,6 +59,7 @@ class Workspace {
   json state_of(const Session& session) const;  // document_state() of a session
   std::filesystem::path document_path(const std::string& relative) const;
   std::filesystem::path presets_dir() const;
+  tf::Document saved_preset(const std::string& name) const;  // volsig::Error (field "name")
   void replace_document(Session& session, const tf::Document& next, const std::string& label);
 
   Options options_;
