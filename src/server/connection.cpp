@@ -97,13 +97,13 @@ class WsSession : public Socket, public std::enable_shared_from_this<WsSession> 
     ws_.async_accept(req, beast::bind_front_handler(&WsSession::on_accept, shared_from_this()));
   }
 
-  void send_text(std::string text) override { send(std::move(text), false, false); }
+  void send_text(std::string text) override { send(Out{std::move(text), false, 0}); }
 
  private:
   struct Out {
     std::string data;
     bool binary = false;
-    bool frame = false;
+    std::uint64_t frame_seq = 0;  // a frame: the render request it answers; else 0
   };
 
   void on_accept(beast::error_code ec) {
@@ -187,9 +187,10 @@ class WsSession : public Socket, public std::enable_shared_from_this<WsSession> 
     net::post(edits_, [self, id, m = std::move(m)] {
       try {
         const std::uint64_t revision = self->hub_.workspace().operate(m);
-        self->send_text(json{{"type", "ack"}, {"id", id}, {"revision", revision}}.dump());
         // An edit may carry the render it wants to see (a drag): started here, it saves
-        // the page the round trip of the change push and its own render request.
+        // the page the round trip of the change push and its own render request. It
+        // takes its place in the lane before the ack goes out: a render the page asks for
+        // once it has the ack (on release) is then the newer one, never superseded by it.
         if (const auto r = m.find("render"); r != m.end() && r->is_object()) {
           const json render_id = r->contains("id") ? (*r)["id"] : id;
           try {
@@ -198,6 +199,7 @@ class WsSession : public Socket, public std::enable_shared_from_this<WsSession> 
             self->report(render_id, std::current_exception(), "render.");
           }
         }
+        self->send_text(json{{"type", "ack"}, {"id", id}, {"revision", revision}}.dump());
       } catch (...) {
         self->report(id, std::current_exception());
       }
@@ -216,8 +218,7 @@ class WsSession : public Socket, public std::enable_shared_from_this<WsSession> 
       const std::string fmt = format.empty() ? (f.quality == Quality::preview ? "jpeg" : "png") : format;
       const std::vector<std::uint8_t> bytes = encode_frame(f, fmt);
       const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-      if (seq != self->render_seq_.load()) return;
-      self->send(frame_message(id, f, fmt, ms, bytes), true, true);
+      self->send(Out{frame_message(id, f, fmt, ms, bytes), true, seq});
     };
     // Progressive: the preview, then the full frame, one after the other on the pool; a
     // newer request of this socket's lane cancels whichever of them is running.
@@ -269,7 +270,7 @@ class WsSession : public Socket, public std::enable_shared_from_this<WsSession> 
     try {
       const stats::HistogramResult& h = job->get();
       const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-      send(histogram_message(id, h, ms), true, false);
+      send(Out{histogram_message(id, h, ms), true, 0});
     } catch (const Cancelled&) {
       send_text(json{{"type", "cancelled"}, {"id", id}}.dump());
     } catch (...) {
@@ -286,13 +287,17 @@ class WsSession : public Socket, public std::enable_shared_from_this<WsSession> 
     it->second->cancel();  // the poll sends "cancelled"
   }
 
-  // Thread-safe: queues on this socket's strand. A new frame drops the queued frames
-  // not yet being written (stale), never text messages.
-  void send(std::string data, bool binary, bool frame) {
-    net::post(ws_.get_executor(), [self = shared_from_this(), out = Out{std::move(data), binary, frame}]() mutable {
-      if (out.frame && self->queue_.size() > 1)
+  // Thread-safe: queues on this socket's strand. A frame is queued only while its request
+  // is the lane's newest, checked here on the strand: a check on the rendering thread
+  // could pass just before a newer request's frames are queued and let the stale frame
+  // follow (and drop) them. A frame drops the queued frames not yet being written (all of
+  // them as old as it or older), never text messages.
+  void send(Out out) {
+    net::post(ws_.get_executor(), [self = shared_from_this(), out = std::move(out)]() mutable {
+      if (out.frame_seq != 0 && out.frame_seq != self->render_seq_.load()) return;
+      if (out.frame_seq != 0 && self->queue_.size() > 1)
         self->queue_.erase(std::remove_if(self->queue_.begin() + 1, self->queue_.end(),
-                                          [](const Out& o) { return o.frame; }),
+                                          [](const Out& o) { return o.frame_seq != 0; }),
                            self->queue_.end());
       self->queue_.push_back(std::move(out));
       if (self->queue_.size() == 1) self->write_next();

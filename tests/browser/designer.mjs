@@ -110,12 +110,23 @@ async function waitReady() {
 async function settledFrame(min = 0) {
   let last = null;
   for (let i = 0; i < 100; ++i) {
-    await page.waitForFunction((m) => {
-      const d = window.volsigDesigner;
-      const c = document.getElementById('render-canvas');
-      return d && d.ready && d.revision >= m && c.dataset.quality === 'full' &&
-        Number(c.dataset.revision) === d.revision;
-    }, min, { timeout: WAIT_MS });
+    try {
+      await page.waitForFunction((m) => {
+        const d = window.volsigDesigner;
+        const c = document.getElementById('render-canvas');
+        return d && d.ready && d.revision >= m && c.dataset.quality === 'full' &&
+          Number(c.dataset.revision) === d.revision;
+      }, min, { timeout: WAIT_MS });
+    } catch (e) {
+      // What the page had when it gave up: which half of the condition never came true.
+      const state = await page.evaluate(() => {
+        const d = window.volsigDesigner;
+        const c = document.getElementById('render-canvas');
+        return `document revision ${d && d.revision}, ready ${d && d.ready}; last frame: ` +
+          `${c.dataset.quality} of revision ${c.dataset.revision}, ${c.dataset.frames} frames`;
+      }).catch(() => 'unreadable');
+      throw new Failure(`no full frame of revision ≥ ${min} within ${WAIT_MS} ms (${state}): ${e.message}`);
+    }
     const now = await page.evaluate(() => {
       const c = document.getElementById('render-canvas');
       return `${window.volsigDesigner.revision}/${c.dataset.frames}/${c.dataset.revision}`;

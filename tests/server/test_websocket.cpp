@@ -225,6 +225,53 @@ TEST_F(ServerWebSocket, NewerRenderReplacesTheOlder) {
   });
 }
 
+// A drag's edit carries its render; on release the page waits for the edit's ack and then
+// asks for a progressive frame. That request is the newer one, so its full frame must come:
+// the edit's render has to claim its place in the lane before the ack goes out, or a
+// request that overtakes it is superseded by it and the page waits for a frame never sent.
+TEST_F(ServerWebSocket, RenderAskedAfterAnEditsAckReplacesTheEditsRender) {
+  add_widget();
+  const Json start = get_json("/api/document");
+  const std::string path =
+      "/tfs/" + std::to_string(tf_index(start["document"], "widgets")) + "/widgets/0/opacity";
+  WsClient ws(port(), token());
+  ASSERT_EQ(ws.read().type(), "hello");
+  const int rounds = kSanitized ? 8 : 40;
+  for (int round = 0; round < rounds; ++round) {
+    SCOPED_TRACE("round " + std::to_string(round));
+    const std::int64_t edit_id = 100 + 3 * round;
+    const std::int64_t drag_frame = edit_id + 1;
+    const std::int64_t release_frame = edit_id + 2;
+    Json drag_render = render_message(drag_frame, 64, 48, "preview");
+    drag_render.erase("type");
+    ws.send({{"type", "edit"}, {"id", edit_id}, {"op", "patch"}, {"label", "opacity"}, {"merge", round > 0},
+             {"patch", {{{"op", "replace"}, {"path", path}, {"value", 0.3 + 0.01 * round}}}},
+             {"render", drag_render}});
+    bool release_seen = false;
+    ws.read_until("ack", edit_id, [&](const WsMessage& m) {
+      if (m.type() == "error") ADD_FAILURE() << m.data;
+    });
+    ws.send(render_message(release_frame, 64, 48, "progressive"));
+    for (;;) {
+      const WsMessage m = ws.read();
+      ASSERT_FALSE(m.closed) << "closed before the release's full frame";
+      if (!m.binary) {
+        ASSERT_NE(m.type(), "error") << m.data;
+        continue;
+      }
+      const Json header = decode_frame(m.data).header;
+      const std::int64_t id = header.value("id", std::int64_t{-1});
+      if (id == drag_frame) {
+        EXPECT_FALSE(release_seen) << "the drag's frame came after the release's";
+        continue;
+      }
+      ASSERT_EQ(id, release_frame) << header.dump();
+      release_seen = true;
+      if (header.value("quality", "") == "full") break;
+    }
+  }
+}
+
 TEST_F(ServerWebSocket, ThousandEditsAtOnce) {
   add_widget();
   const Json start = get_json("/api/document");
