@@ -6,6 +6,7 @@ option(VOLSIG_WERROR "Treat compiler warnings as errors" OFF)
 option(VOLSIG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(VOLSIG_BUILD_TESTS "Build the test suite" ON)
 option(VOLSIG_BUILD_BENCH "Build the benchmarks" ON)
+option(VOLSIG_BUILD_PYTHON "Build the Python module (python/)" ON)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -38,8 +39,25 @@ if(VOLSIG_SANITIZE)
   target_link_options(volsig_sanitize INTERFACE -fsanitize=address,undefined)
 endif()
 
+# The Python module is a shared object that links the static libraries: their code must
+# be position-independent (on x86-64 it costs nothing measurable).
+# Debian's NumPy and pytest live in /usr/bin/python3's dist-packages; another python3
+# earlier on PATH (pyenv) would see neither, so that interpreter is the default.
+if(VOLSIG_BUILD_PYTHON)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 2.10 CONFIG REQUIRED)
+endif()
+
 add_subdirectory(src)
 add_subdirectory(apps/volsig)
+if(VOLSIG_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(VOLSIG_BUILD_TESTS)
   enable_testing()

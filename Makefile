@@ -43,7 +43,8 @@ test: build
 # The unit tests once more under AddressSanitizer + UndefinedBehaviorSanitizer.
 test-sanitize: deps
 	@cmake -S . -B $(SAN_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-	  -DVOLSIG_SANITIZE=ON -DVOLSIG_BUILD_BENCH=OFF -DVOLSIG_WERROR=$(WERROR) >/dev/null
+	  -DVOLSIG_SANITIZE=ON -DVOLSIG_BUILD_BENCH=OFF -DVOLSIG_BUILD_PYTHON=OFF \
+	  -DVOLSIG_WERROR=$(WERROR) >/dev/null
 	@cmake --build $(SAN_BUILD)
 	@ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:halt_on_error=1 \
 	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \

@@ -4,6 +4,7 @@
 // by the same library functions as the batch pipeline (METHODS.md §2–§3, §6).
 #include <algorithm>
 #include <cmath>
+#include <span>
 #include <string>
 
 #include "session_impl.hpp"
@@ -96,11 +97,18 @@ ArrayPtr Session::Impl::values(std::size_t step, const stats::EstimatorOptions& 
   if (e.smooth_levels <= 0) return ArrayPtr(ArrayPtr(), &raw);
   return cache.get<Array>(values_key(data, step, e), [&] {
     stage(job, "smoothing", 0.05);
-    auto out = std::make_shared<Array>(
-        data.structured()
-            ? deriv::smooth_grid(data.grid(), raw, {.levels = e.smooth_levels})
-            : deriv::smooth_mesh(data.mesh(), raw, *neighbours(deriv::NeighbourhoodKind::knn, e.k),
-                                 mean_edge(), {.levels = e.smooth_levels}));
+    // One level at a time, so that a cancelled job stops within a level (a hundred levels
+    // of a 160³ grid take about ten seconds). The levels are successive passes
+    // (METHODS.md §3): one call per level gives what one call of all levels gives.
+    auto out = std::make_shared<Array>();
+    for (int level = 0; level < e.smooth_levels; ++level) {
+      if (level > 0 && job) job->check();
+      const std::span<const float> in = level == 0 ? std::span<const float>(raw) : std::span<const float>(*out);
+      *out = data.structured()
+                 ? deriv::smooth_grid(data.grid(), in, {.levels = 1})
+                 : deriv::smooth_mesh(data.mesh(), in, *neighbours(deriv::NeighbourhoodKind::knn, e.k),
+                                      mean_edge(), {.levels = 1});
+    }
     const std::uint64_t bytes = bytes_of(*out);
     return ChannelCache::Made{std::move(out), bytes};
   });

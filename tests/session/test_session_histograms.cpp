@@ -4,9 +4,13 @@
 // budget too; and an estimator change is computed in the background with progress.
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <thread>
+
 #include "session_fixtures.hpp"
 #include "support/histogram_checks.hpp"
 #include "volsig/error.hpp"
+#include "volsig/smoothing.hpp"
 
 namespace volsig {
 namespace {
@@ -122,6 +126,32 @@ TEST(SessionHistograms, AJobReportsProgressAndCanBeCancelled) {
   second->cancel();
   EXPECT_GT(first->get().histogram.samples, 0u);
   EXPECT_THROW(second->get(), Cancelled);
+}
+
+// Smoothing runs level by level (so a cancel stops within a level): the result must be
+// the library's all-levels-at-once smoothing, bit for bit.
+TEST(SessionHistograms, SmoothingLevelByLevelEqualsTheLibrarysSmoothing) {
+  const Dataset grid = test::small_sphere_grid(20);
+  auto g = Session::open(grid, {.warm_up = false});
+  stats::EstimatorOptions e;
+  e.smooth_levels = 3;
+  EXPECT_EQ(g->smoothed(0, e), deriv::smooth_grid(grid.grid(), grid.steps[0].values, {.levels = 3}));
+  const Dataset mesh = test::small_sphere_mesh(800);
+  auto m = Session::open(mesh, {.warm_up = false});
+  EXPECT_EQ(m->smoothed(0, e), stats::smooth(mesh, 0, 3, e.k));
+}
+
+TEST(SessionHistograms, ACancelDuringSmoothingStopsWithinALevel) {
+  auto session = Session::open(test::small_sphere_grid(64), {.warm_up = false});
+  auto r = request(Quantity::value, Quantity::gradmag);
+  r.estimator.smooth_levels = stats::kMaxSmoothLevels;  // 100 levels of 64³ nodes: a second or more
+  auto job = session->histogram_job(r);
+  while (!job->ready() && job->progress().stage != "smoothing") std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  job->cancel();
+  EXPECT_THROW(job->get(), Cancelled);
+  // Had the smoothing run through its levels before seeing the cancel, its result would be
+  // in the cache now.
+  EXPECT_EQ(session->memory_report().entries, 0u);
 }
 
 TEST(SessionHistograms, BadRequestsFailAtOnceWithTheFieldPath) {

@@ -1,0 +1,99 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// What the binding files share: the Python Dataset (a dataset opened once, with the
+// session that caches what is derived from it), estimator keywords, and waiting for a
+// background job so that Ctrl+C cancels it.
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <chrono>
+#include <memory>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include "volsig/session.hpp"
+#include "volsig/statistics.hpp"
+
+namespace volsig::python {
+
+namespace py = pybind11;
+
+// A dataset in Python. Its session (docs/SESSION.md) is private to it: histograms, derived
+// channels and renders of the same dataset reuse what earlier calls computed.
+struct PyDataset {
+  std::shared_ptr<Session> engine;
+  const Dataset& data() const { return engine->dataset(); }
+};
+
+PyDataset open_dataset(Dataset data);
+// One step's values' shape: (nz, ny, nx) on a grid, (n,) on a mesh.
+std::vector<py::ssize_t> sample_shape(const Dataset& d);
+
+// The estimator keywords of histogram(), derive() and Session.set_estimator().
+stats::EstimatorOptions estimator_from(const std::optional<std::string>& gradient, const std::string& second,
+                                       std::size_t k, const std::string& neighbourhood, int smooth,
+                                       std::optional<double> outlier);
+
+// A histogram request from the axis keywords of histogram() and Session.histogram()
+// (the estimator is the caller's).
+stats::HistogramRequest histogram_request(const std::string& x, const std::optional<std::string>& y,
+                                          const std::optional<std::string>& z, const py::object& bins,
+                                          const py::object& range_x, const py::object& range_y,
+                                          const py::object& range_z, std::size_t step, bool all_steps);
+
+// The view keywords of render() and Session.render(), as `volsig render` takes them.
+struct View {
+  double azimuth = 30, elevation = 20, zoom = 1;
+  bool orthographic = false;
+  int width = 512, height = 512;
+  bool shading = true;
+  double step_length = 0.5;
+  std::string node;
+  std::size_t step = 0;
+  std::optional<double> time;
+};
+RenderRequest render_request(const View& view);
+// Renders `request` on the session in the background (Ctrl+C cancels); the frame as a
+// volsig.Image.
+py::object render_frame(Session& session, const RenderRequest& request);
+
+// Waits for a session job with the GIL released; a KeyboardInterrupt (Ctrl+C) cancels the
+// job and is raised once the job has stopped.
+template <class T>
+T wait_for(const std::shared_ptr<Job<T>>& job) {
+  using namespace std::chrono_literals;
+  for (;;) {
+    bool ready = false;
+    {
+      py::gil_scoped_release nogil;
+      for (int i = 0; i < 10 && !(ready = job->ready()); ++i) std::this_thread::sleep_for(2ms);
+    }
+    if (ready) {
+      py::gil_scoped_release nogil;
+      return job->get();
+    }
+    if (PyErr_CheckSignals() != 0) {
+      job->cancel();
+      {
+        py::gil_scoped_release nogil;
+        while (!job->ready()) std::this_thread::sleep_for(2ms);
+      }
+      throw py::error_already_set();
+    }
+  }
+}
+
+// Session::memory_report() as a dict (budget, used, dataset, entries, hits, misses, evictions).
+py::dict memory_of(const Session& session);
+
+// The docstring text of a registry category's choices ("central, prewitt, …").
+std::string choices(const char* category);
+
+void bind_dataset(py::module_& m);
+void bind_statistics(py::module_& m);
+void bind_transfer(py::module_& m);
+void bind_rendering(py::module_& m);
+void bind_session(py::module_& m);
+
+}  // namespace volsig::python

@@ -1,0 +1,100 @@
+// SPDX-License-Identifier: MIT
+// volsig._core: the extension module behind `import volsig` (docs/PYTHON.md). Library
+// errors become volsig.Error with the file and field they name; a cancelled job becomes
+// KeyboardInterrupt.
+#include <Python.h>
+
+#include "bindings.hpp"
+#include "volsig/error.hpp"
+#include "volsig/registry.hpp"
+
+namespace volsig::python {
+
+std::string choices(const char* category) { return registry::choice_list(category); }
+
+stats::EstimatorOptions estimator_from(const std::optional<std::string>& gradient, const std::string& second,
+                                       std::size_t k, const std::string& neighbourhood, int smooth,
+                                       std::optional<double> outlier) {
+  stats::EstimatorOptions e;
+  if (gradient) {
+    e.gradient = deriv::parse_gradient(*gradient);
+    if (!e.gradient) throw Error("", "gradient", "expected " + choices("gradient") + ", got '" + *gradient + "'");
+  }
+  const auto d2 = deriv::parse_second_derivative(second);
+  if (!d2) throw Error("", "second", "expected " + choices("second-derivative") + ", got '" + second + "'");
+  e.second = *d2;
+  e.k = k;
+  const auto nb = deriv::parse_neighbourhood(neighbourhood);
+  if (!nb) throw Error("", "neighbourhood", "expected " + choices("neighbourhood") + ", got '" + neighbourhood + "'");
+  e.neighbourhood = *nb;
+  e.smooth_levels = smooth;
+  e.outlier_sigmas = outlier;
+  return e;
+}
+
+py::dict memory_of(const Session& session) {
+  const MemoryReport r = session.memory_report();
+  py::dict d;
+  d["budget"] = r.budget;
+  d["used"] = r.used;
+  d["dataset"] = r.dataset;
+  d["entries"] = r.entries;
+  d["hits"] = r.hits;
+  d["misses"] = r.misses;
+  d["evictions"] = r.evictions;
+  return d;
+}
+
+PyDataset open_dataset(Dataset data) {
+  // No warm-up: a script asks for what it needs; nothing computes behind its back.
+  SessionOptions options;
+  options.warm_up = false;
+  return PyDataset{std::shared_ptr<Session>(Session::open(std::move(data), options))};
+}
+
+namespace {
+
+// Never released: the type must outlive every module object, up to interpreter exit.
+PyObject* error_type = nullptr;
+
+}  // namespace
+
+}  // namespace volsig::python
+
+PYBIND11_MODULE(_core, m) {
+  namespace py = pybind11;
+  using namespace volsig::python;
+  m.doc() = "volsig: function statistics, transfer functions and volume rendering of 3D scalar fields.";
+
+  error_type = PyErr_NewExceptionWithDoc(
+      "volsig.Error",
+      "Bad input or a failed operation. Attributes: file (the file it concerns, or ''), field "
+      "(the keyword, file field or document path at fault, or ''), detail (the message without "
+      "the file and field).",
+      PyExc_ValueError, nullptr);
+  m.attr("Error") = py::handle(error_type);
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const volsig::Error& e) {
+      py::object exc = py::reinterpret_steal<py::object>(PyObject_CallFunction(error_type, "s", e.what()));
+      if (!exc) return;  // the call's own error is set
+      exc.attr("file") = e.file();
+      exc.attr("field") = e.field();
+      exc.attr("detail") = e.detail();
+      PyErr_SetObject(error_type, exc.ptr());
+    } catch (const volsig::Cancelled&) {
+      PyErr_SetString(PyExc_KeyboardInterrupt, "cancelled");
+    }
+  });
+
+  bind_dataset(m);
+  bind_statistics(m);
+  bind_transfer(m);
+  bind_rendering(m);
+  bind_session(m);
+
+  m.def("methods", [] { return volsig::registry::to_json(); },
+        "Every method volsig offers (estimators, filters, operators, curves, presets), with its "
+        "parameters and defaults, as the JSON text `volsig methods --json` prints.");
+}
