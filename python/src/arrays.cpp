@@ -17,6 +17,17 @@ std::vector<py::ssize_t> c_strides(const std::vector<py::ssize_t>& shape, py::ss
   return strides;
 }
 
+Layout x_fastest(const std::vector<int>& bins, py::ssize_t item) {
+  Layout l;
+  py::ssize_t stride = item;
+  for (const int b : bins) {
+    l.shape.push_back(b);
+    l.strides.push_back(stride);
+    stride *= b;
+  }
+  return l;
+}
+
 py::array_t<float, py::array::c_style> as_float32(const py::array& values, const char* field) {
   const char kind = values.dtype().kind();
   if (kind != 'f' && kind != 'i' && kind != 'u' && kind != 'b')

@@ -17,6 +17,13 @@ namespace py = pybind11;
 // Strides in bytes of a C-ordered array of `shape` with elements of `item` bytes.
 std::vector<py::ssize_t> c_strides(const std::vector<py::ssize_t>& shape, py::ssize_t item);
 
+// Shape and strides that index an x-fastest buffer of `bins` per axis as [ix, iy, iz]
+// (numpy.histogramdd's order), each element `item` bytes.
+struct Layout {
+  std::vector<py::ssize_t> shape, strides;
+};
+Layout x_fastest(const std::vector<int>& bins, py::ssize_t item);
+
 // The vector's storage as an array of `shape` (C order), owned by the array from now on.
 template <class T>
 py::array_t<T> adopt(std::vector<T>&& values, std::vector<py::ssize_t> shape) {

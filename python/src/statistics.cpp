@@ -88,14 +88,10 @@ void bind_statistics(py::module_& m) {
                                      "A 1D, 2D or 3D histogram of a dataset's value, |∇f|, f'', CoV or time.")
       .def_property_readonly("counts", [](py::object self) {
         const hist::Histogram& h = self.cast<const stats::HistogramResult&>().histogram;
-        std::vector<py::ssize_t> shape, strides;
-        py::ssize_t stride = sizeof(std::uint64_t);
-        for (const hist::Axis& a : h.axes) {
-          shape.push_back(a.bins);
-          strides.push_back(stride);
-          stride *= a.bins;
-        }
-        return view<std::uint64_t>(h.counts.data(), shape, strides, self, false);
+        std::vector<int> bins;
+        for (const hist::Axis& a : h.axes) bins.push_back(a.bins);
+        const Layout l = x_fastest(bins, sizeof(std::uint64_t));
+        return view<std::uint64_t>(h.counts.data(), l.shape, l.strides, self, false);
       }, "uint64 counts indexed [ix, iy, iz] (numpy.histogramdd's layout), a read-only view")
       .def_property_readonly("edges", [](const stats::HistogramResult& r) {
         py::list out;

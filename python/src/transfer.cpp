@@ -40,19 +40,15 @@ tf::Operator operator_of(const std::string& name) {
 
 // A table's RGBA as float32 indexed [ix, iy, iz, channel], as histogram counts are.
 py::array_t<float> table_array(tf::Table&& t) {
-  std::vector<py::ssize_t> shape, strides;
-  py::ssize_t stride = sizeof(tf::Rgba);
-  for (const tf::SpaceAxis& a : t.axes) {
-    shape.push_back(a.bins);
-    strides.push_back(stride);
-    stride *= a.bins;
-  }
-  shape.push_back(4);
-  strides.push_back(sizeof(float));
+  std::vector<int> bins;
+  for (const tf::SpaceAxis& a : t.axes) bins.push_back(a.bins);
+  Layout l = x_fastest(bins, sizeof(tf::Rgba));
+  l.shape.push_back(4);
+  l.strides.push_back(sizeof(float));
   static_assert(sizeof(tf::Rgba) == 4 * sizeof(float));
   auto* owned = new std::vector<tf::Rgba>(std::move(t.rgba));
   py::capsule owner(owned, [](void* p) { delete static_cast<std::vector<tf::Rgba>*>(p); });
-  return py::array_t<float>(shape, strides, &owned->data()->r, owner);
+  return py::array_t<float>(l.shape, l.strides, &owned->data()->r, owner);
 }
 
 }  // namespace
