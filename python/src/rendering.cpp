@@ -38,6 +38,9 @@ const std::vector<double> kBlack{0, 0, 0};
 }  // namespace
 
 RenderRequest render_request(const View& v) {
+  // The library's own check names the CLI's --size; here the keywords are width, height.
+  for (const auto& [side, field] : {std::pair{v.width, "width"}, std::pair{v.height, "height"}})
+    if (side < 1 || side > 16384) throw Error("", field, "expected 1 to 16384 pixels, got " + std::to_string(side));
   RenderRequest r;
   r.camera.azimuth = v.azimuth;
   r.camera.elevation = v.elevation;

@@ -189,3 +189,15 @@ def test_range_maps_are_undoable_edits(ball):
     with pytest.raises(volsig.Error) as e:
         doc.set_range_map("piecewise", points=[(0.0, 0.5), (0.5, 0.2)])
     assert e.value.field.startswith("points"), str(e.value)
+
+
+@pytest.mark.parametrize("kwargs, field", [({"width": 0}, "width"), ({"height": 20000}, "height"),
+                                           ({"step_length": 0}, "step_length"), ({"node": "nowhere"}, None)])
+def test_bad_render_keywords_raise_errors_naming_them(ball, kwargs, field):
+    doc = volsig.Document.new(ball, space="value")
+    with pytest.raises(volsig.Error) as e:
+        volsig.render(ball, doc, **kwargs)
+    if field:
+        assert e.value.field == field, str(e.value)
+    else:
+        assert "nowhere" in str(e.value)
