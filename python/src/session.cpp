@@ -58,7 +58,8 @@ void bind_session(py::module_& m) {
       }), py::arg("source"), py::arg("document") = py::none(),
            "From a Dataset (copied), a file, a pattern or a list of files; `document` starts the TF document")
       .def_property_readonly("dataset", [](const PySession& p) { return PyDataset{p.session}; },
-                             "The session's dataset (shares its cache: histogram(session.dataset, …) reuses it)")
+                             "The session's dataset, sharing the session: histogram(session.dataset, …) reuses its cache, and "
+                             "render(session.dataset, doc) makes doc the session's document")
       .def_property_readonly("document", [](const PySession& p) {
         return py::module_::import("json").attr("loads")(tf::serialise_document(*p.session->document()));
       }, "The current document, as a dict")
