@@ -187,6 +187,10 @@ class Session {
   stats::DeriveResult derive(const stats::DeriveRequest& request);
   // One step's values after the estimator's smoothing (for `volsig smooth`).
   std::vector<float> smoothed(std::size_t step, const stats::EstimatorOptions& estimator);
+  // The same two in the background, with progress by stage; a cancel stops them between
+  // smoothing levels and between stages. Bad requests throw here, not from the job.
+  std::shared_ptr<Job<stats::DeriveResult>> derive_job(const stats::DeriveRequest& request);
+  std::shared_ptr<Job<std::vector<float>>> smoothed_job(std::size_t step, const stats::EstimatorOptions& estimator);
 
   // --- the TF document ------------------------------------------------------------------
   std::shared_ptr<const tf::Document> document() const;  // an immutable snapshot

@@ -155,11 +155,7 @@ void bind_statistics(py::module_& m) {
     stats::DeriveRequest r;
     r.estimator = estimator_from(gradient, second, k, neighbourhood, smooth, std::nullopt);
     r.time_step = step;
-    stats::DeriveResult out;
-    {
-      py::gil_scoped_release nogil;
-      out = d.engine->derive(r);
-    }
+    stats::DeriveResult out = wait_for(d.engine->derive_job(r));
     const auto shape = sample_shape(d.data());
     py::dict result;
     result["values"] = sample_array(out.values, shape);
@@ -175,20 +171,17 @@ void bind_statistics(py::module_& m) {
         py::arg("neighbourhood") = "knn", py::arg("smooth") = 0, py::arg("step") = 0,
         ("The derivatives `volsig derive` writes, as a dict of float32 arrays in the dataset's shape: values "
          "(after smoothing), gx, gy, gz, gradmag, d2 (None with second='none'); and degenerate, gradient. "
-         "gradient: " + choices("gradient") + "; second: " + choices("second-derivative") + ".").c_str());
+         "gradient: " + choices("gradient") + "; second: " + choices("second-derivative") +
+         ". Runs in the background; Ctrl+C cancels it.").c_str());
 
   m.def("smooth", [](const PyDataset& d, int levels, std::size_t step, std::size_t k) {
     stats::EstimatorOptions e;
     e.smooth_levels = levels;
     e.k = k;
-    std::vector<float> v;
-    {
-      py::gil_scoped_release nogil;
-      v = d.engine->smoothed(step, e);
-    }
-    return adopt(std::move(v), sample_shape(d.data()));
+    return adopt(wait_for(d.engine->smoothed_job(step, e)), sample_shape(d.data()));
   }, py::arg("dataset"), py::arg("levels"), py::arg("step") = 0, py::arg("k") = 32,
-        "The values after `levels` of Gaussian smoothing (docs/METHODS.md §3), float32 in the dataset's shape.");
+        "The values after `levels` of Gaussian smoothing (docs/METHODS.md §3), float32 in the dataset's shape. "
+        "Runs in the background; Ctrl+C cancels it.");
 }
 
 }  // namespace volsig::python

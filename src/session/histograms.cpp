@@ -123,40 +123,70 @@ std::shared_ptr<Job<stats::HistogramResult>> Session::histogram_job(const stats:
       [impl, request](detail::JobState& job) { return impl->histogram(request, &job); });
 }
 
-stats::DeriveResult Session::derive(const stats::DeriveRequest& request) {
-  const Dataset& d = impl_->data;
+namespace {
+
+void check_derive(const Dataset& d, const stats::DeriveRequest& request) {
   if (request.time_step >= d.steps.size())
     throw Error(d.source, "derive/time_step", "expected a step below " + std::to_string(d.steps.size()));
   const stats::EstimatorOptions& e = request.estimator;
   e.validate(d);
   if (!d.structured() && e.second == deriv::SecondDerivative::laplacian)
     throw Error(d.source, "estimator/second", "laplacian needs a grid; use twice or hessian on meshes");
+}
+
+void check_smoothed(const Dataset& d, std::size_t step, const stats::EstimatorOptions& estimator) {
+  if (step >= d.steps.size())
+    throw Error(d.source, "smooth/time_step", "expected a step below " + std::to_string(d.steps.size()));
+  if (estimator.smooth_levels < 0 || estimator.smooth_levels > stats::kMaxSmoothLevels)
+    throw Error("", "smooth/levels", "expected 0 to " + std::to_string(stats::kMaxSmoothLevels) + " levels");
+  estimator.validate(d);
+}
+
+}  // namespace
+
+stats::DeriveResult Session::Impl::derive(const stats::DeriveRequest& request, detail::JobState* job) {
+  const stats::EstimatorOptions& e = request.estimator;
   stats::DeriveResult out;
   auto t0 = Clock::now();
-  out.values = *impl_->values(request.time_step, e);
+  out.values = *values(request.time_step, e, job);
   out.timings.smooth = since(t0);
   t0 = Clock::now();
   // f'' first: computing it stores ∇f too.
-  if (e.second != deriv::SecondDerivative::none) out.derivatives.d2 = *impl_->d2(request.time_step, e);
-  const auto g = impl_->gradient(request.time_step, e);
+  if (e.second != deriv::SecondDerivative::none) out.derivatives.d2 = *d2(request.time_step, e, job);
+  const auto g = gradient(request.time_step, e, job);
   out.derivatives.gx = g->gx;
   out.derivatives.gy = g->gy;
   out.derivatives.gz = g->gz;
   out.derivatives.gradmag = g->gradmag;
   out.derivatives.degenerate = g->degenerate;
   out.timings.derivatives = since(t0);
-  out.gradient = deriv::gradient_name(e.gradient_for(d));
+  out.gradient = deriv::gradient_name(e.gradient_for(data));
   return out;
 }
 
+stats::DeriveResult Session::derive(const stats::DeriveRequest& request) {
+  check_derive(impl_->data, request);
+  return impl_->derive(request, nullptr);
+}
+
+std::shared_ptr<Job<stats::DeriveResult>> Session::derive_job(const stats::DeriveRequest& request) {
+  check_derive(impl_->data, request);
+  Impl* impl = impl_.get();
+  return impl->start<stats::DeriveResult>(
+      [impl, request](detail::JobState& job) { return impl->derive(request, &job); });
+}
+
 std::vector<float> Session::smoothed(std::size_t step, const stats::EstimatorOptions& estimator) {
-  const Dataset& d = impl_->data;
-  if (step >= d.steps.size())
-    throw Error(d.source, "smooth/time_step", "expected a step below " + std::to_string(d.steps.size()));
-  if (estimator.smooth_levels < 0 || estimator.smooth_levels > stats::kMaxSmoothLevels)
-    throw Error("", "smooth/levels", "expected 0 to " + std::to_string(stats::kMaxSmoothLevels) + " levels");
-  estimator.validate(d);
+  check_smoothed(impl_->data, step, estimator);
   return *impl_->values(step, estimator);
+}
+
+std::shared_ptr<Job<std::vector<float>>> Session::smoothed_job(std::size_t step,
+                                                               const stats::EstimatorOptions& estimator) {
+  check_smoothed(impl_->data, step, estimator);
+  Impl* impl = impl_.get();
+  return impl->start<std::vector<float>>(
+      [impl, step, estimator](detail::JobState& job) { return *impl->values(step, estimator, &job); });
 }
 
 }  // namespace volsig

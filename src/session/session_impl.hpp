@@ -54,6 +54,8 @@ struct Session::Impl {
   session::ArrayPtr d2(std::size_t step, const stats::EstimatorOptions& e,
                        detail::JobState* job = nullptr);
   session::ArrayPtr cov(const stats::EstimatorOptions& e, detail::JobState* job = nullptr);
+  // Session::derive's work (histograms.cpp), the request checked already.
+  stats::DeriveResult derive(const stats::DeriveRequest& request, detail::JobState* job);
   std::shared_ptr<const deriv::Neighbours> neighbours(deriv::NeighbourhoodKind kind, std::size_t k);
   double mean_edge();
   // The channels a table needs, for a renderer.

@@ -201,3 +201,18 @@ def test_bad_render_keywords_raise_errors_naming_them(ball, kwargs, field):
         assert e.value.field == field, str(e.value)
     else:
         assert "nowhere" in str(e.value)
+
+
+def test_ctrl_c_cancels_derive_too():
+    small = volsig.Dataset.from_numpy(np.random.default_rng(4).random((8, 8, 8), dtype=np.float32))
+    volsig.derive(small, smooth=100)
+    complete = small.memory()["entries"]
+    big = volsig.Dataset.from_numpy(np.random.default_rng(4).random((160, 160, 160), dtype=np.float32))
+    timer = threading.Timer(0.3, _thread.interrupt_main)
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            volsig.derive(big, smooth=100)
+    finally:
+        timer.cancel()
+    assert big.memory()["entries"] < complete, "the interrupted derive was computed to the end"

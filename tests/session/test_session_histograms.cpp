@@ -210,6 +210,33 @@ TEST(SessionHistograms, DeriveEqualsThePipeline) {
   }
 }
 
+TEST(SessionHistograms, DeriveAndSmoothJobsEqualThePipelineAndCanBeCancelled) {
+  const Dataset data = test::small_sphere_grid(16);
+  auto session = Session::open(data, {.warm_up = false});
+  stats::DeriveRequest r;
+  r.estimator.smooth_levels = 2;
+  const stats::DeriveResult a = session->derive_job(r)->get(), b = stats::derive(data, r);
+  EXPECT_EQ(a.values, b.values);
+  EXPECT_EQ(a.derivatives.gx, b.derivatives.gx);
+  EXPECT_EQ(a.derivatives.gradmag, b.derivatives.gradmag);
+  EXPECT_EQ(a.derivatives.d2, b.derivatives.d2);
+  EXPECT_EQ(session->smoothed_job(0, r.estimator)->get(), stats::smooth(data, 0, 2));
+  // Bad requests throw at once, not from the job.
+  r.time_step = 5;
+  EXPECT_THROW(session->derive_job(r), Error);
+  EXPECT_THROW(session->smoothed_job(0, {.smooth_levels = -1}), Error);
+
+  // A cancel during a long smoothing stops the job before the smoothed values exist.
+  auto big = Session::open(test::small_sphere_grid(64), {.warm_up = false});
+  stats::DeriveRequest slow;
+  slow.estimator.smooth_levels = stats::kMaxSmoothLevels;
+  auto job = big->derive_job(slow);
+  while (!job->ready() && job->progress().stage != "smoothing") std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  job->cancel();
+  EXPECT_THROW(job->get(), Cancelled);
+  EXPECT_EQ(big->memory_report().entries, 0u);
+}
+
 TEST(SessionHistograms, MemoryIsCountedPerEntry) {
   const Dataset data = test::small_sphere_grid(16);
   auto session = Session::open(data, {.memory_budget = 1 << 26});
