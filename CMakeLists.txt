@@ -40,7 +40,9 @@ if(VOLSIG_SANITIZE)
 endif()
 
 # The Python module is a shared object that links the static libraries: their code must
-# be position-independent (on x86-64 it costs nothing measurable).
+# be position-independent (the release build's -fPIE becomes -fPIC; the sanitizer build,
+# without the module, keeps its flags).
+#
 # Debian's NumPy and pytest live in /usr/bin/python3's dist-packages; another python3
 # earlier on PATH (pyenv) would see neither, so that interpreter is the default.
 if(VOLSIG_BUILD_PYTHON)
