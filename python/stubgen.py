@@ -61,15 +61,11 @@ def function(name, obj, indent="", method=False):
     out = ""
     for sig in sigs or [f"{name}(*args, **kwargs) -> object"]:
         sig = tidy(sig)
-        if method:
-            sig = re.sub(r"^(\w+)\(self: [^,)]*(, )?", r"\1(self\2", sig)
-            if not sig.startswith(name + "(self"):
-                sig = sig.replace(name + "(", name + "(self, ", 1) if "(self" not in sig else sig
+        if method:  # pybind11 writes "self: volsig._core.X"; stubs write "self"
+            sig = re.sub(r"^(\w+)\(self: [^,)]*", r"\1(self", sig)
         if len(sigs) > 1:
             out += f"{indent}@overload\n"
-        out += f"{indent}def {sig}:\n{docstring(text, indent) or indent + '    ...' + chr(10)}"
-        if docstring(text, indent):
-            out += f"{indent}    ...\n"
+        out += f"{indent}def {sig}:\n{docstring(text, indent)}{indent}    ...\n"
     return out
 
 
@@ -83,19 +79,14 @@ def klass(name, cls):
         if attr == "__init__" and "Initialize self" in (getattr(value, "__doc__", "") or ""):
             continue  # no constructor of its own: made by its static methods
         if isinstance(value, property):
-            ret = "object"
-            if value.fget is not None and value.fget.__doc__:
-                sigs, _ = split_doc(value.fget.__doc__, "(")
-                m = re.search(r"->\s*(.+)$", (value.fget.__doc__ or "").splitlines()[0])
-                if m:
-                    ret = tidy(m.group(1))
+            # The return type from the getter's signature "(self: …) -> T"; the
+            # description is the property's own docstring.
+            m = re.search(r"->\s*(.+)$", (value.fget.__doc__ or "").strip().split("\n")[0])
+            ret = tidy(m.group(1)) if m else "object"
             text = (value.__doc__ or "").strip()
-            if text.startswith("(") and "\n" in text:
-                text = text.split("\n", 1)[1].strip()
-            elif text.startswith("("):
-                text = ""
-            out += f"    @property\n    def {attr}(self) -> {ret}:\n"
-            out += docstring(text, "    ") + "        ...\n" if text else "        ...\n"
+            if text.startswith("("):  # pybind11 may lead with the getter's signature
+                text = text.partition("\n")[2].strip()
+            out += f"    @property\n    def {attr}(self) -> {ret}:\n{docstring(text.strip(), '    ')}        ...\n"
         elif isinstance(value, staticmethod) or type(value).__name__ == "builtin_function_or_method":
             fn = getattr(cls, attr)
             out += "    @staticmethod\n" + function(attr, fn, "    ")
@@ -106,7 +97,7 @@ def klass(name, cls):
 
 def main(path):
     out = ['"""Type stubs of volsig._core, written by python/stubgen.py from the module."""',
-           "from typing import Optional, Union, overload", "import numpy", "", ""]
+           "from typing import Optional, overload", "import numpy", "", ""]
     body = ""
     for name, obj in sorted(vars(core).items()):
         if name.startswith("_"):

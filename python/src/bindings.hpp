@@ -84,6 +84,14 @@ T wait_for(const std::shared_ptr<Job<T>>& job) {
   }
 }
 
+// Python values the bindings take and give: a path (str or os.PathLike, through
+// os.fspath); a file, pattern or list of files as `volsig` takes them; JSON as text (a str
+// as it is, anything else through json.dumps) and back (json.loads).
+std::string path_of(const py::handle& path);
+std::vector<std::string> inputs_of(const py::object& source);
+std::string json_text(const py::object& value);
+py::object parsed_json(const std::string& text);
+
 // Session::memory_report() as a dict (budget, used, dataset, entries, hits, misses, evictions).
 py::dict memory_of(const Session& session);
 

@@ -108,15 +108,6 @@ PyDataset from_mesh(const py::array& points, const py::array& tets, const py::ar
   return open_dataset(std::move(d));
 }
 
-std::vector<std::string> inputs_of(const py::object& source) {
-  if (py::isinstance<py::str>(source) || py::hasattr(source, "__fspath__"))
-    return {py::module_::import("os").attr("fspath")(source).cast<std::string>()};
-  std::vector<std::string> inputs;
-  for (const py::handle item : source) inputs.push_back(py::module_::import("os").attr("fspath")(item).cast<std::string>());
-  if (inputs.empty()) throw Error("", "path", "expected a file, a pattern or a list of files");
-  return inputs;
-}
-
 // The shape one step's values have: (nz, ny, nx) on a grid, (n,) on a mesh.
 std::vector<py::ssize_t> step_shape(const Dataset& d) {
   if (d.structured()) {
@@ -196,7 +187,7 @@ void bind_dataset(py::module_& m) {
       .def("memory", [](const PyDataset& d) { return memory_of(*d.engine); },
            "What this dataset's cache of derived data holds: budget and bytes used, entries, hits, misses")
       .def("info", [](const PyDataset& d) {
-        return py::module_::import("json").attr("loads")(summary_json(summarize(d.data()), d.data().source));
+        return parsed_json(summary_json(summarize(d.data()), d.data().source));
       }, "The summary `volsig info --json` prints, as a dict")
       .def("__repr__", [](const PyDataset& d) {
         const Dataset& data = d.data();
@@ -227,7 +218,7 @@ void bind_dataset(py::module_& m) {
     io::WriteOptions options;
     options.step = step;
     options.compress = compress;
-    const std::string target = py::module_::import("os").attr("fspath")(path).cast<std::string>();
+    const std::string target = path_of(path);
     py::gil_scoped_release nogil;
     io::write(d.data(), target, options);
   }, py::arg("dataset"), py::arg("path"), py::arg("step") = 0, py::arg("compress") = true,

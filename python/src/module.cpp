@@ -32,6 +32,25 @@ stats::EstimatorOptions estimator_from(const std::optional<std::string>& gradien
   return e;
 }
 
+std::string path_of(const py::handle& path) {
+  return py::module_::import("os").attr("fspath")(path).cast<std::string>();
+}
+
+std::vector<std::string> inputs_of(const py::object& source) {
+  if (py::isinstance<py::str>(source) || py::hasattr(source, "__fspath__")) return {path_of(source)};
+  std::vector<std::string> inputs;
+  for (const py::handle item : source) inputs.push_back(path_of(item));
+  if (inputs.empty()) throw Error("", "path", "expected a file, a pattern or a list of files");
+  return inputs;
+}
+
+std::string json_text(const py::object& value) {
+  if (py::isinstance<py::str>(value)) return value.cast<std::string>();
+  return py::module_::import("json").attr("dumps")(value).cast<std::string>();
+}
+
+py::object parsed_json(const std::string& text) { return py::module_::import("json").attr("loads")(text); }
+
 py::dict memory_of(const Session& session) {
   const MemoryReport r = session.memory_report();
   py::dict d;

@@ -82,7 +82,7 @@ void bind_rendering(py::module_& m) {
       }, py::arg("background") = kBlack, "uint8 (height, width, 3) over the background, as the PNG has it")
       .def("png", &png_of, py::arg("background") = kBlack, "The PNG `volsig render` writes, as bytes")
       .def("save", [](const Frame& f, const py::object& path, const std::vector<double>& background) {
-        picture::write_png(picture_of(f, background), py::module_::import("os").attr("fspath")(path).cast<std::string>());
+        picture::write_png(picture_of(f, background), path_of(path));
       }, py::arg("path"), py::arg("background") = kBlack, "Writes the PNG (atomically)")
       .def("_repr_png_", [](const Frame& f) { return png_of(f, kBlack); })
       .def("__repr__", [](const Frame& f) {

@@ -6,6 +6,7 @@
 
 #include "arrays.hpp"
 #include "bindings.hpp"
+#include "volsig/atomic_file.hpp"
 #include "volsig/error.hpp"
 #include "volsig/io.hpp"
 #include "volsig/tf.hpp"
@@ -43,13 +44,7 @@ void bind_session(py::module_& m) {
           py::gil_scoped_release nogil;
           s = std::shared_ptr<Session>(Session::open(std::move(copy)));
         } else {
-          std::vector<std::string> inputs;
-          if (py::isinstance<py::str>(source) || py::hasattr(source, "__fspath__")) {
-            inputs.push_back(py::module_::import("os").attr("fspath")(source).cast<std::string>());
-          } else {
-            for (const py::handle item : source)
-              inputs.push_back(py::module_::import("os").attr("fspath")(item).cast<std::string>());
-          }
+          const std::vector<std::string> inputs = inputs_of(source);
           py::gil_scoped_release nogil;
           s = std::shared_ptr<Session>(Session::open(inputs));
         }
@@ -61,7 +56,7 @@ void bind_session(py::module_& m) {
                              "The session's dataset, sharing the session: histogram(session.dataset, …) reuses its cache, and "
                              "render(session.dataset, doc) makes doc the session's document")
       .def_property_readonly("document", [](const PySession& p) {
-        return py::module_::import("json").attr("loads")(tf::serialise_document(*p.session->document()));
+        return parsed_json(tf::serialise_document(*p.session->document()));
       }, "The current document, as a dict")
       .def_property_readonly("revision", [](const PySession& p) { return p.session->revision(); },
                              "+1 per change of the document or the estimator")
@@ -70,18 +65,14 @@ void bind_session(py::module_& m) {
       .def("set_document", [](PySession& p, const tf::Editor& document) { p.session->set_document(document); },
            py::arg("document"), "Replaces the document, and its history with the Document's")
       .def("apply", [](PySession& p, const py::object& patch, const std::string& label, bool merge) {
-        const std::string text = py::isinstance<py::str>(patch)
-                                     ? patch.cast<std::string>()
-                                     : py::module_::import("json").attr("dumps")(patch).cast<std::string>();
-        p.session->apply(text, label, merge);
+        p.session->apply(json_text(patch), label, merge);
       }, py::arg("patch"), py::arg("label") = "", py::arg("merge") = false,
            "Applies a JSON Patch to the document as one undo step (merge=True: joined to the last step of the "
            "same label)")
       .def("undo", [](PySession& p) { return p.session->undo(); })
       .def("redo", [](PySession& p) { return p.session->redo(); })
       .def("save_document", [](const PySession& p, const py::object& path) {
-        tf::save_document_file(tf::Editor::load(p.session->save_document()),
-                               py::module_::import("os").attr("fspath")(path).cast<std::string>());
+        write_file_atomically(path_of(path), p.session->save_document());
       }, py::arg("path"), "Writes the document with its history (atomically)")
       .def("set_estimator", [](PySession& p, const std::optional<std::string>& gradient, const std::string& second,
                                std::size_t k, const std::string& neighbourhood, int smooth,

@@ -16,14 +16,6 @@ namespace volsig::python {
 
 namespace {
 
-// JSON from Python: a str is taken as it is; anything else goes through json.dumps.
-std::string json_text(const py::object& value) {
-  if (py::isinstance<py::str>(value)) return value.cast<std::string>();
-  return py::module_::import("json").attr("dumps")(value).cast<std::string>();
-}
-
-py::object parsed(const std::string& text) { return py::module_::import("json").attr("loads")(text); }
-
 std::string read_text(const std::string& path, const char* field) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path, field, "cannot open the file");
@@ -60,7 +52,7 @@ void bind_transfer(py::module_& m) {
       .def(py::init([](const py::object& document) { return tf::Editor::load(json_text(document)); }),
            py::arg("document"), "From JSON text or a dict; a saved history comes with it")
       .def_static("load", [](const py::object& path) {
-        return tf::load_document_file(py::module_::import("os").attr("fspath")(path).cast<std::string>());
+        return tf::load_document_file(path_of(path));
       }, py::arg("path"), "Reads a document file (with its history, when saved with one)")
       .def_static("new", [](const PyDataset& d, const std::string& space, const std::optional<std::vector<int>>& bins,
                            const std::vector<std::string>& presets) {
@@ -82,7 +74,7 @@ void bind_transfer(py::module_& m) {
         if (py::hasattr(preset, "__fspath__") ||
             (py::isinstance<py::str>(preset) && preset.cast<std::string>().find('[') == std::string::npos &&
              preset.cast<std::string>().find('{') == std::string::npos)) {
-          file = py::module_::import("os").attr("fspath")(preset).cast<std::string>();
+          file = path_of(preset);
           text = read_text(file, "preset");
         } else {
           text = json_text(preset);
@@ -92,7 +84,7 @@ void bind_transfer(py::module_& m) {
          "From a ParaView colour-map preset (a file, its JSON text or the parsed list); `name` picks one of several")
       .def_property_readonly("json", [](const tf::Editor& e) { return tf::serialise_document(e.document()); },
                              "The document as JSON text (without its history)")
-      .def("to_dict", [](const tf::Editor& e) { return parsed(tf::serialise_document(e.document())); })
+      .def("to_dict", [](const tf::Editor& e) { return parsed_json(tf::serialise_document(e.document())); })
       .def_property_readonly("output", [](const tf::Editor& e) { return e.document().output; },
                              "The node bake, render and export use by default")
       .def_property_readonly("can_undo", &tf::Editor::can_undo)
@@ -106,7 +98,7 @@ void bind_transfer(py::module_& m) {
       .def("undo", &tf::Editor::undo, "Takes the last step back; False when there is none")
       .def("redo", &tf::Editor::redo)
       .def("save", [](const tf::Editor& e, const py::object& path) {
-        tf::save_document_file(e, py::module_::import("os").attr("fspath")(path).cast<std::string>());
+        tf::save_document_file(e, path_of(path));
       }, py::arg("path"), "Writes the document with its history (atomically)")
       .def("bake", [](const tf::Editor& e, const std::string& node, const std::optional<std::vector<int>>& size,
                       std::optional<double> time) {

@@ -10,6 +10,14 @@ from vtkmodules.vtkIOXML import vtkXMLImageDataReader, vtkXMLUnstructuredGridRea
 import volsig
 
 
+def vtk_read(reader_class, path):
+    """What VTK's own reader makes of a file volsig wrote."""
+    reader = reader_class()
+    reader.SetFileName(str(path))
+    reader.Update()
+    return reader.GetOutput()
+
+
 def test_grid_round_trip_keeps_axes_spacing_and_origin(tmp_path, asymmetric):
     ds = volsig.Dataset.from_numpy(asymmetric, spacing=(0.5, 1.0, 2.0), origin=(1.0, 2.0, 3.0), name="density")
     assert ds.kind == "structured"
@@ -21,10 +29,7 @@ def test_grid_round_trip_keeps_axes_spacing_and_origin(tmp_path, asymmetric):
     path = tmp_path / "grid.vti"
     volsig.write(ds, path)
     # VTK's reader is the peer: x fastest, dims (nx, ny, nz).
-    reader = vtkXMLImageDataReader()
-    reader.SetFileName(str(path))
-    reader.Update()
-    image = reader.GetOutput()
+    image = vtk_read(vtkXMLImageDataReader, path)
     assert image.GetDimensions() == (5, 4, 3)
     assert image.GetSpacing() == pytest.approx((0.5, 1.0, 2.0))
     assert image.GetOrigin() == pytest.approx((1.0, 2.0, 3.0))
@@ -78,10 +83,7 @@ def test_mesh_round_trip_through_vtu(tmp_path):
     np.testing.assert_array_equal(ds.tets, tets)
     path = tmp_path / "mesh.vtu"
     volsig.write(ds, path)
-    reader = vtkXMLUnstructuredGridReader()
-    reader.SetFileName(str(path))
-    reader.Update()
-    grid = reader.GetOutput()
+    grid = vtk_read(vtkXMLUnstructuredGridReader, path)
     np.testing.assert_allclose(vtk_to_numpy(grid.GetPoints().GetData()), points)
     assert grid.GetNumberOfCells() == 2
     ids = [[grid.GetCell(c).GetPointId(i) for i in range(4)] for c in range(2)]

@@ -75,9 +75,15 @@ def test_prewitt_recovers_a_linear_field_in_the_right_axes():
     np.testing.assert_allclose(d["d2"][inner], 0.0, atol=1e-4)
 
 
-def test_smooth_keeps_a_constant_and_the_mean():
+def test_smooth_keeps_a_constant_and_a_ramp_away_from_the_borders():
     f = np.full((8, 8, 8), 5.0, dtype=np.float32)
     np.testing.assert_allclose(volsig.smooth(volsig.Dataset.from_numpy(f), 2), 5.0, rtol=1e-6)
+    # A normalised symmetric kernel (METHODS.md §3: σ = 2, cut off at 3 samples) leaves a
+    # linear ramp as it is wherever it does not reach the clamped border: 2 levels, 6 samples.
+    ramp = np.broadcast_to(np.arange(20, dtype=np.float32), (4, 4, 20)).copy()
+    out = volsig.smooth(volsig.Dataset.from_numpy(ramp), 2)
+    np.testing.assert_allclose(out[..., 6:14], ramp[..., 6:14], atol=1e-4)
+    assert abs(out[0, 0, 0] - ramp[0, 0, 0]) > 0.1, "the clamped border should pull the ends in"
 
 
 def test_module_and_cli_give_the_same_counts_on_the_tooth(tmp_path, cli):
