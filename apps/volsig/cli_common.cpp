@@ -7,12 +7,13 @@
 #include <sstream>
 
 #include "volsig/error.hpp"
+#include "volsig/request_options.hpp"
 
 namespace volsig::cli {
 
 void add_input_options(CLI::App* cmd, InputOptions& in) {
-  cmd->add_option("--array", in.array, "Scalar array by name (default: the first scalar array)");
-  cmd->add_option("--q", in.q_file, "PLOT3D solution (.q) file for a PLOT3D grid (.xyz/.bin)");
+  cmd->add_option("--array", in.array, registry::summary("array") + " (default: the first scalar array)");
+  cmd->add_option("--q", in.q_file, registry::summary("q_file"));
   cmd->add_option("--dims", in.dims, "Read as a headerless raw volume of these sizes: NXxNYxNZ");
   cmd->add_option("--type", in.type, "Raw volume scalar type (uint8, int16, float32, ...)");
   cmd->add_option("--endian", in.endian, "Raw volume byte order: little or big")

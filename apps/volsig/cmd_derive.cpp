@@ -7,6 +7,7 @@
 #include "cli_common.hpp"
 #include "stats_options.hpp"
 #include "volsig/error.hpp"
+#include "volsig/request_options.hpp"
 #include "volsig/session.hpp"
 #include "volsig/statistics.hpp"
 
@@ -51,7 +52,7 @@ void register_derive(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("FILE", st->inputs, "Input file")->required();
   add_input_options(cmd, st->in);
   add_stats_options(cmd, st->stats);
-  cmd->add_option("--time", st->time, "Time step index (default 0)");
+  cmd->add_option("--time", st->time, registry::summary("step") + " (default 0)");
   cmd->add_option("-o,--output", st->output, "Output .vti or .vtu")->required();
   cmd->add_flag("--json", st->json, "Print a JSON summary");
   cmd->callback([st, &global] {
@@ -109,7 +110,7 @@ void register_smooth(CLI::App& app, const GlobalOptions& global) {
     std::vector<std::string> inputs;
     InputOptions in;
     int levels = 1;
-    std::size_t k = 32;
+    std::size_t k = stats::EstimatorOptions{}.k;
     std::size_t time = 0;
     std::string output;
   };
@@ -117,9 +118,9 @@ void register_smooth(CLI::App& app, const GlobalOptions& global) {
   CLI::App* cmd = app.add_subcommand("smooth", "Gaussian smoothing, N levels (docs/METHODS.md §3)");
   cmd->add_option("FILE", st->inputs, "Input file")->required();
   add_input_options(cmd, st->in);
-  cmd->add_option("--levels", st->levels, "Times the filter is applied")->capture_default_str();
-  cmd->add_option("--k", st->k, "Mesh neighbourhood size")->capture_default_str();
-  cmd->add_option("--time", st->time, "Time step index (default 0)");
+  cmd->add_option("--levels", st->levels, registry::summary("levels"))->capture_default_str();
+  cmd->add_option("--k", st->k, registry::summary("k"))->capture_default_str();
+  cmd->add_option("--time", st->time, registry::summary("step") + " (default 0)");
   cmd->add_option("-o,--output", st->output, "Output file")->required();
   cmd->callback([st, &global] {
     const auto session = Session::open(read_input(st->inputs, st->in, global.quiet), {.warm_up = false});

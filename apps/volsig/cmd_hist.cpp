@@ -5,11 +5,13 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <tuple>
 
 #include "cli_common.hpp"
 #include "stats_options.hpp"
 #include "volsig/error.hpp"
 #include "volsig/picture.hpp"
+#include "volsig/request_options.hpp"
 #include "volsig/session.hpp"
 #include "volsig/statistics.hpp"
 
@@ -21,8 +23,9 @@ struct HistState {
   std::vector<std::string> inputs;
   InputOptions in;
   StatsOptions stats;
-  std::string x = "value", y = "gradmag", z = "none";
-  std::string bins = "512x512";
+  std::string x = quantity_name(stats::HistogramRequest{}.x), y = quantity_name(*stats::HistogramRequest{}.y),
+              z = "none";
+  std::string bins = registry::request_option("bins").default_text;
   std::string range_x, range_y, range_z;
   std::optional<std::size_t> time;
   bool all_steps = false;
@@ -34,9 +37,7 @@ struct HistState {
 // A quantity, or nothing for "none" (y: a 1D histogram, z: no third axis).
 std::optional<Quantity> quantity(const std::string& name, const std::string& option) {
   if (name == "none") return std::nullopt;
-  const auto q = parse_quantity(name);
-  if (!q) throw Error("", option, "unknown quantity '" + name + "'");
-  return q;
+  return registry::quantity_named(name, option);
 }
 
 stats::HistogramRequest make_request(const HistState& st) {
@@ -129,18 +130,18 @@ void register_hist(CLI::App& app, const GlobalOptions& global) {
   CLI::App* cmd = app.add_subcommand("hist", "Histograms of value, |∇f|, f'' or CoV as pictures and counts");
   cmd->add_option("FILE", st->inputs, "Input file, pattern or list of files (a time series)")->required();
   add_input_options(cmd, st->in);
-  cmd->add_option("--x", st->x, "x axis: value, gradmag, d2 or cov")->capture_default_str();
-  cmd->add_option("--y", st->y, "y axis: gradmag, d2, cov, time or none (1D)")->capture_default_str();
-  cmd->add_option("--z", st->z, "z axis: d2 with --y gradmag for the histogram volume")->capture_default_str();
-  cmd->add_option("--bins", st->bins, "Bins per axis, e.g. 512x512 (at most 1024)")->capture_default_str();
-  cmd->add_option("--range-x", st->range_x, "x range: a:b, pLO:pHI (percentiles) or auto");
-  cmd->add_option("--range-y", st->range_y, "y range: a:b, pLO:pHI (percentiles) or auto");
-  cmd->add_option("--range-z", st->range_z, "z range: a:b, pLO:pHI (percentiles) or auto");
+  cmd->add_option("--x", st->x, registry::summary("x"))->capture_default_str();
+  cmd->add_option("--y", st->y, registry::summary("y"))->capture_default_str();
+  cmd->add_option("--z", st->z, registry::summary("z"))->capture_default_str();
+  cmd->add_option("--bins", st->bins, registry::summary("bins") + ", e.g. 512x512")->capture_default_str();
+  for (const auto& [flag, option, target] : {std::tuple{"--range-x", "range_x", &st->range_x},
+                                             std::tuple{"--range-y", "range_y", &st->range_y},
+                                             std::tuple{"--range-z", "range_z", &st->range_z}})
+    cmd->add_option(flag, *target, registry::summary(option) + " (a:b, pLO:pHI or auto)");
   add_stats_options(cmd, st->stats);
-  cmd->add_option("--outlier", st->stats.outlier,
-                  "Drop samples with | |∇f| − mean | > N standard deviations (e.g. 10)");
-  auto* t = cmd->add_option("--time", st->time, "Time step index (default 0)");
-  cmd->add_flag("--all-steps", st->all_steps, "Pool the samples of every time step")->excludes(t);
+  cmd->add_option("--outlier", st->stats.outlier, registry::summary("outlier"));
+  auto* t = cmd->add_option("--time", st->time, registry::summary("step") + " (default 0)");
+  cmd->add_flag("--all-steps", st->all_steps, registry::summary("all_steps"))->excludes(t);
   cmd->add_flag("--linear", st->linear, "Linear counts in the picture (default log(1 + count))");
   cmd->add_option("-o,--output", st->output, "Picture (.png)")->required();
   cmd->add_option("--counts", st->counts, "Also write the raw counts (.nrrd or .csv)");

@@ -13,6 +13,7 @@
 #include "volsig/error.hpp"
 #include "volsig/highlight.hpp"
 #include "volsig/picture.hpp"
+#include "volsig/request_options.hpp"
 #include "volsig/scene.hpp"
 #include "volsig/session.hpp"
 #include "volsig/tf/histogram.hpp"
@@ -23,12 +24,14 @@ namespace {
 
 struct ViewOptions {
   std::string tf_file, node;
-  std::string size = "512x512";
-  double azimuth = 30, elevation = 20, zoom = 1;
+  // The library's defaults (RenderRequest and its camera).
+  std::string size = std::to_string(RenderRequest{}.camera.width) + "x" + std::to_string(RenderRequest{}.camera.height);
+  double azimuth = RenderRequest{}.camera.azimuth, elevation = RenderRequest{}.camera.elevation,
+         zoom = RenderRequest{}.camera.zoom;
   std::string look_at;
-  bool orthographic = false;
-  std::string shading = "on";
-  double step = 0.5;
+  bool orthographic = RenderRequest{}.camera.orthographic;
+  std::string shading = RenderRequest{}.shading ? "on" : "off";
+  double step = RenderRequest{}.step_length;
   int subsample = 1;
   int threads = 0;
   std::string background = "0,0,0";
@@ -41,26 +44,26 @@ struct ViewOptions {
 
 void add_view_options(CLI::App* cmd, ViewOptions& o) {
   cmd->add_option("--tf", o.tf_file, "TF document (volsig tf …)")->required();
-  cmd->add_option("--node", o.node, "TF, ensemble or 'timeline' (default: the document's output)");
+  cmd->add_option("--node", o.node, registry::summary("node") + " (default: the document's output)");
   cmd->add_option("--size", o.size, "Image size WxH")->capture_default_str();
-  cmd->add_option("--azimuth", o.azimuth, "Degrees about +z (0 looks along +y)")->capture_default_str();
-  cmd->add_option("--elevation", o.elevation, "Degrees above the horizontal")->capture_default_str();
-  cmd->add_option("--zoom", o.zoom, "> 1 moves closer")->capture_default_str();
+  cmd->add_option("--azimuth", o.azimuth, registry::summary("azimuth"))->capture_default_str();
+  cmd->add_option("--elevation", o.elevation, registry::summary("elevation"))->capture_default_str();
+  cmd->add_option("--zoom", o.zoom, registry::summary("zoom"))->capture_default_str();
   cmd->add_option("--look-at", o.look_at, "Point X,Y,Z (default: the centre of the bounds)");
-  cmd->add_flag("--orthographic", o.orthographic, "Parallel projection");
-  cmd->add_option("--shading", o.shading, "Blinn–Phong shading from the gradient: on or off")
+  cmd->add_flag("--orthographic", o.orthographic, registry::summary("orthographic"));
+  cmd->add_option("--shading", o.shading, registry::summary("shading") + ": on or off")
       ->check(CLI::IsMember({"on", "off"}))->capture_default_str();
-  cmd->add_option("--step", o.step, "Ray step in voxels (grids) or mean edges (meshes)")->capture_default_str();
+  cmd->add_option("--step", o.step, registry::summary("step_length"))->capture_default_str();
   cmd->add_option("--subsample", o.subsample, "Trace every n-th pixel (progressive preview): 1, 2, 4 or 8")
       ->check(CLI::IsMember({1, 2, 4, 8}))->capture_default_str();
-  cmd->add_option("--threads", o.threads, "Threads (0: all)")->capture_default_str();
+  cmd->add_option("--threads", o.threads, registry::summary("threads"))->capture_default_str();
   cmd->add_option("--background", o.background, "Background colour R,G,B in [0,1]")->capture_default_str();
   cmd->add_option("--highlight", o.highlight, "Draw the samples of a histogram region, e.g. "
                                               "'value=0.4:0.6,gradmag=10:inf' or 'polygon=v:g;v:g;v:g'");
   cmd->add_option("--highlight-colour", o.highlight_colour, "R,G,B")->capture_default_str();
   cmd->add_option("--highlight-opacity", o.highlight_opacity, "0 to 1")->capture_default_str();
   cmd->add_option("--highlight-radius", o.highlight_radius, "Pixels")->capture_default_str();
-  cmd->add_option("--table-size", o.table_size, "Entries per TF table axis (default: the space's bins)");
+  cmd->add_option("--table-size", o.table_size, registry::summary("table_size"));
 }
 
 std::array<float, 3> parse_colour(const std::string& text, const std::string& option) {
@@ -187,7 +190,7 @@ void register_render(CLI::App& app, const GlobalOptions& global) {
     cmd->add_option("FILE", st->inputs, "Dataset (file, pattern or list of a series)")->required();
     add_data_options(cmd, st->data);
     add_view_options(cmd, st->view);
-    cmd->add_option("--time", st->time, "Time: of the TF's timeline, and the series step nearest it");
+    cmd->add_option("--time", st->time, registry::summary("time"));
     cmd->add_option("-o,--output", st->output, "Image (.png)")->required();
     cmd->callback([st, &global] { run_render(*st, global.quiet); });
   }

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 // The estimator options shared by hist, derive, render and the tf commands: names come
-// from the one registry in the library (deriv::gradient_registry).
+// from the one registry in the library (deriv::gradient_registry), the help texts from its
+// request options (volsig/request_options.hpp).
 #include <CLI/CLI.hpp>
 
 #include <optional>
@@ -11,12 +12,13 @@
 
 namespace volsig::cli {
 
+// The library's defaults (stats::EstimatorOptions), as text where the flag takes a name.
 struct StatsOptions {
   std::string gradient;  // empty: per data kind
-  std::string d2 = "hessian";
-  std::size_t k = 32;
-  std::string neighbourhood = "knn";
-  int smooth = 0;
+  std::string d2{deriv::second_derivative_name(stats::EstimatorOptions{}.second)};
+  std::size_t k = stats::EstimatorOptions{}.k;
+  std::string neighbourhood{deriv::neighbourhood_name(stats::EstimatorOptions{}.neighbourhood)};
+  int smooth = stats::EstimatorOptions{}.smooth_levels;
   std::optional<double> outlier;  // `hist --outlier` (registered by that command)
 };
 // --gradient, --d2, --k, --neighbourhood, --smooth.

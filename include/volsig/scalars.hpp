@@ -11,6 +11,8 @@
 #include <string_view>
 #include <vector>
 
+#include "volsig/float_buffer.hpp"
+
 namespace volsig {
 
 // Scalar types a file may store. All are converted to float on load.
@@ -39,7 +41,7 @@ ScalarStats compute_stats(std::span<const float> values);
 // A scalar field over the samples of a geometry (grid nodes or mesh points).
 struct ScalarField {
   std::string name;                      // array name in the file, or a generated name
-  std::vector<float> values;             // one per sample
+  FloatBuffer values;                    // one per sample; owned, or borrowed (NumPy)
   ScalarType original_type = ScalarType::f32;
   Association association = Association::point;
   ScalarStats original;                  // range in the file's own values, before conversion

@@ -7,9 +7,11 @@
 #include <pybind11/stl.h>
 
 #include <chrono>
+#include <initializer_list>
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <thread>
 
 #include "volsig/session.hpp"
@@ -18,6 +20,11 @@
 namespace volsig::python {
 
 namespace py = pybind11;
+
+// Keyword defaults: the library's own request structs, as the CLI's flags have them.
+inline const stats::EstimatorOptions kEstimatorDefaults{};
+inline const stats::HistogramRequest kHistogramDefaults{};
+inline const RenderRequest kRenderDefaults{};
 
 // A dataset in Python. Its session (docs/SESSION.md) is private to it: histograms, derived
 // channels and renders of the same dataset reuse what earlier calls computed.
@@ -97,6 +104,9 @@ py::dict memory_of(const Session& session);
 
 // The docstring text of a registry category's choices ("central, prewitt, …").
 std::string choices(const char* category);
+// A docstring's "Keywords:" block, one "name: summary" line each, from the request options
+// (volsig/request_options.hpp): the same sentences as the CLI's --help.
+std::string keywords(std::initializer_list<std::string_view> names);
 
 void bind_dataset(py::module_& m);
 void bind_statistics(py::module_& m);

@@ -3,7 +3,12 @@
 // and the library. A grid's values are an array of shape (nz, ny, nx), x fastest, as the
 // library stores them; spacing and origin are given in (x, y, z) order, as VTK and
 // ParaView give them.
+#include <atomic>
+#include <chrono>
 #include <filesystem>
+#include <future>
+#include <memory>
+#include <span>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -12,6 +17,7 @@
 #include "bindings.hpp"
 #include "volsig/error.hpp"
 #include "volsig/io.hpp"
+#include "volsig/read_cancel.hpp"
 #include "volsig/summary.hpp"
 
 namespace volsig::python {
@@ -23,10 +29,24 @@ Vec3 triple(const std::vector<double>& v, const char* field) {
   return {v[0], v[1], v[2]};
 }
 
-// Steps from a float32 array whose leading axis (when `series`) is time.
+// Holds a reference to `array` for as long as any buffer borrowing its memory lives. The
+// last holder may let go on a session's worker thread: the reference is dropped with the
+// GIL held, and left alone once the interpreter is shutting down (nothing can run then).
+std::shared_ptr<const void> hold(py::object array) {
+  return std::shared_ptr<const void>(new py::object(std::move(array)), [](const py::object* held) {
+    if (!Py_IsInitialized() || _Py_IsFinalizing()) return;
+    py::gil_scoped_acquire gil;
+    delete held;
+  });
+}
+
+// Steps from a float32 array whose leading axis (when `series`) is time. Unless `copy`, the
+// steps borrow the array's memory (no copy; `values` is the caller's own array when it was
+// float32 and C-contiguous already, else as_float32's converted copy, held the same way).
 std::vector<ScalarField> steps_of(const py::array_t<float, py::array::c_style>& values, bool series,
                                   std::size_t per_step, const std::string& name,
-                                  const std::optional<std::vector<double>>& times, ScalarType original) {
+                                  const std::optional<std::vector<double>>& times, ScalarType original,
+                                  bool copy) {
   const std::size_t count = series ? static_cast<std::size_t>(values.shape(0)) : 1;
   if (count == 0) throw Error("", "values", "expected at least one time step");
   if (times && times->size() != count)
@@ -34,10 +54,13 @@ std::vector<ScalarField> steps_of(const py::array_t<float, py::array::c_style>& 
                                  std::to_string(times->size()));
   std::vector<ScalarField> steps(count);
   const float* data = values.data();
+  const std::shared_ptr<const void> owner = copy ? nullptr : hold(values);
   for (std::size_t s = 0; s < count; ++s) {
     ScalarField& f = steps[s];
     f.name = name;
-    f.values.assign(data + s * per_step, data + (s + 1) * per_step);
+    const std::span<const float> step(data + s * per_step, per_step);
+    if (copy) f.values.assign(step.begin(), step.end());
+    else f.values = FloatBuffer::borrow(step, owner);
     f.original_type = original;
     f.time = times ? (*times)[s] : static_cast<double>(s);
     update_stats(f);
@@ -52,7 +75,7 @@ ScalarType type_of(const py::array& a) {
 }
 
 PyDataset from_numpy(const py::array& values, const std::vector<double>& spacing, const std::vector<double>& origin,
-                     const std::string& name, const std::optional<std::vector<double>>& times) {
+                     const std::string& name, const std::optional<std::vector<double>>& times, bool copy) {
   if (values.ndim() != 3 && values.ndim() != 4)
     throw Error("", "values", "expected an array of shape (nz, ny, nx), or (steps, nz, ny, nx) for a time "
                               "series, got " + std::to_string(values.ndim()) + " dimensions");
@@ -65,14 +88,14 @@ PyDataset from_numpy(const py::array& values, const std::vector<double>& spacing
   g.spacing = triple(spacing, "spacing");
   g.origin = triple(origin, "origin");
   d.geometry = g;
-  d.steps = steps_of(f, series, g.node_count(), name, times, type_of(values));
+  d.steps = steps_of(f, series, g.node_count(), name, times, type_of(values), copy);
   d.source = "numpy array";
   d.validate();
   return open_dataset(std::move(d));
 }
 
 PyDataset from_mesh(const py::array& points, const py::array& tets, const py::array& values, const std::string& name,
-                    const std::optional<std::vector<double>>& times) {
+                    const std::optional<std::vector<double>>& times, bool copy) {
   const auto p = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(points);
   if (!p || p.ndim() != 2 || p.shape(1) != 3)
     throw Error("", "points", "expected a float array of shape (n, 3)");
@@ -102,10 +125,36 @@ PyDataset from_mesh(const py::array& points, const py::array& tets, const py::ar
                                   std::to_string(f.shape(series ? 1 : 0)));
   Dataset d;
   d.geometry = std::move(mesh);
-  d.steps = steps_of(f, series, n, name, times, type_of(values));
+  d.steps = steps_of(f, series, n, name, times, type_of(values), copy);
   d.source = "numpy arrays";
   d.validate();
   return open_dataset(std::move(d));
+}
+
+// Reads on a worker thread, with the GIL released, so that Ctrl+C can stop the read: the
+// readers stop at their next check (io::ReadCancelScope), and KeyboardInterrupt is raised
+// once the worker has stopped, so nothing is left running.
+Dataset read_interruptibly(const std::vector<std::string>& inputs, const io::ReadOptions& options) {
+  using namespace std::chrono_literals;
+  std::atomic<bool> cancel{false};
+  std::future<Dataset> result = std::async(std::launch::async, [&] {
+    io::ReadCancelScope scope(cancel);
+    return io::read_inputs(inputs, options);
+  });
+  for (;;) {
+    {
+      py::gil_scoped_release nogil;
+      if (result.wait_for(20ms) == std::future_status::ready) return result.get();
+    }
+    if (PyErr_CheckSignals() != 0) {
+      cancel = true;
+      {
+        py::gil_scoped_release nogil;
+        result.wait();  // a finished or failed read is dropped: the user asked to stop
+      }
+      throw py::error_already_set();
+    }
+  }
 }
 
 // The shape one step's values have: (nz, ny, nx) on a grid, (n,) on a mesh.
@@ -127,14 +176,16 @@ void bind_dataset(py::module_& m) {
                         "Histograms, derivatives and renders of it reuse what earlier calls derived.")
       .def_static("from_numpy", &from_numpy, py::arg("values"), py::arg("spacing") = std::vector<double>{1, 1, 1},
                   py::arg("origin") = std::vector<double>{0, 0, 0}, py::arg("name") = "values",
-                  py::arg("times") = py::none(),
+                  py::arg("times") = py::none(), py::arg("copy") = false,
                   "A grid from an array of shape (nz, ny, nx) (x fastest), or (steps, nz, ny, nx) for a time "
-                  "series; spacing and origin in (x, y, z) order. Values are stored as float32 (one copy; "
-                  "other numeric dtypes are converted and remembered as the original type).")
+                  "series; spacing and origin in (x, y, z) order. A C-contiguous float32 array is used in "
+                  "place, without a copy: do not write to it while the dataset lives, or pass copy=True. "
+                  "Other numeric dtypes are converted to float32 once and remembered as the original type.")
       .def_static("from_mesh", &from_mesh, py::arg("points"), py::arg("tets"), py::arg("values"),
-                  py::arg("name") = "values", py::arg("times") = py::none(),
+                  py::arg("name") = "values", py::arg("times") = py::none(), py::arg("copy") = false,
                   "A tetrahedral mesh from points (n, 3), tets (m, 4) of point indices and values (n,), or "
-                  "(steps, n) for a time series.")
+                  "(steps, n) for a time series. Values are used in place as from_numpy's are; points and "
+                  "tets are converted to the mesh's own layout (float64 triples, uint32 indices).")
       .def_property_readonly("kind", [](const PyDataset& d) { return std::string(kind_name(d.data().kind())); },
                              "'structured' (a grid) or 'unstructured' (a tetrahedral mesh)")
       .def_property_readonly("structured", [](const PyDataset& d) { return d.data().structured(); })
@@ -203,16 +254,11 @@ void bind_dataset(py::module_& m) {
     io::ReadOptions options;
     options.array = array;
     if (q_file) options.q_file = *q_file;
-    const std::vector<std::string> inputs = inputs_of(path);
-    Dataset d;
-    {
-      py::gil_scoped_release nogil;
-      d = io::read_inputs(inputs, options);
-    }
-    return open_dataset(std::move(d));
+    return open_dataset(read_interruptibly(inputs_of(path), options));
   }, py::arg("path"), py::arg("array") = "", py::arg("q_file") = py::none(),
-        "Reads a file, a printf-style pattern of a series, or a list of files (a series): every format "
-        "`volsig formats` lists. `array` picks a scalar array by name; `q_file` is a PLOT3D solution.");
+        ("Reads a file, a printf-style pattern of a series, or a list of files (a series): every format "
+         "`volsig formats` lists; array='' reads the first scalar array." + keywords({"array", "q_file"}))
+            .c_str());
 
   m.def("write", [](const PyDataset& d, const py::object& path, std::size_t step, bool compress) {
     io::WriteOptions options;

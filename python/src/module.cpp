@@ -4,29 +4,33 @@
 // KeyboardInterrupt.
 #include <Python.h>
 
+#include <sstream>
+
 #include "bindings.hpp"
 #include "volsig/error.hpp"
 #include "volsig/registry.hpp"
+#include "volsig/request_options.hpp"
 
 namespace volsig::python {
 
 std::string choices(const char* category) { return registry::choice_list(category); }
 
+std::string keywords(std::initializer_list<std::string_view> names) {
+  std::istringstream lines(registry::keyword_docs(names));
+  std::ostringstream out;
+  out << "\n\nKeywords:\n";
+  for (std::string line; std::getline(lines, line);) out << "  " << line << "\n";
+  return out.str();
+}
+
 stats::EstimatorOptions estimator_from(const std::optional<std::string>& gradient, const std::string& second,
                                        std::size_t k, const std::string& neighbourhood, int smooth,
                                        std::optional<double> outlier) {
   stats::EstimatorOptions e;
-  if (gradient) {
-    e.gradient = deriv::parse_gradient(*gradient);
-    if (!e.gradient) throw Error("", "gradient", "expected " + choices("gradient") + ", got '" + *gradient + "'");
-  }
-  const auto d2 = deriv::parse_second_derivative(second);
-  if (!d2) throw Error("", "second", "expected " + choices("second-derivative") + ", got '" + second + "'");
-  e.second = *d2;
+  if (gradient) e.gradient = registry::gradient_named(*gradient, "gradient");
+  e.second = registry::second_derivative_named(second, "second");
   e.k = k;
-  const auto nb = deriv::parse_neighbourhood(neighbourhood);
-  if (!nb) throw Error("", "neighbourhood", "expected " + choices("neighbourhood") + ", got '" + neighbourhood + "'");
-  e.neighbourhood = *nb;
+  e.neighbourhood = registry::neighbourhood_named(neighbourhood, "neighbourhood");
   e.smooth_levels = smooth;
   e.outlier_sigmas = outlier;
   return e;

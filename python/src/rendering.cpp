@@ -98,13 +98,17 @@ void bind_rendering(py::module_& m) {
                                             node, step, time});
     d.engine->set_document(document);
     return render_frame(*d.engine, r);
-  }, py::arg("dataset"), py::arg("document"), py::arg("azimuth") = 30.0, py::arg("elevation") = 20.0,
-        py::arg("zoom") = 1.0, py::arg("width") = 512, py::arg("height") = 512, py::arg("orthographic") = false,
-        py::arg("shading") = true, py::arg("step_length") = 0.5, py::arg("node") = "", py::arg("step") = 0,
+  }, py::arg("dataset"), py::arg("document"), py::arg("azimuth") = kRenderDefaults.camera.azimuth,
+        py::arg("elevation") = kRenderDefaults.camera.elevation, py::arg("zoom") = kRenderDefaults.camera.zoom,
+        py::arg("width") = kRenderDefaults.camera.width, py::arg("height") = kRenderDefaults.camera.height,
+        py::arg("orthographic") = kRenderDefaults.camera.orthographic, py::arg("shading") = kRenderDefaults.shading,
+        py::arg("step_length") = kRenderDefaults.step_length, py::arg("node") = "", py::arg("step") = 0,
         py::arg("time") = py::none(),
-        "Ray-casts the dataset with the document's node (default: its output), as `volsig render`: azimuth "
-        "and elevation in degrees, zoom > 1 closer, step_length in voxels (grids) or mean edges (meshes), "
-        "time for a timeline. Runs in the background; Ctrl+C cancels it.");
+        ("Ray-casts the dataset with the document's node, as `volsig render`; node='' draws the document's "
+         "output. Runs in the background; Ctrl+C cancels it." +
+         keywords({"azimuth", "elevation", "zoom", "width", "height", "orthographic", "shading", "step_length", "node",
+                   "step", "time"}))
+            .c_str());
 }
 
 }  // namespace volsig::python

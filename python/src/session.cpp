@@ -79,8 +79,11 @@ void bind_session(py::module_& m) {
                                std::optional<double> outlier) {
         p.session->set_estimator(estimator_from(gradient, second, k, neighbourhood, smooth, outlier));
         wait_for(p.session->estimator_job());
-      }, py::arg("gradient") = py::none(), py::arg("second") = "hessian", py::arg("k") = 32,
-           py::arg("neighbourhood") = "knn", py::arg("smooth") = 0, py::arg("outlier") = py::none(),
+      }, py::arg("gradient") = py::none(),
+           py::arg("second") = std::string(deriv::second_derivative_name(kEstimatorDefaults.second)),
+           py::arg("k") = kEstimatorDefaults.k,
+           py::arg("neighbourhood") = std::string(deriv::neighbourhood_name(kEstimatorDefaults.neighbourhood)),
+           py::arg("smooth") = kEstimatorDefaults.smooth_levels, py::arg("outlier") = py::none(),
            "The estimator of the session's histograms and renders (as histogram()'s keywords); returns once "
            "the new derivatives are computed (Ctrl+C cancels)")
       .def("histogram", [](PySession& p, const std::string& x, const std::optional<std::string>& y,
@@ -89,18 +92,23 @@ void bind_session(py::module_& m) {
         stats::HistogramRequest r = histogram_request(x, y, z, bins, range_x, range_y, range_z, step, all_steps);
         r.estimator = p.session->estimator();
         return wait_for(p.session->histogram_job(r));
-      }, py::arg("x") = "value", py::arg("y") = "gradmag", py::arg("z") = py::none(), py::arg("bins") = 256,
-           py::arg("range_x") = py::none(), py::arg("range_y") = py::none(), py::arg("range_z") = py::none(),
-           py::arg("step") = 0, py::arg("all_steps") = false,
+      }, py::arg("x") = std::string(quantity_name(kHistogramDefaults.x)),
+           py::arg("y") = std::string(quantity_name(*kHistogramDefaults.y)), py::arg("z") = py::none(),
+           py::arg("bins") = kHistogramDefaults.bins_x, py::arg("range_x") = py::none(),
+           py::arg("range_y") = py::none(), py::arg("range_z") = py::none(), py::arg("step") = 0,
+           py::arg("all_steps") = false,
            "As volsig.histogram(), with the session's estimator")
       .def("render", [](PySession& p, double azimuth, double elevation, double zoom, int width, int height,
                         bool orthographic, bool shading, double step_length, const std::string& node, std::size_t step,
                         std::optional<double> time) {
         return render_frame(*p.session, render_request({azimuth, elevation, zoom, orthographic, width, height, shading,
                                                         step_length, node, step, time}));
-      }, py::arg("azimuth") = 30.0, py::arg("elevation") = 20.0, py::arg("zoom") = 1.0, py::arg("width") = 512,
-           py::arg("height") = 512, py::arg("orthographic") = false, py::arg("shading") = true,
-           py::arg("step_length") = 0.5, py::arg("node") = "", py::arg("step") = 0, py::arg("time") = py::none(),
+      }, py::arg("azimuth") = kRenderDefaults.camera.azimuth, py::arg("elevation") = kRenderDefaults.camera.elevation,
+           py::arg("zoom") = kRenderDefaults.camera.zoom, py::arg("width") = kRenderDefaults.camera.width,
+           py::arg("height") = kRenderDefaults.camera.height,
+           py::arg("orthographic") = kRenderDefaults.camera.orthographic,
+           py::arg("shading") = kRenderDefaults.shading, py::arg("step_length") = kRenderDefaults.step_length,
+           py::arg("node") = "", py::arg("step") = 0, py::arg("time") = py::none(),
            "As volsig.render(), with the session's document and estimator")
       .def("memory", [](const PySession& p) { return memory_of(*p.session); }, "The derived-data cache: budget and bytes used, entries, hits, misses, evictions");
 }

@@ -10,16 +10,13 @@
 #include "bindings.hpp"
 #include "volsig/error.hpp"
 #include "volsig/picture.hpp"
+#include "volsig/request_options.hpp"
 
 namespace volsig::python {
 
 namespace {
 
-Quantity quantity(const std::string& name, const char* field) {
-  const auto q = parse_quantity(name);
-  if (!q) throw Error("", field, "expected value, gradmag, d2, cov or time, got '" + name + "'");
-  return *q;
-}
+Quantity quantity(const std::string& name, const char* field) { return registry::quantity_named(name, field); }
 
 // None: automatic; (min, max): given; a string: as --range-x takes it ("p1:99", "0:10").
 hist::RangeSpec range_of(const py::object& r, const char* field) {
@@ -137,18 +134,22 @@ void bind_statistics(py::module_& m) {
     stats::HistogramRequest r = histogram_request(x, y, z, bins, range_x, range_y, range_z, step, all_steps);
     r.estimator = estimator_from(gradient, second, k, neighbourhood, smooth, outlier);
     return wait_for(d.engine->histogram_job(r));
-  }, py::arg("dataset"), py::arg("x") = "value", py::arg("y") = "gradmag", py::arg("z") = py::none(),
-        py::arg("bins") = 256, py::arg("range_x") = py::none(), py::arg("range_y") = py::none(),
-        py::arg("range_z") = py::none(), py::arg("gradient") = py::none(), py::arg("second") = "hessian",
-        py::arg("k") = 32, py::arg("neighbourhood") = "knn", py::arg("smooth") = 0, py::arg("outlier") = py::none(),
-        py::arg("step") = 0, py::arg("all_steps") = false,
-        ("The histogram `volsig hist` computes. Axes x, y, z: value, gradmag, d2, cov or time (y=None: 1D). "
-         "bins: one count or one per axis. Ranges: None (automatic), (min, max), or a string as --range-x "
-         "takes it ('p0.5:p99.5' for percentiles). gradient: " + choices("gradient") +
-         " (None: prewitt on grids, knn-wls on meshes); second: " + choices("second-derivative") +
-         "; neighbourhood: " + choices("neighbourhood") +
-         "; smooth: levels of Gaussian smoothing first; outlier: drop |∇f| beyond this many standard deviations. "
-         "Runs in the background; Ctrl+C cancels it.").c_str());
+  }, py::arg("dataset"), py::arg("x") = std::string(quantity_name(kHistogramDefaults.x)),
+        py::arg("y") = std::string(quantity_name(*kHistogramDefaults.y)), py::arg("z") = py::none(),
+        py::arg("bins") = kHistogramDefaults.bins_x, py::arg("range_x") = py::none(), py::arg("range_y") = py::none(),
+        py::arg("range_z") = py::none(), py::arg("gradient") = py::none(),
+        py::arg("second") = std::string(deriv::second_derivative_name(kEstimatorDefaults.second)),
+        py::arg("k") = kEstimatorDefaults.k,
+        py::arg("neighbourhood") = std::string(deriv::neighbourhood_name(kEstimatorDefaults.neighbourhood)),
+        py::arg("smooth") = kEstimatorDefaults.smooth_levels, py::arg("outlier") = py::none(), py::arg("step") = 0,
+        py::arg("all_steps") = false,
+        (std::string("The histogram `volsig hist` computes. y=None gives a 1D histogram; bins is one count or one "
+                     "per axis; a range is None (automatic), (min, max), or a string as --range-x takes it "
+                     "('p0.5:p99.5' for percentiles); gradient=None picks per data kind; outlier=None is off. "
+                     "Runs in the background; Ctrl+C cancels it.") +
+         keywords({"x", "y", "z", "bins", "range_x", "range_y", "range_z", "gradient", "second", "k", "neighbourhood",
+                   "smooth", "outlier", "step", "all_steps"}))
+            .c_str());
 
   m.def("derive", [](const PyDataset& d, const std::optional<std::string>& gradient, const std::string& second,
                      std::size_t k, const std::string& neighbourhood, int smooth, std::size_t step) {
@@ -167,21 +168,26 @@ void bind_statistics(py::module_& m) {
     result["degenerate"] = out.derivatives.degenerate;
     result["gradient"] = out.gradient;
     return result;
-  }, py::arg("dataset"), py::arg("gradient") = py::none(), py::arg("second") = "hessian", py::arg("k") = 32,
-        py::arg("neighbourhood") = "knn", py::arg("smooth") = 0, py::arg("step") = 0,
+  }, py::arg("dataset"), py::arg("gradient") = py::none(),
+        py::arg("second") = std::string(deriv::second_derivative_name(kEstimatorDefaults.second)),
+        py::arg("k") = kEstimatorDefaults.k,
+        py::arg("neighbourhood") = std::string(deriv::neighbourhood_name(kEstimatorDefaults.neighbourhood)),
+        py::arg("smooth") = kEstimatorDefaults.smooth_levels, py::arg("step") = 0,
         ("The derivatives `volsig derive` writes, as a dict of float32 arrays in the dataset's shape: values "
          "(after smoothing), gx, gy, gz, gradmag, d2 (None with second='none'); and degenerate, gradient. "
-         "gradient: " + choices("gradient") + "; second: " + choices("second-derivative") +
-         ". Runs in the background; Ctrl+C cancels it.").c_str());
+         "Runs in the background; Ctrl+C cancels it." +
+         keywords({"gradient", "second", "k", "neighbourhood", "smooth", "step"}))
+            .c_str());
 
   m.def("smooth", [](const PyDataset& d, int levels, std::size_t step, std::size_t k) {
     stats::EstimatorOptions e;
     e.smooth_levels = levels;
     e.k = k;
     return adopt(wait_for(d.engine->smoothed_job(step, e)), sample_shape(d.data()));
-  }, py::arg("dataset"), py::arg("levels"), py::arg("step") = 0, py::arg("k") = 32,
-        "The values after `levels` of Gaussian smoothing (docs/METHODS.md §3), float32 in the dataset's shape. "
-        "Runs in the background; Ctrl+C cancels it.");
+  }, py::arg("dataset"), py::arg("levels"), py::arg("step") = 0, py::arg("k") = kEstimatorDefaults.k,
+        ("The values after `levels` of Gaussian smoothing, float32 in the dataset's shape. Runs in the "
+         "background; Ctrl+C cancels it." + keywords({"levels", "step", "k"}))
+            .c_str());
 }
 
 }  // namespace volsig::python

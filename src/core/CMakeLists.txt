@@ -2,6 +2,7 @@
 add_library(volsig_core STATIC
   error.cpp
   scalars.cpp
+  float_buffer.cpp
   geometry.cpp
   face_adjacency.cpp
   grid_to_tets.cpp

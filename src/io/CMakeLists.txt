@@ -8,6 +8,7 @@ add_library(volsig_io STATIC
   raw_reader.cpp
   series.cpp
   series_writer.cpp
+  read_cancel.cpp
 )
 add_subdirectory(vtk)
 target_include_directories(volsig_io PRIVATE ${PROJECT_SOURCE_DIR}/src)

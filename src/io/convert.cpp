@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "volsig/error.hpp"
+#include "volsig/read_cancel.hpp"
 
 namespace volsig::io::detail {
 
@@ -140,7 +141,16 @@ void convert_to_field(const void* data, ScalarType type, std::size_t count, bool
   field.values.resize(count);
   field.original_type = type;
   ScalarStats acc;
-  convert_chunk(data, type, count, swap_bytes, field.values.data(), acc);
+  // In blocks, so that a cancelled read stops within one (docs/PYTHON.md, Ctrl+C); a block
+  // is large enough that the parallel conversion inside it stays efficient.
+  constexpr std::size_t kBlock = std::size_t{1} << 25;
+  const auto* bytes = static_cast<const unsigned char*>(data);
+  float* out = field.values.own().data();
+  for (std::size_t done = 0; done < count; done += kBlock) {
+    check_read_cancelled();
+    const std::size_t n = std::min(kBlock, count - done);
+    convert_chunk(bytes + done * scalar_type_size(type), type, n, swap_bytes, out + done, acc);
+  }
   finish_field(field, acc);
 }
 

@@ -191,7 +191,7 @@ void write_off(const Dataset& data, const fs::path& path, const WriteOptions& op
   TetMesh from_grid;
   if (data.structured()) from_grid = grid_to_tets(data.grid());
   const TetMesh& mesh = data.structured() ? from_grid : data.mesh();
-  const std::vector<float>& values = data.steps[options.step].values;
+  const FloatBuffer& values = data.steps[options.step].values;
   if (values.size() != mesh.points.size())
     throw Error(file, data.steps[options.step].name, "value count does not match the points");
 

@@ -15,6 +15,7 @@
 #include "io/convert.hpp"
 #include "io/formats.hpp"
 #include "volsig/error.hpp"
+#include "volsig/read_cancel.hpp"
 
 namespace volsig::io::detail {
 
@@ -68,6 +69,7 @@ Dataset read_raw(const fs::path& path, const RawLayout& layout, const ReadOption
   ScalarStats acc;
   std::size_t done = 0;
   while (done < count) {
+    check_read_cancelled();
     const std::size_t n = std::min<std::size_t>(per_chunk, static_cast<std::size_t>(count) - done);
     in.read(buffer.data(), static_cast<std::streamsize>(n * type_size));
     if (static_cast<std::size_t>(in.gcount()) != n * type_size)
@@ -75,7 +77,7 @@ Dataset read_raw(const fs::path& path, const RawLayout& layout, const ReadOption
                   "file ended after " + std::to_string(layout.header_bytes + done * type_size +
                                                        static_cast<std::size_t>(in.gcount())) +
                       " bytes (it shrank while being read?)");
-    convert_chunk(buffer.data(), layout.type, n, swap, field.values.data() + done, acc);
+    convert_chunk(buffer.data(), layout.type, n, swap, field.values.own().data() + done, acc);
     done += n;
   }
   finish_field(field, acc);

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "volsig/error.hpp"
+#include "volsig/read_cancel.hpp"
 #include "volsig/io.hpp"
 
 namespace volsig::io {
@@ -88,6 +89,7 @@ Dataset read_series(const std::vector<fs::path>& files, const ReadOptions& optio
   Dataset series = read(files.front(), options);
   const std::string first_file = files.front().string();
   for (std::size_t i = 1; i < files.size(); ++i) {
+    check_read_cancelled();
     Dataset d = read(files[i], options);
     check_same_geometry(series, d, files[i].string(), first_file);
     for (ScalarField& s : d.steps) series.steps.push_back(std::move(s));

@@ -8,7 +8,7 @@
 #include "volsig/derivatives.hpp"
 #include "volsig/error.hpp"
 #include "volsig/neighbours.hpp"
-#include "volsig/registry.hpp"
+#include "volsig/request_options.hpp"
 
 namespace volsig::server::detail {
 
@@ -100,23 +100,17 @@ stats::EstimatorOptions estimator_from_json(const json& j, stats::EstimatorOptio
       e.gradient.reset();
     } else {
       if (!g->is_string()) bad("gradient", "must be a string or null");
-      e.gradient = deriv::parse_gradient(g->get<std::string>());
-      if (!e.gradient) bad("gradient", "expected " + registry::choice_list("gradient"));
+      e.gradient = registry::gradient_named(g->get<std::string>(), "gradient");
     }
   }
   if (member(j, "second") != nullptr) {
-    const std::string s = string_member(j, "", "second", {});
-    const auto d2 = deriv::parse_second_derivative(s);
-    if (!d2) bad("second", "expected " + registry::choice_list("second-derivative"));
-    e.second = *d2;
+    e.second = registry::second_derivative_named(string_member(j, "", "second", {}), "second");
   }
   e.k = static_cast<std::size_t>(integer_member(j, "", "k", static_cast<long long>(e.k),
                                                 static_cast<long long>(stats::kMinNeighbours),
                                                 static_cast<long long>(stats::kMaxNeighbours)));
   if (member(j, "neighbourhood") != nullptr) {
-    const auto nb = deriv::parse_neighbourhood(string_member(j, "", "neighbourhood", {}));
-    if (!nb) bad("neighbourhood", "expected " + registry::choice_list("neighbourhood"));
-    e.neighbourhood = *nb;
+    e.neighbourhood = registry::neighbourhood_named(string_member(j, "", "neighbourhood", {}), "neighbourhood");
   }
   e.smooth_levels = static_cast<int>(integer_member(j, "", "smooth", e.smooth_levels, 0,
                                                     stats::kMaxSmoothLevels));

@@ -90,26 +90,27 @@ double Session::Impl::mean_edge() {
   return mean_edge_value;
 }
 
-ArrayPtr Session::Impl::values(std::size_t step, const stats::EstimatorOptions& e, detail::JobState* job) {
+session::ValuesPtr Session::Impl::values(std::size_t step, const stats::EstimatorOptions& e, detail::JobState* job) {
   check_step(data, step);
-  const Array& raw = data.steps[step].values;
+  const FloatBuffer& raw = data.steps[step].values;
   // Unsmoothed: the dataset's own array, not a copy (it lives as long as the session).
-  if (e.smooth_levels <= 0) return ArrayPtr(ArrayPtr(), &raw);
-  return cache.get<Array>(values_key(data, step, e), [&] {
+  if (e.smooth_levels <= 0) return session::ValuesPtr(session::ValuesPtr(), &raw);
+  return cache.get<FloatBuffer>(values_key(data, step, e), [&] {
     stage(job, "smoothing", 0.05);
     // One level at a time, so that a cancelled job stops within a level (a hundred levels
     // of a 160³ grid take about ten seconds). The levels are successive passes
     // (METHODS.md §3): one call per level gives what one call of all levels gives.
-    auto out = std::make_shared<Array>();
+    Array smoothed;
     for (int level = 0; level < e.smooth_levels; ++level) {
       if (level > 0 && job) job->check();
-      const std::span<const float> in = level == 0 ? std::span<const float>(raw) : std::span<const float>(*out);
-      *out = data.structured()
+      const std::span<const float> in = level == 0 ? raw.span() : std::span<const float>(smoothed);
+      smoothed = data.structured()
                  ? deriv::smooth_grid(data.grid(), in, {.levels = 1})
                  : deriv::smooth_mesh(data.mesh(), in, *neighbours(deriv::NeighbourhoodKind::knn, e.k),
                                       mean_edge(), {.levels = 1});
     }
-    const std::uint64_t bytes = bytes_of(*out);
+    const std::uint64_t bytes = bytes_of(smoothed);
+    auto out = std::make_shared<FloatBuffer>(std::move(smoothed));
     return ChannelCache::Made{std::move(out), bytes};
   });
 }
@@ -137,7 +138,7 @@ std::shared_ptr<const GradientArrays> Session::Impl::gradient(std::size_t step,
                                                               detail::JobState* job) {
   check_step(data, step);
   return cache.get<GradientArrays>(gradient_key(data, step, e), [&] {
-    const ArrayPtr v = values(step, e, job);
+    const session::ValuesPtr v = values(step, e, job);
     stage(job, "derivatives", 0.2);
     const deriv::Gradient g = e.gradient_for(data);
     deriv::Derivatives d =
@@ -161,7 +162,7 @@ ArrayPtr Session::Impl::d2(std::size_t step, const stats::EstimatorOptions& e, d
     throw Error(data.source, "estimator/second", "f'' is asked for: choose an f'' estimator, not none");
   const std::string gkey = gradient_key(data, step, e);
   return cache.get<Array>(gkey + "/d2/" + second_name(e.second), [&] {
-    const ArrayPtr v = values(step, e, job);
+    const session::ValuesPtr v = values(step, e, job);
     stage(job, "derivatives", 0.2);
     const deriv::Gradient g = e.gradient_for(data);
     // f'' is computed with ∇f: keep that too (unless it is cached already).
@@ -206,7 +207,7 @@ ArrayPtr Session::Impl::cov(const stats::EstimatorOptions& e, detail::JobState* 
 render::SampleChannels Session::Impl::channels(std::size_t step, const stats::EstimatorOptions& e,
                                                const render::ChannelNeeds& needs, detail::JobState* job) {
   render::SampleChannels ch;
-  ch.value = *values(step, e, job);
+  ch.value = values(step, e, job)->to_vector();
   if (needs.gradient) {
     const auto g = gradient(step, e, job);
     ch.gx = g->gx;

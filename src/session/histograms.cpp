@@ -20,7 +20,7 @@ bool uses(const stats::HistogramRequest& r, Quantity q) {
 }
 bool percentile(const hist::RangeSpec& s) { return s.kind == hist::RangeSpec::Kind::percentile; }
 
-void append(std::vector<float>& to, const std::vector<float>& from) {
+void append(std::vector<float>& to, std::span<const float> from) {
   to.insert(to.end(), from.begin(), from.end());
 }
 
@@ -52,7 +52,7 @@ stats::HistogramResult Session::Impl::histogram(const stats::HistogramRequest& r
       r.y == std::optional<Quantity>(Quantity::gradmag) && !r.z && !e.outlier_sigmas &&
       !percentile(r.range_x) && !percentile(r.range_y)) {
     auto t0 = Clock::now();
-    const session::ArrayPtr v = values(steps[0], e, job);
+    const session::ValuesPtr v = values(steps[0], e, job);
     out.timings.smooth = since(t0);
     if (job) job->report("histogram", 0.3);
     t0 = Clock::now();
@@ -66,7 +66,8 @@ stats::HistogramResult Session::Impl::histogram(const stats::HistogramRequest& r
   }
 
   // The arrays of the steps used; one step's arrays are the cached ones, not copies.
-  std::vector<session::ArrayPtr> value_parts, d2_parts;
+  std::vector<session::ValuesPtr> value_parts;
+  std::vector<session::ArrayPtr> d2_parts;
   std::vector<std::shared_ptr<const session::GradientArrays>> gradient_parts;
   for (std::size_t i = 0; i < steps.size(); ++i) {
     const double base = 0.9 * static_cast<double>(i) / steps.size();
@@ -148,7 +149,7 @@ stats::DeriveResult Session::Impl::derive(const stats::DeriveRequest& request, d
   const stats::EstimatorOptions& e = request.estimator;
   stats::DeriveResult out;
   auto t0 = Clock::now();
-  out.values = *values(request.time_step, e, job);
+  out.values = values(request.time_step, e, job)->to_vector();
   out.timings.smooth = since(t0);
   t0 = Clock::now();
   // f'' first: computing it stores ∇f too.
@@ -178,7 +179,7 @@ std::shared_ptr<Job<stats::DeriveResult>> Session::derive_job(const stats::Deriv
 
 std::vector<float> Session::smoothed(std::size_t step, const stats::EstimatorOptions& estimator) {
   check_smoothed(impl_->data, step, estimator);
-  return *impl_->values(step, estimator);
+  return impl_->values(step, estimator)->to_vector();
 }
 
 std::shared_ptr<Job<std::vector<float>>> Session::smoothed_job(std::size_t step,
@@ -186,7 +187,7 @@ std::shared_ptr<Job<std::vector<float>>> Session::smoothed_job(std::size_t step,
   check_smoothed(impl_->data, step, estimator);
   Impl* impl = impl_.get();
   return impl->start<std::vector<float>>(
-      [impl, step, estimator](detail::JobState& job) { return *impl->values(step, estimator, &job); });
+      [impl, step, estimator](detail::JobState& job) { return impl->values(step, estimator, &job)->to_vector(); });
 }
 
 }  // namespace volsig

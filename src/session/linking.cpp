@@ -58,7 +58,7 @@ std::int64_t nearest_node(const GridGeometry& g, const Vec3& p) {
 
 std::vector<std::size_t> Session::Impl::select(const render::Region& region, std::size_t step,
                                                const stats::EstimatorOptions& e) {
-  const session::ArrayPtr v = values(step, e);
+  const session::ValuesPtr v = values(step, e);
   std::shared_ptr<const session::GradientArrays> g;
   if (!gradmag_open(region)) g = gradient(step, e);
   std::vector<std::size_t> out;

@@ -26,6 +26,8 @@ namespace session {
 
 using Array = std::vector<float>;
 using ArrayPtr = std::shared_ptr<const Array>;
+// A step's values: the dataset's own buffer (possibly borrowed), or a smoothed copy.
+using ValuesPtr = std::shared_ptr<const FloatBuffer>;
 
 // ∇f of one step (world coordinates) and |∇f|.
 struct GradientArrays {
@@ -45,8 +47,8 @@ struct Session::Impl {
   session::ChannelCache cache;
 
   // --- derived channels (derived.cpp); `job`, when given, is checked between stages ---
-  session::ArrayPtr values(std::size_t step, const stats::EstimatorOptions& e,
-                           detail::JobState* job = nullptr);
+  session::ValuesPtr values(std::size_t step, const stats::EstimatorOptions& e,
+                            detail::JobState* job = nullptr);
   std::shared_ptr<const session::GradientArrays> gradient(std::size_t step,
                                                           const stats::EstimatorOptions& e,
                                                           detail::JobState* job = nullptr);

@@ -55,7 +55,7 @@ void smooth_subject(Section& s, const Context& ctx, const Dataset& d, const std:
     nb = deriv::knn_neighbours(d.mesh().points, 32);
     edge = mean_edge(d.mesh(), *nb);
   }
-  std::vector<float> v = d.steps.front().values;
+  std::vector<float> v = d.steps.front().values.to_vector();
   double vmin = 0, vmax = 1, gmax = 1.05 * max_gradmag(synth::BlurredSphere{}.width);
   int done = 0;
   for (const int level : kLevels) {

@@ -36,7 +36,7 @@ Dataset marschner_lobb_grid(std::int64_t n) {
   for (std::int64_t k = 0; k < n; ++k)
     for (std::int64_t j = 0; j < n; ++j)
       for (std::int64_t i = 0; i < n; ++i)
-        field.values[g.index(i, j, k)] = static_cast<float>(marschner_lobb(g.position(i, j, k)));
+        field.values.own()[g.index(i, j, k)] = static_cast<float>(marschner_lobb(g.position(i, j, k)));
   update_stats(field);
 
   Dataset d;

@@ -67,7 +67,7 @@ Dataset pulse_series(const Pulse& pulse) {
     field.original_type = ScalarType::f32;
     field.time = static_cast<double>(step);
     field.values.resize(g.node_count());
-    float* out = field.values.data();
+    float* out = field.values.own().data();
     const double t = static_cast<double>(step);
     tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, n * n),
                       [&](const tbb::blocked_range<std::int64_t>& rows) {

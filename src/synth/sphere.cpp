@@ -178,7 +178,7 @@ Dataset sphere_grid(const BlurredSphere& sphere, std::int64_t n) {
   field.name = "sphere";
   field.original_type = ScalarType::f32;
   field.values.resize(g.node_count());
-  float* out = field.values.data();
+  float* out = field.values.own().data();
   for_each_sample(
       d, [&](std::size_t i, const Vec3& p) { out[i] = static_cast<float>(sphere.value(p)); });
   update_stats(field);
@@ -198,7 +198,7 @@ std::vector<ScalarField> sphere_analytic_arrays(const BlurredSphere& sphere, con
     fields[a].name = kNames[a];
     fields[a].original_type = ScalarType::f32;
     fields[a].values.resize(n);
-    out[a] = fields[a].values.data();
+    out[a] = fields[a].values.own().data();
   }
   // One pass writes all six float arrays directly: no double-precision staging copy.
   for_each_sample(data, [&](std::size_t i, const Vec3& p) {

@@ -18,7 +18,7 @@ Dataset small_grid() {
   ScalarField f;
   f.name = "f";
   f.values.resize(24);
-  for (std::size_t i = 0; i < 24; ++i) f.values[i] = float(i);
+  for (std::size_t i = 0; i < 24; ++i) f.values.own()[i] = float(i);
   update_stats(f);
   d.steps.push_back(f);
   d.source = "grid.test";
@@ -40,7 +40,7 @@ TEST(Dataset, ValidateNamesTheProblem) {
   d.grid().spacing[1] = 0;
   EXPECT_NE(message_of(d).find("grid.test: spacing: expected a positive spacing"), std::string::npos);
   d = small_grid();
-  d.steps[0].values.pop_back();
+  d.steps[0].values.own().pop_back();
   EXPECT_EQ(message_of(d), "grid.test: f: expected 24 values, got 23");
   d.steps.clear();
   EXPECT_NE(message_of(d).find("expected at least one scalar array"), std::string::npos);
@@ -72,8 +72,8 @@ TEST(Summary, GridEdgesComeFromTheSpacing) {
 TEST(Summary, SeriesRangeSpansEveryStep) {
   Dataset d = small_grid();
   ScalarField second = d.steps[0];
-  for (float& v : second.values) v = v * 2 - 10;
-  second.values[3] = std::nanf("");
+  for (float& v : second.values.own()) v = v * 2 - 10;
+  second.values.own()[3] = std::nanf("");
   second.time = 1;
   update_stats(second);
   d.steps.push_back(second);

@@ -19,7 +19,7 @@ namespace {
 using deriv::Gradient;
 
 // The non-fused path over the fused result's own axes.
-hist::Histogram reference(const GridGeometry& g, const std::vector<float>& v, Gradient e,
+hist::Histogram reference(const GridGeometry& g, std::span<const float> v, Gradient e,
                           const std::vector<hist::Axis>& axes,
                           std::span<const std::uint8_t> mask = {}) {
   const auto d =
@@ -78,7 +78,7 @@ TEST(FusedHistogram, MatchesNonFusedPathOnARandomField) {
 // excludes 0, so the background falls out of range.
 TEST(FusedHistogram, MatchesNonFusedPathOnBackgroundWithMaskAndCutRanges) {
   Dataset ds = synth::sphere_grid({}, 48);
-  auto& v = ds.steps[0].values;
+  auto& v = ds.steps[0].values.own();
   const auto& g = ds.grid();
   for (std::int64_t k = 4; k < 7; ++k)  // row (1, 5) sees +inf in all 9 neighbouring rows
     for (std::int64_t j = 0; j < 3; ++j)

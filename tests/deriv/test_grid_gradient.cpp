@@ -21,7 +21,7 @@ using deriv::SecondDerivative;
 
 const Vec3 kAniso{0.5, 1.0, 2.0};
 
-deriv::Derivatives gradient_of(const GridGeometry& g, const std::vector<float>& v, Gradient e) {
+deriv::Derivatives gradient_of(const GridGeometry& g, std::span<const float> v, Gradient e) {
   return deriv::grid_derivatives(g, v, {.gradient = e, .second = SecondDerivative::none});
 }
 

@@ -20,7 +20,7 @@ constexpr Gradient kMeshGradients[] = {Gradient::knn_ls, Gradient::knn_wls, Grad
 const Vec3 kG{1.5, -2.0, 0.7};
 double linear(const Vec3& p) { return 0.3 + kG[0] * p[0] + kG[1] * p[1] + kG[2] * p[2]; }
 
-deriv::Derivatives gradient_only(const TetMesh& m, const std::vector<float>& f,
+deriv::Derivatives gradient_only(const TetMesh& m, std::span<const float> f,
                                  const deriv::Neighbours& nb, Gradient g) {
   return deriv::mesh_derivatives(m, f, nb, {.gradient = g, .second = SecondDerivative::none});
 }

@@ -142,7 +142,7 @@ TEST(NrrdRead, AxisMinsGiveTheOrigin) {
   const Dataset d = io::read(dir / "m.nrrd");
   EXPECT_EQ(d.grid().origin, (Vec3{1, 2, 3}));
   EXPECT_EQ(d.grid().spacing, (Vec3{0.5, 0.5, 4}));
-  EXPECT_EQ(d.steps[0].values.back(), static_cast<float>('8'));
+  EXPECT_EQ(d.steps[0].values.span().back(), static_cast<float>('8'));
 }
 
 TEST(NrrdRead, RefusesVectorAndFourDimensionalVolumes) {

@@ -76,7 +76,7 @@ TEST(RawRead, StreamsAcrossManyChunks) {
   const Dataset d = io::read(dir / "big.raw", raw_options(dims, ScalarType::f64, io::Endian::big));
   ASSERT_EQ(d.steps[0].values.size(), v.size());
   for (std::size_t i = 0; i < v.size(); i += 9973) ASSERT_EQ(d.steps[0].values[i], v[i]);
-  EXPECT_EQ(d.steps[0].values.back(), 1e6f);
+  EXPECT_EQ(d.steps[0].values.span().back(), 1e6f);
   EXPECT_EQ(d.steps[0].original.max, 1e6);
   EXPECT_EQ(d.steps[0].original.min, -100);
 }

@@ -26,7 +26,7 @@ Dataset small_grid() {
   update_stats(f);
   d.steps.push_back(f);
   f.name = "density";
-  for (float& v : f.values) v *= 2;  // a second step: only the chosen one is written
+  for (float& v : f.values.own()) v *= 2;  // a second step: only the chosen one is written
   d.steps.push_back(f);
   d.source = "memory";
   return d;
@@ -67,7 +67,7 @@ TEST(VtkWriters, VtiReadBackByVtkAndVolsig) {
     o.step = 1;
     ScalarField extra;
     extra.name = "gm";
-    extra.values.assign(24, 7.5f);
+    extra.values = std::vector<float>(24, 7.5f);
     o.extra_arrays.push_back(extra);
     const fs::path f = dir / "g.vti";
     write_vti(d, f, o);

@@ -3,6 +3,7 @@
 # public function and class of the module, and carry the docstrings help() shows.
 import ast
 import pathlib
+import re
 
 import volsig
 import volsig._core as core
@@ -19,8 +20,13 @@ def test_stubs_parse_and_cover_the_module():
     doc = ast.get_docstring(functions["histogram"])
     assert "central" in doc and "knn-wls" in doc, doc
     assert doc == volsig.histogram.__doc__.split("\n", 1)[1].strip()
-    # Keyword defaults survive: histogram(…, bins=256, smooth=0, …).
+    # Keyword defaults survive: the stub's are those of the module's own signature line,
+    # "histogram(dataset: …, …, bins: object = 512, …, smooth: int = 0, …)".
     args = functions["histogram"].args
     names = [a.arg for a in args.args]
     defaults = dict(zip(names[len(names) - len(args.defaults):], args.defaults))
-    assert ast.literal_eval(defaults["bins"]) == 256 and ast.literal_eval(defaults["smooth"]) == 0
+    signature = volsig.histogram.__doc__.splitlines()[0]
+    for keyword in ["bins", "smooth", "k", "second"]:
+        m = re.search(rf"\b{keyword}: [^=,]+ = ('[^']*'|[^,)]+)", signature)
+        assert m, signature
+        assert ast.literal_eval(defaults[keyword]) == ast.literal_eval(m.group(1)), keyword

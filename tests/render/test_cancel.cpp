@@ -35,7 +35,7 @@ RenderOptions slow_options(int size, double step) {
 
 std::unique_ptr<Renderer> grid_renderer() {
   const Dataset d = synth::sphere_grid({}, 32);
-  return make_renderer(d, SampleChannels{.value = d.steps[0].values});
+  return make_renderer(d, SampleChannels{.value = d.steps[0].values.to_vector()});
 }
 
 std::unique_ptr<Renderer> mesh_renderer() {

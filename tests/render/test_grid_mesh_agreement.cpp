@@ -88,7 +88,7 @@ const SphereScene& sphere_scene() {
     sc.mesh = synth::delaunay(node_positions(sc.grid.grid()));
     std::cout << "Delaunay of " << kNodes << "³ nodes: " << sc.mesh.tets.size() << " tets in "
               << std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() << " s\n";
-    sc.channels.value = sc.grid.steps[0].values;
+    sc.channels.value = sc.grid.steps[0].values.to_vector();
     return sc;
   }();
   return s;
@@ -129,7 +129,7 @@ TEST(GridMeshAgreement, MeshImageIndependentOfThreadCount) {
   const synth::BlurredSphere sphere;
   const Dataset d = synth::sphere_mesh(sphere, synth::PointDistribution::random, 20000, 3);
   SampleChannels ch;
-  ch.value = d.steps[0].values;
+  ch.value = d.steps[0].values.to_vector();
   for (const Vec3& p : d.mesh().points) {
     const Vec3 gr = sphere.gradient(p);
     ch.gx.push_back(static_cast<float>(gr[0]));

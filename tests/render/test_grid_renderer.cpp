@@ -29,11 +29,11 @@ Scene sphere_scene(std::int64_t n, const synth::BlurredSphere& sphere = {}) {
   Dataset d = synth::sphere_grid(sphere, n);
   Scene s{d.grid(), {}};
   for (auto& f : synth::sphere_analytic_arrays(sphere, d)) {
-    if (f.name == "f_analytic") s.channels.value = f.values;
-    if (f.name == "gradmag_analytic") s.channels.gradmag = f.values;
-    if (f.name == "gradient_x_analytic") s.channels.gx = f.values;
-    if (f.name == "gradient_y_analytic") s.channels.gy = f.values;
-    if (f.name == "gradient_z_analytic") s.channels.gz = f.values;
+    if (f.name == "f_analytic") s.channels.value = f.values.to_vector();
+    if (f.name == "gradmag_analytic") s.channels.gradmag = f.values.to_vector();
+    if (f.name == "gradient_x_analytic") s.channels.gx = f.values.to_vector();
+    if (f.name == "gradient_y_analytic") s.channels.gy = f.values.to_vector();
+    if (f.name == "gradient_z_analytic") s.channels.gz = f.values.to_vector();
   }
   return s;
 }

@@ -161,7 +161,7 @@ TEST(HighlightSelect, PositionsOfGridNodesAndMeshVertices) {
   g.spacing = {0.5, 0.25, 2};
   d.geometry = g;
   d.steps.resize(1);
-  d.steps[0].values.assign(g.node_count(), 0.0f);
+  d.steps[0].values = std::vector<float>(g.node_count(), 0.0f);
   const auto p = render::sample_positions(d, {0, g.index(2, 3, 4), g.index(1, 2, 3)});
   ASSERT_EQ(p.size(), 3u);
   EXPECT_EQ(p[0], (Vec3{1, 2, 3}));
@@ -172,7 +172,7 @@ TEST(HighlightSelect, PositionsOfGridNodesAndMeshVertices) {
   Dataset m;
   m.geometry = TetMesh{{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 7}}, {{0, 1, 2, 3}}};
   m.steps.resize(1);
-  m.steps[0].values.assign(4, 0.0f);
+  m.steps[0].values = std::vector<float>(4, 0.0f);
   EXPECT_EQ(render::sample_positions(m, {3, 1}), (std::vector<Vec3>{{0, 0, 7}, {1, 0, 0}}));
 }
 

@@ -21,7 +21,7 @@ tf::Table ramp() {
 TEST(Scene, GridDatasetGetsTheGridCaster) {
   Dataset d = synth::sphere_grid({}, 12);
   d.grid().spacing = {d.grid().spacing[0], 0.5 * d.grid().spacing[1], d.grid().spacing[2]};
-  const SampleChannels ch{.value = d.steps[0].values};
+  const SampleChannels ch{.value = d.steps[0].values.to_vector()};
   const std::unique_ptr<Renderer> r = make_renderer(d, ch);
   ASSERT_NE(r, nullptr);
   EXPECT_TRUE(r->grid());
@@ -39,7 +39,7 @@ TEST(Scene, MeshDatasetGetsTheMeshCaster) {
   ScalarField f;
   f.values = test::sampled(d.mesh(), [](const Vec3& p) { return 0.5 + 0.4 * p[0] * p[1]; });
   d.steps.push_back(f);
-  const SampleChannels ch{.value = f.values};
+  const SampleChannels ch{.value = f.values.to_vector()};
   const std::unique_ptr<Renderer> r = make_renderer(d, ch);
   ASSERT_NE(r, nullptr);
   EXPECT_FALSE(r->grid());
@@ -55,7 +55,7 @@ Dataset series(const std::vector<double>& times) {
   d.geometry = cube_grid(2);
   for (const double t : times) {
     ScalarField f;
-    f.values.assign(8, 0.0f);
+    f.values = std::vector<float>(8, 0.0f);
     f.time = t;
     d.steps.push_back(f);
   }

@@ -30,7 +30,7 @@ const Dataset& series() {
   static const Dataset d = [] {
     Dataset s = grid();
     s.steps.push_back(s.steps[0]);
-    for (float& v : s.steps[1].values) v *= 2;
+    for (float& v : s.steps[1].values.own()) v *= 2;
     return s;
   }();
   return d;

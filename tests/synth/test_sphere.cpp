@@ -263,7 +263,7 @@ TEST(SphereAnalyticArrays, GridAndMeshSamples) {
   m.tets = {{0, 1, 2, 3}};
   mesh.geometry = m;
   mesh.steps.push_back({});
-  mesh.steps[0].values.assign(4, 0.0f);
+  mesh.steps[0].values = std::vector<float>(4, 0.0f);
   const auto ma = volsig::synth::sphere_analytic_arrays(s, mesh);
   ASSERT_EQ(ma.size(), 6u);
   for (int a = 0; a < 6; ++a) {

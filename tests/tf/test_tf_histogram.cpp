@@ -43,7 +43,7 @@ std::vector<hist::Axis> axes_of(const Space& s) {
 }
 
 void check(const Dataset& d) {
-  const std::vector<float>& values = d.steps[0].values;
+  const FloatBuffer& values = d.steps[0].values;
   const Space v = value_space();
   const hist::Histogram h1 = histogram_over(d, v);
   expect_axes_of(h1, v);

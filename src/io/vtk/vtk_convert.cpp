@@ -151,8 +151,8 @@ ScalarField average_cells_to_points(vtkDataSet* data, vtkDataArray* array,
   field.association = Association::cell_averaged;
   field.values.resize(np);
   for (std::size_t p = 0; p < np; ++p)
-    field.values[p] = count[p] ? static_cast<float>(sum[p] / count[p])
-                               : std::numeric_limits<float>::quiet_NaN();
+    field.values.own()[p] = count[p] ? static_cast<float>(sum[p] / count[p])
+                                     : std::numeric_limits<float>::quiet_NaN();
   field.original = cells.original;  // the file's own (cell) values
   field.stats = compute_stats(field.values);
   return field;

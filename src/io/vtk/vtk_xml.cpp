@@ -28,6 +28,7 @@
 #include "io/vtk/vtk_capture.hpp"
 #include "io/vtk/vtk_convert.hpp"
 #include "volsig/error.hpp"
+#include "volsig/read_cancel.hpp"
 
 namespace volsig::io::detail {
 
@@ -118,6 +119,7 @@ Dataset read_vti(const fs::path& path, const ReadOptions& options) {
   const std::size_t slice = static_cast<std::size_t>(nx * ny);
   const std::size_t bytes = scalar_type_size(type);
   for (int z0 = whole[4]; z0 <= whole[5]; z0 += slab) {
+    check_read_cancelled();
     const int z1 = std::min(z0 + slab - 1, whole[5]);
     if (z0 != whole[4]) out = read_slab(z0, z1);
     vtkDataArray* a = out->GetPointData()->GetArray(name.c_str());
@@ -132,7 +134,7 @@ Dataset read_vti(const fs::path& path, const ReadOptions& options) {
     const auto* src = static_cast<const unsigned char*>(a->GetVoidPointer(0)) +
                       static_cast<std::size_t>(z0 - oe[4]) * slice * bytes;
     convert_chunk(src, type, static_cast<std::size_t>(z1 - z0 + 1) * slice, false,
-                  field.values.data() + static_cast<std::size_t>(z0 - whole[4]) * slice, acc);
+                  field.values.own().data() + static_cast<std::size_t>(z0 - whole[4]) * slice, acc);
   }
   finish_field(field, acc);
   d.steps.push_back(std::move(field));
