@@ -89,6 +89,7 @@ void register_derive(CLI::App& app, const GlobalOptions& global) {
     if (st->json) {
       nlohmann::json j{{"gradient", res.gradient},
                        {"degenerate", d.degenerate},
+                       {"widened", d.widened},
                        {"samples", out.sample_count()},
                        {"timings",
                         {{"read", read_s},
@@ -99,6 +100,7 @@ void register_derive(CLI::App& app, const GlobalOptions& global) {
       std::cout << j.dump(2) << "\n";
     } else if (!global.quiet) {
       std::cerr << "volsig: wrote " << st->output << " (" << res.gradient
+                << (d.widened ? ", " + std::to_string(d.widened) + " fits on the mesh's ring" : "")
                 << (d.degenerate ? ", " + std::to_string(d.degenerate) + " degenerate neighbourhoods" : "")
                 << ")\n";
     }

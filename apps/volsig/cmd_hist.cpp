@@ -95,6 +95,7 @@ nlohmann::json summary(const stats::HistogramResult& res, double read_s, double 
   j["samples"] = h.samples;
   j["outliers"] = res.outliers;
   j["degenerate"] = res.degenerate;
+  j["widened"] = res.widened;
   j["out_of_range"] = h.out_of_range;
   j["nonfinite"] = h.nonfinite;
   j["undefined_cov"] = res.undefined_cov;
@@ -169,6 +170,7 @@ void register_hist(CLI::App& app, const GlobalOptions& global) {
     else if (!global.quiet)
       std::cerr << "volsig: wrote " << st->output << " (" << res.histogram.samples << " samples"
                 << (res.outliers ? ", " + std::to_string(res.outliers) + " outliers dropped" : "")
+                << (res.widened ? ", " + std::to_string(res.widened) + " fits on the mesh's ring" : "")
                 << (res.degenerate ? ", " + std::to_string(res.degenerate) + " degenerate neighbourhoods" : "")
                 << ")\n";
   });

@@ -53,6 +53,8 @@ struct Derivatives {
   std::vector<float> gradmag;     // |∇f|
   std::vector<float> d2;          // f'' (empty when SecondDerivative::none)
   std::size_t degenerate = 0;     // mesh neighbourhoods solved by pseudo-inverse
+  std::size_t widened = 0;        // mesh samples fitted on their 1- or 2-ring instead
+                                  // (their k-NN fit was ill-conditioned)
 };
 
 struct GridDerivativeOptions {

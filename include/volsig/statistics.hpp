@@ -62,6 +62,7 @@ struct HistogramResult {
   hist::Histogram histogram;
   std::uint64_t outliers = 0;    // samples dropped by the outlier filter
   std::uint64_t degenerate = 0;  // mesh neighbourhoods solved by pseudo-inverse
+  std::uint64_t widened = 0;     // mesh samples fitted on their 1- or 2-ring instead of k-NN
   std::uint64_t undefined_cov = 0;
   std::string gradient;          // estimator used (registry name), empty if none
   bool fused = false;            // the one-pass grid path was used (an optimisation for grid

@@ -113,6 +113,8 @@ void bind_statistics(py::module_& m) {
                              "Samples the outlier filter dropped")
       .def_property_readonly("degenerate", [](const stats::HistogramResult& r) { return r.degenerate; },
                              "Mesh neighbourhoods solved by pseudo-inverse")
+      .def_property_readonly("widened", [](const stats::HistogramResult& r) { return r.widened; },
+                             "Mesh samples whose ill-conditioned k-NN fit was refitted on the mesh's 1- or 2-ring")
       .def_property_readonly("gradient", [](const stats::HistogramResult& r) { return r.gradient; },
                              "The gradient estimator used ('' when no axis needs one)")
       .def("png", [](const stats::HistogramResult& r, bool log_counts) { return png_of(r.histogram, log_counts); },
@@ -166,6 +168,7 @@ void bind_statistics(py::module_& m) {
     result["gradmag"] = sample_array(out.derivatives.gradmag, shape);
     result["d2"] = sample_array(out.derivatives.d2, shape);
     result["degenerate"] = out.derivatives.degenerate;
+    result["widened"] = out.derivatives.widened;
     result["gradient"] = out.gradient;
     return result;
   }, py::arg("dataset"), py::arg("gradient") = py::none(),
@@ -174,7 +177,7 @@ void bind_statistics(py::module_& m) {
         py::arg("neighbourhood") = std::string(deriv::neighbourhood_name(kEstimatorDefaults.neighbourhood)),
         py::arg("smooth") = kEstimatorDefaults.smooth_levels, py::arg("step") = 0,
         ("The derivatives `volsig derive` writes, as a dict of float32 arrays in the dataset's shape: values "
-         "(after smoothing), gx, gy, gz, gradmag, d2 (None with second='none'); and degenerate, gradient. "
+         "(after smoothing), gx, gy, gz, gradmag, d2 (None with second='none'); and degenerate, widened, gradient. "
          "Runs in the background; Ctrl+C cancels it." +
          keywords({"gradient", "second", "k", "neighbourhood", "smooth", "step"}))
             .c_str());

@@ -4,6 +4,7 @@
 // differences to a sample's neighbours (METHODS.md §2 "Unstructured grids"), shared by
 // mesh_gradient.cpp (linear fit, ∇f) and mesh_second.cpp (f'': twice and Hessian).
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -15,12 +16,24 @@
 namespace volsig::deriv::mesh {
 
 // A 3×3 (or 9×9) normal matrix whose smallest/largest eigenvalue ratio (3×3) or
-// reciprocal condition estimate (9×9) falls below this is solved by pseudo-inverse, and
-// eigenvalues below this fraction of the largest are dropped from it. Offsets are scaled
-// by the mean neighbour distance first, so a healthy neighbourhood sits near 1e-2 – 1e-4
-// for the linear fit and far from this threshold; exactly coplanar or collinear
-// neighbours reach ~1e-16 (rounding).
+// reciprocal condition estimate (9×9) falls below this is numerically singular: it is
+// solved by pseudo-inverse, and eigenvalues below this fraction of the largest are dropped
+// from it. Exactly coplanar or collinear neighbours reach ~1e-16 (rounding).
 constexpr double kDegenerateRatio = 1e-10;
+
+// The linear fit's 3×3 normal matrix, in offsets scaled by the mean neighbour distance, is
+// ill-conditioned when its eigenvalue ratio falls below this: the neighbours spread at
+// least 10 times less across one direction than along another. The sample's fits then
+// move to the mesh's 1-ring, then 2-ring, wherever that is better conditioned
+// (docs/DERIVATIVES.md, "Ill-conditioned fits", gives the measurements behind the value:
+// every k-NN fit of the sphere meshes, Utah torso and Comb is above 3e-2). A 100:1
+// boundary-layer cell's ring stays near 1e-4 and is solved as it is: its thin direction
+// is the data's own.
+constexpr double kIllConditionedRatio = 1e-2;
+
+// The quadratic fit's 3 gradient terms and 6 distinct Hessian entries need at least 9
+// neighbours.
+constexpr std::size_t kQuadraticUnknowns = 9;
 
 // Neighbour weights (METHODS.md §2), as functions of the neighbour's distance d and the
 // closest non-zero neighbour distance dc, both divided by the mean neighbour distance.
@@ -36,10 +49,19 @@ struct ClosestOverDistanceWeight {
   static double weight(double d, double dc) { return dc / d; }
 };
 
-// The inputs of every fit: the sample positions and their neighbourhoods.
+// The inputs of every fit: the sample positions and their neighbourhoods. A sample whose
+// linear fit was ill-conditioned may use a wider neighbourhood for all its fits:
+// wider[level[i] − 1] when level[i] > 0 (1: the mesh's 1-ring, 2: its 2-ring).
 struct FitInput {
   const std::vector<Vec3>& points;
   const Neighbours& neighbours;
+  std::array<const Neighbours*, 2> wider{nullptr, nullptr};
+  std::span<const std::uint8_t> level{};
+
+  std::span<const std::uint32_t> rows_of(std::size_t i) const {
+    if (!level.empty() && level[i] > 0) return wider[level[i] - 1]->of(i);
+    return neighbours.of(i);
+  }
 };
 
 // One sample's usable neighbourhood: offsets u_j = (p_j − p_i)/s and differences
@@ -60,7 +82,7 @@ inline void gather(const FitInput& in, std::span<const float> values, std::size_
   const Vec3& p0 = in.points[i];
   const double f0 = values[i];
   double sum = 0.0, closest = 0.0;
-  for (std::uint32_t j : in.neighbours.of(i)) {
+  for (std::uint32_t j : in.rows_of(i)) {
     const double x = in.points[j][0] - p0[0], y = in.points[j][1] - p0[1],
                  z = in.points[j][2] - p0[2];
     const double dist = std::sqrt(x * x + y * y + z * z);
@@ -82,10 +104,13 @@ inline void gather(const FitInput& in, std::span<const float> values, std::size_
 
 // Per-sample linear LS / WLS gradient of `values` (METHODS.md §2) written to gx, gy, gz
 // (sized by the caller); flags[i] |= 1 where sample i was solved by pseudo-inverse.
-// `gradient` must be a mesh estimator (knn_ls, knn_wls, knn_wls_dc).
+// `gradient` must be a mesh estimator (knn_ls, knn_wls, knn_wls_dc). When `conditioning`
+// is not empty it receives each fit's eigenvalue ratio (0 for fewer than 3 neighbours);
+// when `only` is not empty, only those samples are fitted.
 void linear_fit(Gradient gradient, const FitInput& in, std::span<const float> values,
                 std::span<float> gx, std::span<float> gy, std::span<float> gz,
-                std::span<std::uint8_t> flags);
+                std::span<std::uint8_t> flags, std::span<float> conditioning = {},
+                std::span<const std::uint32_t> only = {});
 
 // Where f'' = ĝᵀHĝ takes its direction ĝ from (METHODS.md §2, f'' item 3): the linear
 // fit's gradient (the one reported as ∇f) or the quadratic fit's own gradient term.

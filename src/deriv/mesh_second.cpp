@@ -21,8 +21,6 @@ namespace {
 using Matrix9 = Eigen::Matrix<double, 9, 9>;
 using Vector9 = Eigen::Matrix<double, 9, 1>;
 
-// 3 gradient terms and the 6 distinct Hessian entries need at least 9 neighbours.
-constexpr std::size_t kQuadraticUnknowns = 9;
 
 // Solves the 9×9 normal equations; false (degenerate) when LDLT fails or its reciprocal
 // condition estimate is below kDegenerateRatio, in which case the pseudo-inverse from a

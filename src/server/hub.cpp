@@ -256,7 +256,7 @@ std::string histogram_message(const json& id, const stats::HistogramResult& r, d
   const json header{{"type", "histogram"}, {"id", id}, {"axes", axes}, {"samples", h.samples},
                     {"out_of_range", h.out_of_range}, {"nonfinite", h.nonfinite}, {"excluded", h.excluded},
                     {"max_count", h.max_count()}, {"gradient", r.gradient}, {"outliers", r.outliers},
-                    {"degenerate", r.degenerate}, {"ms", ms}};
+                    {"degenerate", r.degenerate}, {"widened", r.widened}, {"ms", ms}};
   std::vector<double> counts(h.counts.begin(), h.counts.end());
   return binary_message(header.dump(), counts.data(), counts.size() * sizeof(double));
 }

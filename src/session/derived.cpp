@@ -124,6 +124,7 @@ std::shared_ptr<GradientArrays> gradient_part(deriv::Derivatives& d) {
   g->gz = std::move(d.gz);
   g->gradmag = std::move(d.gradmag);
   g->degenerate = d.degenerate;
+  g->widened = d.widened;
   return g;
 }
 

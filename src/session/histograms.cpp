@@ -82,6 +82,7 @@ stats::HistogramResult Session::Impl::histogram(const stats::HistogramRequest& r
     if (need_gradient) {
       gradient_parts.push_back(gradient(steps[i], e, job));
       out.degenerate += gradient_parts.back()->degenerate;
+      out.widened += gradient_parts.back()->widened;
     }
     out.timings.derivatives += since(t0);
   }
@@ -160,6 +161,7 @@ stats::DeriveResult Session::Impl::derive(const stats::DeriveRequest& request, d
   out.derivatives.gz = g->gz;
   out.derivatives.gradmag = g->gradmag;
   out.derivatives.degenerate = g->degenerate;
+  out.derivatives.widened = g->widened;
   out.timings.derivatives = since(t0);
   out.gradient = deriv::gradient_name(e.gradient_for(data));
   return out;

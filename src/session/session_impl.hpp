@@ -33,6 +33,7 @@ using ValuesPtr = std::shared_ptr<const FloatBuffer>;
 struct GradientArrays {
   Array gx, gy, gz, gradmag;
   std::size_t degenerate = 0;  // mesh neighbourhoods solved by pseudo-inverse
+  std::size_t widened = 0;     // mesh samples fitted on their ring instead of k-NN
 };
 
 

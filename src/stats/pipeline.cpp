@@ -228,7 +228,7 @@ HistogramResult compute_histogram(const Dataset& data, const HistogramRequest& r
   std::vector<float> pooled, gradmag, d2;
   StepValues single;
   StageTimings timings;
-  std::uint64_t degenerate = 0;
+  std::uint64_t degenerate = 0, widened = 0;
   const auto take = [](std::vector<float>& to, std::vector<float>&& from) {
     if (to.empty()) to = std::move(from);
     else to.insert(to.end(), from.begin(), from.end());
@@ -243,6 +243,7 @@ HistogramResult compute_histogram(const Dataset& data, const HistogramRequest& r
           derivatives_of(data, v.view, g, need_d2 ? e.second : deriv::SecondDerivative::none, mesh);
       timings.derivatives += since(t0);
       degenerate += dv.degenerate;
+      widened += dv.widened;
       take(gradmag, std::move(dv.gradmag));
       take(d2, std::move(dv.d2));
     }
@@ -254,6 +255,7 @@ HistogramResult compute_histogram(const Dataset& data, const HistogramRequest& r
   out.timings.smooth = timings.smooth;
   out.timings.derivatives = timings.derivatives;
   out.degenerate = degenerate;
+  out.widened = widened;
   if (need_derivatives) out.gradient = deriv::gradient_name(g);
   return out;
 }

@@ -6,6 +6,7 @@ volsig_add_test(volsig_deriv_tests LIBS volsig_deriv volsig_synth SOURCES
   test_fused_histogram.cpp
   test_neighbours.cpp
   test_mesh_gradient.cpp
+  test_mesh_conditioning.cpp
   test_mesh_second.cpp
   test_mesh_smoothing.cpp
 )

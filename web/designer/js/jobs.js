@@ -89,6 +89,7 @@ export class Jobs {
       this.finish(parsed.header.id, null, new ApiError(e.message));
       return;
     }
+    this.app.panels?.showFits(parsed.header);
     this.finish(parsed.header.id, hist, null);
   }
 

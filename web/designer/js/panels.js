@@ -310,6 +310,20 @@ export class Panels {
     set('est-outlier', est.outlier);
   }
 
+  // How the last histogram's mesh fits went: k-NN fits widened to the mesh's ring
+  // (ill-conditioned), and fits left to the pseudo-inverse (docs/DERIVATIVES.md).
+  showFits(header) {
+    const el = byId('est-fits');
+    if (!el) return;
+    const widened = Number(header.widened) || 0;
+    const degenerate = Number(header.degenerate) || 0;
+    const n = (v) => v.toLocaleString('en-US');
+    const parts = [];
+    if (widened) parts.push(`${n(widened)} ill-conditioned k-NN fits refitted on the mesh's 1- or 2-ring`);
+    if (degenerate) parts.push(`${n(degenerate)} solved by pseudo-inverse`);
+    el.textContent = parts.length ? `Last histogram: ${parts.join('; ')}.` : '';
+  }
+
   // --- info ----------------------------------------------------------------------------
   async loadInfo() {
     let info;
