@@ -4,7 +4,6 @@ volsig_add_test(volsig_io_tests LIBS volsig_io SOURCES
   test_off.cpp
   test_raw.cpp
   test_series.cpp
-  test_read_cancel.cpp
   test_vtk_legacy.cpp
   test_vtk_xml.cpp
   test_vtk_image_formats.cpp

@@ -90,18 +90,10 @@ def test_python_and_the_cli_describe_an_option_alike(cli_help, command, flag, fu
     assert f"{keyword}: {sentence}" in doc, f"the CLI says {sentence!r} for {flag}; help({function.__name__}) says:\n{doc}"
 
 
-# (CLI subcommand, CLI flag, Python function, keyword) whose defaults both show.
-DEFAULTS = [
-    ("hist", "--d2", volsig.histogram, "second"),
-    ("hist", "--k", volsig.histogram, "k"),
-    ("hist", "--neighbourhood", volsig.histogram, "neighbourhood"),
-    ("hist", "--x", volsig.histogram, "x"),
-    ("hist", "--y", volsig.histogram, "y"),
-    ("render", "--azimuth", volsig.render, "azimuth"),
-    ("render", "--elevation", volsig.render, "elevation"),
-    ("render", "--zoom", volsig.render, "zoom"),
-    ("render", "--step", volsig.render, "step_length"),
-]
+# The shared options whose defaults both show (the rest default to "automatic" or off).
+SHOWN_DEFAULTS = {("hist", "--d2"), ("hist", "--k"), ("hist", "--neighbourhood"), ("hist", "--x"), ("hist", "--y"),
+                  ("render", "--azimuth"), ("render", "--elevation"), ("render", "--zoom"), ("render", "--step")}
+DEFAULTS = [entry for entry in SHARED if entry[:2] in SHOWN_DEFAULTS]
 
 
 def cli_default(help_text, flag):
