@@ -79,10 +79,6 @@ tf::Document default_document(Session& session) {
   widgets.id = "widgets";
   widgets.space = gradient.id;
   widgets.name = "value × |∇f| widgets";
-  // Up to the top of the |∇f| axis: a boundary's arc peaks in the middle of its value
-  // range (METHODS.md §9), where `tf new`'s three-quarter height would pass under it.
-  for (tf::Widget& w : std::get<tf::WidgetSet>(widgets.body).widgets)
-    if (w.shape == tf::WidgetShape::triangle) w.half[1] = gradient.axes[1].max;
   doc.tfs.push_back(std::move(widgets));
   doc.tfs.push_back({.id = "widgets-d2", .space = "value-d2", .name = "value × f'' widgets",
                      .body = tf::WidgetSet{}});

@@ -30,10 +30,12 @@ Document new_document(const Space& space, const std::vector<std::string>& preset
     w.centre[0] = 0.5 * (x.min + x.max);
     w.half[0] = 0.1 * (x.max - x.min);
     if (y.quantity == Quantity::gradmag && y.min >= 0) {
-      // Kniss et al.'s triangle: apex at |∇f| = 0, widening up to 3/4 of the axis.
+      // Kniss et al.'s triangle: apex at |∇f| = 0, widening up to the top of the axis. A
+      // boundary's arc peaks in the middle of its value range (METHODS.md §9), near the
+      // top of an automatic |∇f| axis: a lower triangle passes under it and shows nothing.
       w.shape = WidgetShape::triangle;
       w.centre[1] = 0;
-      w.half[1] = 0.75 * y.max;
+      w.half[1] = y.max;
     } else {
       w.shape = WidgetShape::rectangle;
       w.centre[1] = 0.5 * (y.min + y.max);

@@ -123,10 +123,9 @@ TEST_F(ServerApi, StateHasTheDefaultDocument) {
   ASSERT_TRUE(set) << "widgets is not a widget set";
   ASSERT_EQ(set->widgets.size(), 1u);
   EXPECT_EQ(set->widgets[0].shape, tf::WidgetShape::triangle);
-  // As `tf new` places it, but up to the top of the |∇f| axis, so that it meets the
+  // As `tf new` places it: up to the top of the |∇f| axis, so that it meets the
   // boundary's arc where it peaks (mid-value): the default document shows the boundary.
-  tf::WidgetSet expected = std::get<tf::WidgetSet>(tf::new_document(*vg).tfs.front().body);
-  expected.widgets[0].half[1] = vg->axes[1].max;
+  const tf::WidgetSet expected = std::get<tf::WidgetSet>(tf::new_document(*vg).tfs.front().body);
   EXPECT_EQ(*set, expected);
   const double apex[2] = {0.5 * (vg->axes[0].min + vg->axes[0].max), 0.9 * vg->axes[1].max};
   EXPECT_GT(set->widgets[0].at(apex, 2).a, 0.0f) << "the triangle misses the arc's top";

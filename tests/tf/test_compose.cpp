@@ -60,7 +60,11 @@ TEST(Compose, NewDocument2DIsOneWidgetInTheMiddle) {
   ASSERT_EQ(wg.size(), 1u);
   EXPECT_EQ(wg[0].shape, WidgetShape::triangle);  // Kniss et al. over value × |∇f|
   EXPECT_EQ(wg[0].centre[0], 5);
-  EXPECT_EQ(wg[0].half[1], 3);  // up to 3/4 of the |∇f| axis
+  EXPECT_EQ(wg[0].half[1], 4);  // up to the top of the |∇f| axis
+  // A boundary's arc peaks mid-value near the top of the axis (METHODS.md §9): the
+  // starting widget must cover that peak, or the first render of a new document is empty.
+  const double apex[2] = {5, 0.9 * 4};
+  EXPECT_GT(wg[0].at(apex, 2).a, 0.0f) << "the triangle passes under the arc's top";
   const Document d2 = new_document(space("vd", {axis(Quantity::value, 0, 10, 8), axis(Quantity::d2, -2, 2, 8)}));
   const auto& wd = std::get<WidgetSet>(d2.tfs[0].body).widgets;
   ASSERT_EQ(wd.size(), 1u);
