@@ -2,7 +2,11 @@
 # SPDX-License-Identifier: MIT
 """Times VTK's readers on the files volsig's benchmark read, and prints the ratios."""
 import json, sys, time, os
-import vtk
+# The reader modules themselves, not `import vtk`: the umbrella import also loads
+# vtkIOMPIImage, whose factory turns every vtkNrrdReader into a vtkPNrrdReader that stops
+# with "No MPI Controller available" outside mpirun.
+from vtkmodules.vtkIOImage import vtkNrrdReader
+from vtkmodules.vtkIOXML import vtkXMLImageDataReader
 
 results, folder = sys.argv[1], sys.argv[2]
 ours = {b["run_name"]: b["real_time"] for b in json.load(open(results))["benchmarks"]
@@ -15,12 +19,13 @@ def best_of(fn, n=3):
     return min(t) * 1000
 
 def vti(path):
-    r = vtk.vtkXMLImageDataReader(); r.SetFileName(path); r.Update()
+    r = vtkXMLImageDataReader(); r.SetFileName(path); r.Update()
     # VTK keeps the file's float32; volsig also converts and computes ranges.
     r.GetOutput().GetPointData().GetScalars().GetRange()
 
 def nrrd(path):
-    r = vtk.vtkNrrdReader(); r.SetFileName(path); r.Update()
+    r = vtkNrrdReader(); r.SetFileName(path); r.Update()
+    assert r.GetClassName() == "vtkNrrdReader", r.GetClassName()
     r.GetOutput().GetPointData().GetScalars().GetRange()
 
 print("\n%-28s %12s %12s %8s" % ("read", "volsig ms", "VTK ms", "VTK/volsig"))
