@@ -7,6 +7,7 @@
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include "volsig/error.hpp"
 #include "volsig/synth.hpp"
@@ -32,11 +33,12 @@ Dataset marschner_lobb_grid(std::int64_t n) {
   ScalarField field;
   field.name = "marschner_lobb";
   field.original_type = ScalarType::f32;
-  field.values.resize(g.node_count());
+  std::vector<float>& out = field.values.own();
+  out.resize(g.node_count());
   for (std::int64_t k = 0; k < n; ++k)
     for (std::int64_t j = 0; j < n; ++j)
       for (std::int64_t i = 0; i < n; ++i)
-        field.values.own()[g.index(i, j, k)] = static_cast<float>(marschner_lobb(g.position(i, j, k)));
+        out[g.index(i, j, k)] = static_cast<float>(marschner_lobb(g.position(i, j, k)));
   update_stats(field);
 
   Dataset d;

@@ -20,6 +20,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <vector>
 
 #include "io/convert.hpp"
 #include "volsig/error.hpp"
@@ -149,10 +150,10 @@ ScalarField average_cells_to_points(vtkDataSet* data, vtkDataArray* array,
   field.name = cells.name;
   field.original_type = cells.original_type;
   field.association = Association::cell_averaged;
-  field.values.resize(np);
+  std::vector<float>& out = field.values.own();
+  out.resize(np);
   for (std::size_t p = 0; p < np; ++p)
-    field.values.own()[p] = count[p] ? static_cast<float>(sum[p] / count[p])
-                                     : std::numeric_limits<float>::quiet_NaN();
+    out[p] = count[p] ? static_cast<float>(sum[p] / count[p]) : std::numeric_limits<float>::quiet_NaN();
   field.original = cells.original;  // the file's own (cell) values
   field.stats = compute_stats(field.values);
   return field;
