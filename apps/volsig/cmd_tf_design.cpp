@@ -46,13 +46,10 @@ struct NewState {
 };
 
 void run_new(const NewState& st, bool quiet) {
-  const auto quantities = tf::parse_space_kind(st.space);
-  if (!quantities)
-    throw Error("", "--space", "expected value, value-gradmag, value-d2, value-cov or "
-                               "value-gradmag-d2, got '" + st.space + "'");
-  const std::size_t n = quantities->size();
+  const std::vector<Quantity> quantities = tf::space_quantities(st.space, "--space");
+  const std::size_t n = quantities.size();
   std::vector<int> bins = st.bins.empty() ? std::vector<int>{} : parse_sizes(st.bins, "--bins");
-  if (bins.empty()) bins = n == 3 ? std::vector<int>{256, 256, 64} : std::vector<int>(n, 256);
+  if (bins.empty()) bins = tf::default_space_bins(n);
   if (bins.size() != n)
     throw Error("", "--bins", "expected " + std::to_string(n) + " sizes for space " + st.space);
   tf::Space space;
@@ -61,13 +58,13 @@ void run_new(const NewState& st, bool quiet) {
       throw Error("", "--range-x", "give either --from FILE or ranges, not both");
     const auto session = open_session(st.from, st.data, quiet);
     Progress p("histogramming " + st.from.front(), quiet);
-    space = tf::space_of(st.space, session->histogram(tf::request_for(*quantities, bins, base_request(st.data))).histogram);
+    space = tf::space_of(st.space, session->histogram(tf::request_for(quantities, bins, base_request(st.data))).histogram);
   } else {
     space.id = st.space;
     const std::string* ranges[3] = {&st.range_x, &st.range_y, &st.range_z};
     const char* names[3] = {"--range-x", "--range-y", "--range-z"};
     for (std::size_t i = 0; i < n; ++i) {
-      tf::SpaceAxis a{.quantity = (*quantities)[i], .min = 0, .max = 1, .bins = bins[i]};
+      tf::SpaceAxis a{.quantity = quantities[i], .min = 0, .max = 1, .bins = bins[i]};
       if (!ranges[i]->empty()) {
         const auto r = parse_pairs(*ranges[i], names[i]);
         if (r.size() != 1 || !(r[0].first < r[0].second))

@@ -148,12 +148,7 @@ struct ImportState {
 };
 
 void run_import(const ImportState& st, bool quiet) {
-  const std::uintmax_t size = std::filesystem::exists(st.input) ? std::filesystem::file_size(st.input) : 0;
-  if (!std::filesystem::is_regular_file(st.input)) throw Error(st.input, "", "no such preset file");
-  if (size > (64u << 20)) throw Error(st.input, "", "a preset file over 64 MiB is not a preset file");
-  std::ifstream in(st.input, std::ios::binary);
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const tf::Document doc = tf::import_paraview_preset(text, st.input, st.name);
+  const tf::Document doc = tf::import_paraview_preset_file(st.input, st.name);
   tf::save_document_file(doc, st.output);
   report_written(st.output, "value TF '" + doc.output + "' from preset '" + doc.name + "'", quiet);
 }

@@ -6,7 +6,6 @@
 // and Python's help(volsig.histogram) say the same thing, and named choices are parsed by
 // one function each, with one message. Defaults are read from the library's own request
 // structs (stats::EstimatorOptions, stats::HistogramRequest, RenderRequest, ...).
-#include <initializer_list>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -30,8 +29,6 @@ const std::vector<RequestOption>& request_options();
 const RequestOption& request_option(std::string_view name);
 // The summary of an option, for a CLI flag's help.
 std::string summary(std::string_view name);
-// "name: summary", one line per option listed: a Python docstring's keywords.
-std::string keyword_docs(std::initializer_list<std::string_view> names);
 
 // Named choices from what a user typed; Error(field, "expected <the registry's choices>,
 // got '<text>'") for anything else. `field` is the front end's name for the option

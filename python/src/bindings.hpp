@@ -65,30 +65,36 @@ RenderRequest render_request(const View& view);
 // volsig.Image.
 py::object render_frame(Session& session, const RenderRequest& request);
 
-// Waits for a session job with the GIL released; a KeyboardInterrupt (Ctrl+C) cancels the
-// job and is raised once the job has stopped.
-template <class T>
-T wait_for(const std::shared_ptr<Job<T>>& job) {
+// Waits with the GIL released until `ready()`, looking for signals every ~20 ms. On a
+// KeyboardInterrupt (Ctrl+C) it calls `cancel()`, waits until the work has stopped, and
+// raises the interrupt, so nothing runs on behind the script.
+template <class Ready, class Cancel>
+void wait_interruptibly(Ready ready, Cancel cancel) {
   using namespace std::chrono_literals;
   for (;;) {
-    bool ready = false;
+    bool done = false;
     {
       py::gil_scoped_release nogil;
-      for (int i = 0; i < 10 && !(ready = job->ready()); ++i) std::this_thread::sleep_for(2ms);
+      for (int i = 0; i < 10 && !(done = ready()); ++i) std::this_thread::sleep_for(2ms);
     }
-    if (ready) {
-      py::gil_scoped_release nogil;
-      return job->get();
-    }
+    if (done) return;
     if (PyErr_CheckSignals() != 0) {
-      job->cancel();
+      cancel();
       {
         py::gil_scoped_release nogil;
-        while (!job->ready()) std::this_thread::sleep_for(2ms);
+        while (!ready()) std::this_thread::sleep_for(2ms);
       }
       throw py::error_already_set();
     }
   }
+}
+
+// A session job's result, waited for as above (Ctrl+C cancels the job).
+template <class T>
+T wait_for(const std::shared_ptr<Job<T>>& job) {
+  wait_interruptibly([&] { return job->ready(); }, [&] { job->cancel(); });
+  py::gil_scoped_release nogil;
+  return job->get();
 }
 
 // Python values the bindings take and give: a path (str or os.PathLike, through

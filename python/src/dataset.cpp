@@ -131,30 +131,19 @@ PyDataset from_mesh(const py::array& points, const py::array& tets, const py::ar
   return open_dataset(std::move(d));
 }
 
-// Reads on a worker thread, with the GIL released, so that Ctrl+C can stop the read: the
-// readers stop at their next check (io::ReadCancelScope), and KeyboardInterrupt is raised
-// once the worker has stopped, so nothing is left running.
+// Reads on a worker thread, so that Ctrl+C can stop the read: the readers stop at their
+// next check (io::ReadCancelScope). A read that finished or failed meanwhile is dropped:
+// the user asked to stop.
 Dataset read_interruptibly(const std::vector<std::string>& inputs, const io::ReadOptions& options) {
-  using namespace std::chrono_literals;
   std::atomic<bool> cancel{false};
   std::future<Dataset> result = std::async(std::launch::async, [&] {
     io::ReadCancelScope scope(cancel);
     return io::read_inputs(inputs, options);
   });
-  for (;;) {
-    {
-      py::gil_scoped_release nogil;
-      if (result.wait_for(20ms) == std::future_status::ready) return result.get();
-    }
-    if (PyErr_CheckSignals() != 0) {
-      cancel = true;
-      {
-        py::gil_scoped_release nogil;
-        result.wait();  // a finished or failed read is dropped: the user asked to stop
-      }
-      throw py::error_already_set();
-    }
-  }
+  wait_interruptibly([&] { return result.wait_for(std::chrono::seconds(0)) == std::future_status::ready; },
+                     [&] { cancel = true; });
+  py::gil_scoped_release nogil;
+  return result.get();
 }
 
 // The shape one step's values have: (nz, ny, nx) on a grid, (n,) on a mesh.

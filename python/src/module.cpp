@@ -16,10 +16,9 @@ namespace volsig::python {
 std::string choices(const char* category) { return registry::choice_list(category); }
 
 std::string keywords(std::initializer_list<std::string_view> names) {
-  std::istringstream lines(registry::keyword_docs(names));
   std::ostringstream out;
   out << "\n\nKeywords:\n";
-  for (std::string line; std::getline(lines, line);) out << "  " << line << "\n";
+  for (const std::string_view name : names) out << "  " << name << ": " << registry::summary(name) << "\n";
   return out.str();
 }
 

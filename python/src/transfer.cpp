@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: MIT
 // volsig.Document (a TF document with its undo history, docs/TF_FORMAT.md), its bake into
 // a lookup table, ParaView presets, and combining or key-framing documents.
-#include <fstream>
 #include <sstream>
 #include <string>
 
@@ -15,14 +14,6 @@
 namespace volsig::python {
 
 namespace {
-
-std::string read_text(const std::string& path, const char* field) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path, field, "cannot open the file");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 tf::Operator operator_of(const std::string& name) {
   const auto op = tf::parse_operator(name);
@@ -56,30 +47,21 @@ void bind_transfer(py::module_& m) {
       }, py::arg("path"), "Reads a document file (with its history, when saved with one)")
       .def_static("new", [](const PyDataset& d, const std::string& space, const std::optional<std::vector<int>>& bins,
                            const std::vector<std::string>& presets) {
-        const auto quantities = tf::parse_space_kind(space);
-        if (!quantities)
-          throw Error("", "space", "expected value, value-gradmag, value-d2, value-cov or value-gradmag-d2, got '" +
-                                       space + "'");
-        const std::size_t n = quantities->size();
-        const std::vector<int> b = bins ? *bins : n == 3 ? std::vector<int>{256, 256, 64} : std::vector<int>(n, 256);
+        const std::vector<Quantity> quantities = tf::space_quantities(space, "space");
+        const std::size_t n = quantities.size();
+        const std::vector<int> b = bins ? *bins : tf::default_space_bins(n);
         if (b.size() != n) throw Error("", "bins", "expected " + std::to_string(n) + " sizes for space " + space);
-        const auto h = wait_for(d.engine->histogram_job(tf::request_for(*quantities, b)));
+        const auto h = wait_for(d.engine->histogram_job(tf::request_for(quantities, b)));
         return tf::Editor(tf::new_document(tf::space_of(space, h.histogram), presets));
       }, py::arg("dataset"), py::arg("space") = "value-gradmag", py::arg("bins") = py::none(),
          py::arg("presets") = std::vector<std::string>{},
          "A new document over the dataset's ranges, as `volsig tf new --from FILE` makes it")
       .def_static("from_paraview", [](const py::object& preset, const std::string& name) {
-        std::string text;
-        std::string file;
         if (py::hasattr(preset, "__fspath__") ||
             (py::isinstance<py::str>(preset) && preset.cast<std::string>().find('[') == std::string::npos &&
-             preset.cast<std::string>().find('{') == std::string::npos)) {
-          file = path_of(preset);
-          text = read_text(file, "preset");
-        } else {
-          text = json_text(preset);
-        }
-        return tf::Editor(tf::import_paraview_preset(text, file, name));
+             preset.cast<std::string>().find('{') == std::string::npos))
+          return tf::Editor(tf::import_paraview_preset_file(path_of(preset), name));
+        return tf::Editor(tf::import_paraview_preset(json_text(preset), {}, name));
       }, py::arg("preset"), py::arg("name") = "",
          "From a ParaView colour-map preset (a file, its JSON text or the parsed list); `name` picks one of several")
       .def_property_readonly("json", [](const tf::Editor& e) { return tf::serialise_document(e.document()); },

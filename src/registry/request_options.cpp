@@ -89,16 +89,6 @@ const RequestOption& request_option(std::string_view name) {
 
 std::string summary(std::string_view name) { return request_option(name).summary; }
 
-std::string keyword_docs(std::initializer_list<std::string_view> names) {
-  std::string out;
-  for (const std::string_view n : names) {
-    const RequestOption& o = request_option(n);
-    if (!out.empty()) out += "\n";
-    out += std::string(o.name) + ": " + o.summary;
-  }
-  return out;
-}
-
 deriv::Gradient gradient_named(std::string_view text, std::string_view field) {
   const auto g = deriv::parse_gradient(text);
   if (!g) unknown(text, field, "gradient");

@@ -386,7 +386,9 @@ std::uint64_t Workspace::operate(const json& op) {
     if (!(min_gradient >= 0 && min_gradient < 1)) throw Error("", "min_gradient", "must lie in [0, 1)");
     stats::HistogramRequest base;
     base.estimator = s->estimator();
-    const hist::Histogram volume = s->histogram(tf::histogram_volume_request(256, 256, 64, base)).histogram;
+    const std::vector<int> bins = tf::default_space_bins(3);
+    const hist::Histogram volume =
+        s->histogram(tf::histogram_volume_request(bins[0], bins[1], bins[2], base)).histogram;
     tf::Document found;
     try {
       found = tf::automatic_boundary_tf(volume, emphasis, dims, colour, min_gradient);

@@ -7,6 +7,9 @@
 // (colour_spaces.hpp).
 #include <charconv>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <variant>
 
@@ -240,6 +243,19 @@ Document import_paraview_preset(const std::string& json_text, const std::string&
     throw Error(file, "Name", "no preset named '" + name + "' (the file has: " + names + ")");
   // No preset has RGBPoints: let the reader name what the first one has instead.
   return PresetReader(*presets.front().second, presets.front().first, file).read();
+}
+
+Document import_paraview_preset_file(const std::filesystem::path& path, const std::string& name) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw Error(path.string(), "", "no such preset file");
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (ec) throw Error(path.string(), "", "cannot read the file size: " + ec.message());
+  if (size > (std::uintmax_t{64} << 20)) throw Error(path.string(), "", "a preset file over 64 MiB is not a preset file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(path.string(), "", "cannot open the file");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw Error(path.string(), "", "cannot read the file");
+  return import_paraview_preset(text, path.string(), name);
 }
 
 }  // namespace volsig::tf

@@ -9,6 +9,18 @@
 
 namespace volsig::tf {
 
+std::vector<Quantity> space_quantities(std::string_view kind, const std::string& field) {
+  const auto q = parse_space_kind(kind);
+  if (!q)
+    throw Error("", field, "expected value, value-gradmag, value-d2, value-cov or value-gradmag-d2, got '" +
+                               std::string(kind) + "'");
+  return *q;
+}
+
+std::vector<int> default_space_bins(std::size_t dims) {
+  return dims == 3 ? std::vector<int>{256, 256, 64} : std::vector<int>(dims, 256);
+}
+
 stats::HistogramRequest request_for(const std::vector<Quantity>& quantities,
                                     const std::vector<int>& bins,
                                     const stats::HistogramRequest& base) {

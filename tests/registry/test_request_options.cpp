@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
-// The request options: one entry per name, the named-choice parsers accept exactly the
-// registry's names and refuse anything else with the caller's field and the choices, and
-// the defaults shown are the ones the library's request structs start from.
+// The request options: one entry per name, and the named-choice parsers accept exactly the
+// registry's names and refuse anything else with the caller's field and the choices. That
+// the CLI and the module show the same sentences and defaults is checked end to end, on
+// their own output, by tests/python/test_help.py.
 #include <set>
 #include <string>
 
@@ -9,7 +10,6 @@
 #include "volsig/error.hpp"
 #include "volsig/registry.hpp"
 #include "volsig/request_options.hpp"
-#include "volsig/session.hpp"
 
 namespace volsig {
 namespace {
@@ -49,24 +49,6 @@ TEST(RequestOptions, AnUnknownNameNamesTheCallersFieldAndTheChoices) {
   EXPECT_THROW(registry::gradient_named("", "gradient"), Error);
   EXPECT_THROW(registry::neighbourhood_named("ring3", "neighbourhood"), Error);
   EXPECT_THROW(registry::quantity_named("grad", "x"), Error);
-}
-
-TEST(RequestOptions, DefaultsAreTheRequestStructs) {
-  const stats::EstimatorOptions e;
-  EXPECT_EQ(registry::request_option("k").default_text, std::to_string(e.k));
-  EXPECT_EQ(registry::request_option("second").default_text, deriv::second_derivative_name(e.second));
-  EXPECT_EQ(registry::request_option("neighbourhood").default_text, deriv::neighbourhood_name(e.neighbourhood));
-  const stats::HistogramRequest h;
-  EXPECT_EQ(registry::request_option("bins").default_text,
-            std::to_string(h.bins_x) + "x" + std::to_string(h.bins_y));
-  const RenderRequest r;
-  EXPECT_EQ(std::stod(registry::request_option("azimuth").default_text), r.camera.azimuth);
-  EXPECT_EQ(std::stod(registry::request_option("step_length").default_text), r.step_length);
-}
-
-TEST(RequestOptions, KeywordDocsAreOneLinePerOption) {
-  const std::string docs = registry::keyword_docs({"k", "smooth"});
-  EXPECT_EQ(docs, "k: " + registry::summary("k") + "\nsmooth: " + registry::summary("smooth"));
 }
 
 }  // namespace

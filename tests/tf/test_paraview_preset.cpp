@@ -313,5 +313,23 @@ TEST(ParaViewPreset, ParaViewsOwnPresetsMatchVtkEvaluation) {
   EXPECT_EQ(checked, 6) << r.out.substr(0, 2000);
 }
 
+TEST(ParaViewPreset, AFileIsSizeCheckedBeforeItIsRead) {
+  test::TempDir dir;
+  const Curve1D c = sample_curve();
+  test::write_text(dir / "ours.json", export_paraview_preset(curve_document(c), "tf", "ours"));
+  EXPECT_EQ(curve_of(import_paraview_preset_file(dir / "ours.json")).colour.size(), c.colour.size());
+  // 65 MiB of nothing (a sparse file): refused by its size, not read into memory.
+  test::write_text(dir / "huge.json", "");
+  test::fs::resize_file(dir / "huge.json", std::uintmax_t{65} << 20);
+  try {
+    import_paraview_preset_file(dir / "huge.json");
+    ADD_FAILURE() << "a 65 MiB preset file was accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.file(), (dir / "huge.json").string());
+    EXPECT_NE(e.detail().find("64 MiB"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(import_paraview_preset_file(dir / "missing.json"), Error);
+}
+
 }  // namespace
 }  // namespace volsig::tf

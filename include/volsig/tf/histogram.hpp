@@ -5,6 +5,7 @@
 // new spaces get their ranges (tf new --from).
 #include <map>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "volsig/dataset.hpp"
@@ -12,6 +13,13 @@
 #include "volsig/tf/model.hpp"
 
 namespace volsig::tf {
+
+// The quantities of a space kind ("value-gradmag" → value, gradmag); Error(field, "expected
+// value, value-gradmag, …, got '…'") for any other text.
+std::vector<Quantity> space_quantities(std::string_view kind, const std::string& field);
+// Bins per axis of a new space over data (`tf new --from`, Document.new): 256 per axis,
+// 256 × 256 × 64 for a histogram volume.
+std::vector<int> default_space_bins(std::size_t dims);
 
 // The request for the histogram over `space`: its quantities, bins and given ranges, with
 // the estimator options and the time step of `base` (its axes, bins and ranges replaced).

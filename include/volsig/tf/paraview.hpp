@@ -2,6 +2,7 @@
 #pragma once
 // ParaView colour-map/opacity presets: the JSON that ParaView's "Import/Export presets"
 // and paraview.simple.ImportPresets read, exported from and imported into documents.
+#include <filesystem>
 #include <string>
 #include <string_view>
 
@@ -26,5 +27,7 @@ std::string export_paraview_preset(const Document& doc, std::string_view node,
 // Errors name the file and the JSON path ("[0].RGBPoints: expected 4·n numbers").
 Document import_paraview_preset(const std::string& json_text, const std::string& file = {},
                                 const std::string& name = {});
+// The same from a preset file, its size checked (at most 64 MiB) before it is read.
+Document import_paraview_preset_file(const std::filesystem::path& path, const std::string& name = {});
 
 }  // namespace volsig::tf
