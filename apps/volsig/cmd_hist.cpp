@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // volsig hist FILE: value × |∇f| (and friends) histograms as pictures and raw counts.
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -108,6 +109,16 @@ nlohmann::json summary(const stats::HistogramResult& res, double read_s, double 
   j["range_x"] = {h.axes[0].min, h.axes[0].max};
   j["range_y"] = h.axes.size() > 1 ? nlohmann::json{h.axes[1].min, h.axes[1].max} : nlohmann::json(nullptr);
   if (h.axes.size() > 2) j["range_z"] = {h.axes[2].min, h.axes[2].max};
+  // Where the robust rule cut a tail: the data's extent, and the samples beyond the last
+  // axis (drawn as the picture's overflow and underflow rows).
+  j["clipped"] = nlohmann::json::array();
+  for (std::size_t a = 0; a < h.axes.size(); ++a)
+    if (h.axes[a].clipped) {
+      j["clipped"].push_back(std::string(1, "xyz"[a]));
+      j[std::string("exact_range_") + "xyz"[a]] = {h.axes[a].exact_min, h.axes[a].exact_max};
+    }
+  j["overflow"] = h.overflow_total();
+  j["underflow"] = h.underflow_total();
   j["gradient"] = res.gradient;
   j["fused"] = res.fused;
   if (res.dynamics)
@@ -124,6 +135,22 @@ nlohmann::json summary(const stats::HistogramResult& res, double read_s, double 
   return j;
 }
 
+// ", 12 beyond the gradmag axis's tail cut at 61.2 (exact range: --range-y exact)".
+std::string clipped_note(const hist::Histogram& h) {
+  std::string note;
+  for (std::size_t a = 0; a < h.axes.size(); ++a) {
+    const hist::Axis& ax = h.axes[a];
+    if (!ax.clipped) continue;
+    char buf[160];
+    std::snprintf(buf, sizeof buf, ", the %s axis's tail cut at [%.4g, %.4g] of [%.4g, %.4g] (--range-%c exact)",
+                  quantity_name(ax.quantity), ax.min, ax.max, ax.exact_min, ax.exact_max, "xyz"[a]);
+    note += buf;
+  }
+  if (!h.overflow.empty() || !h.underflow.empty())
+    note += ", " + std::to_string(h.overflow_total() + h.underflow_total()) + " in the edge rows";
+  return note;
+}
+
 }  // namespace
 
 void register_hist(CLI::App& app, const GlobalOptions& global) {
@@ -138,7 +165,7 @@ void register_hist(CLI::App& app, const GlobalOptions& global) {
   for (const auto& [flag, option, target] : {std::tuple{"--range-x", "range_x", &st->range_x},
                                              std::tuple{"--range-y", "range_y", &st->range_y},
                                              std::tuple{"--range-z", "range_z", &st->range_z}})
-    cmd->add_option(flag, *target, registry::summary(option) + " (a:b, pLO:pHI or auto)");
+    cmd->add_option(flag, *target, registry::summary(option));
   add_stats_options(cmd, st->stats);
   cmd->add_option("--outlier", st->stats.outlier, registry::summary("outlier"));
   auto* t = cmd->add_option("--time", st->time, registry::summary("step") + " (default 0)");
@@ -169,6 +196,7 @@ void register_hist(CLI::App& app, const GlobalOptions& global) {
       std::cout << summary(res, read_s, write_s).dump(2) << "\n";
     else if (!global.quiet)
       std::cerr << "volsig: wrote " << st->output << " (" << res.histogram.samples << " samples"
+                << clipped_note(res.histogram)
                 << (res.outliers ? ", " + std::to_string(res.outliers) + " outliers dropped" : "")
                 << (res.widened ? ", " + std::to_string(res.widened) + " fits on the mesh's ring" : "")
                 << (res.degenerate ? ", " + std::to_string(res.degenerate) + " degenerate neighbourhoods" : "")

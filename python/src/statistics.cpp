@@ -18,7 +18,8 @@ namespace {
 
 Quantity quantity(const std::string& name, const char* field) { return registry::quantity_named(name, field); }
 
-// None: automatic; (min, max): given; a string: as --range-x takes it ("p1:99", "0:10").
+// None: automatic; (min, max): given; a string: as --range-x takes it ("p1:p99", "0:10",
+// "exact").
 hist::RangeSpec range_of(const py::object& r, const char* field) {
   if (r.is_none()) return {};
   if (py::isinstance<py::str>(r)) return hist::parse_range(r.cast<std::string>(), field);
@@ -49,6 +50,22 @@ py::bytes png_of(const hist::Histogram& h, bool log_counts) {
   o.log_counts = log_counts;
   const std::vector<std::uint8_t> png = picture::encode_png(picture::render_histogram(h, o));
   return py::bytes(reinterpret_cast<const char*>(png.data()), png.size());
+}
+
+// Histogram.overflow / underflow: the row over the axes before the last, as counts are.
+py::array edge_row(py::object self, bool over) {
+  const hist::Histogram& h = self.cast<const stats::HistogramResult&>().histogram;
+  std::vector<int> bins;
+  for (std::size_t a = 0; a + 1 < h.axes.size(); ++a) bins.push_back(h.axes[a].bins);
+  if (bins.empty()) bins.push_back(1);
+  const std::vector<std::uint64_t>& row = over ? h.overflow : h.underflow;
+  const Layout l = x_fastest(bins, sizeof(std::uint64_t));
+  if (row.empty()) {
+    std::size_t n = 1;
+    for (int b : bins) n *= static_cast<std::size_t>(b);
+    return adopt(std::vector<std::uint64_t>(n, 0), l.shape);
+  }
+  return view<std::uint64_t>(row.data(), l.shape, l.strides, self, false);
 }
 
 // A derived per-sample array (moved out of the result) in the dataset's shape.
@@ -105,6 +122,24 @@ void bind_statistics(py::module_& m) {
         for (const hist::Axis& a : r.histogram.axes) out.emplace_back(a.min, a.max);
         return out;
       })
+      .def_property_readonly("exact_ranges", [](const stats::HistogramResult& r) {
+        std::vector<std::pair<double, double>> out;
+        for (const hist::Axis& a : r.histogram.axes)
+          out.emplace_back(a.clipped ? std::pair{a.exact_min, a.exact_max} : std::pair{a.min, a.max});
+        return out;
+      }, "Each axis's data extent where the automatic range cut a vanishing tail (range=\"exact\" "
+         "draws it), else its range")
+      .def_property_readonly("clipped", [](const stats::HistogramResult& r) {
+        std::vector<bool> out;
+        for (const hist::Axis& a : r.histogram.axes) out.push_back(a.clipped);
+        return out;
+      }, "Per axis: whether the automatic range ended before the data (METHODS.md §5)")
+      .def_property_readonly("overflow", [](py::object self) { return edge_row(self, true); },
+                             "Counts of the samples above the last axis, per bin of the others "
+                             "(indexed [ix, iy]; a 1-element array for 1D), a read-only view; "
+                             "zeros when there are none")
+      .def_property_readonly("underflow", [](py::object self) { return edge_row(self, false); },
+                             "As overflow, for the samples below the last axis")
       .def_property_readonly("samples", [](const stats::HistogramResult& r) { return r.histogram.samples; },
                              "Samples counted in a bin")
       .def_property_readonly("out_of_range", [](const stats::HistogramResult& r) { return r.histogram.out_of_range; })

@@ -14,12 +14,14 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 #include <utility>
 
 #include "fused_background.hpp"
 #include "grid_stencils.hpp"
 #include "hist/binning.hpp"
+#include "hist/tail_sketch.hpp"
 #include "volsig/error.hpp"
 
 namespace volsig::deriv {
@@ -91,24 +93,34 @@ void for_each_row(const GridView& v, const detail::GradientStencil& st, Backgrou
   if (on_the_fly) bg.finish(ranges);
 }
 
-// max |∇f| over the finite, non-excluded samples: the background contributes 0 where it
-// has any non-excluded node. Exact in any order, so independent of the thread count.
+// The extent of |∇f| over the finite, non-excluded samples, and, when `sketch` is given,
+// their sketch for the robust rule: the background contributes 0 for each non-excluded
+// node. Exact in any order (min/max and integer counts), so independent of the thread count.
 Range gradmag_range(const GridView& v, const detail::GradientStencil& st, Background& bg,
-                    const std::uint8_t* mask) {
+                    const std::uint8_t* mask, hist::detail::TailSketch* sketch) {
   tbb::enumerable_thread_specific<Range> part;
+  tbb::enumerable_thread_specific<hist::detail::TailSketch> sketches;
   for_each_row(v, st, bg, mask,
                [&](const Split& sp, const float*, const float* gm, const std::uint8_t* m, Rows&) {
                  Range& p = part.local();
                  p.add(gm + sp.lo, m == nullptr ? nullptr : m + sp.lo, sp.hi - sp.lo);
-                 const auto any_kept = [&](std::int64_t a, std::int64_t b) {
-                   for (std::int64_t i = a; i < b; ++i)
-                     if (m == nullptr || m[i] == 0) return true;
-                   return false;
+                 const auto kept = [&](std::int64_t a, std::int64_t b) {
+                   std::uint64_t n = 0;
+                   for (std::int64_t i = a; i < b; ++i) n += m == nullptr || m[i] == 0;
+                   return n;
                  };
-                 if (any_kept(0, sp.lo) || any_kept(sp.hi, v.nx)) p.merge({0.0f, 0.0f});
+                 const std::uint64_t background = kept(0, sp.lo) + kept(sp.hi, v.nx);
+                 if (background > 0) p.merge({0.0f, 0.0f});
+                 if (sketch == nullptr) return;
+                 hist::detail::TailSketch& s = sketches.local();
+                 if (background > 0) s.add(0.0f, background);
+                 for (std::int64_t i = sp.lo; i < sp.hi; ++i)
+                   if ((m == nullptr || m[i] == 0) && std::isfinite(gm[i])) s.add(gm[i]);
                });
   Range all;
   for (const auto& p : part) all.merge(p);
+  if (sketch != nullptr)
+    for (const auto& s : sketches) sketch->merge(s);
   return all;
 }
 
@@ -171,6 +183,7 @@ class FastBin {
 struct Counts {
   std::vector<std::uint32_t> small;
   std::vector<std::uint64_t> big;
+  std::vector<std::uint64_t> edges;  // overflow row, then underflow row (bins_x each)
   std::uint64_t pending = 0, out_of_range = 0, nonfinite = 0, excluded = 0;
 
   void fold() {
@@ -204,10 +217,14 @@ hist::Histogram grid_value_gradient_histogram(const GridGeometry& grid,
   Background bg(v, mask, auto_value);
   hist::Histogram h;
   h.axes.resize(2);
-  if (options.gradmag_range.kind == Kind::automatic) {
-    const Range g = gradmag_range(v, st, bg, mask);  // fills the background on the way
-    h.axes[1] = Range{.lo = 0.0f, .hi = g.lo <= g.hi ? g.hi : 0.0f}.axis(Quantity::gradmag,
-                                                                        options.bins_gradmag);
+  const Kind grad_kind = options.gradmag_range.kind;
+  if (grad_kind == Kind::automatic || grad_kind == Kind::exact) {
+    std::optional<hist::detail::TailSketch> sketch;
+    if (grad_kind == Kind::automatic) sketch.emplace();
+    const Range g = gradmag_range(v, st, bg, mask, sketch ? &*sketch : nullptr);  // fills the
+                                                                                // background
+    h.axes[1] = hist::detail::extent_axis(Quantity::gradmag, options.bins_gradmag, grad_kind, g.lo,
+                                          g.hi, sketch ? &*sketch : nullptr, true);
   } else {
     if (auto_value) bg.fill();  // the value axis is needed before the histogram pass
     h.axes[1] = hist::make_axis(Quantity::gradmag, options.bins_gradmag, options.gradmag_range, {});
@@ -219,6 +236,7 @@ hist::Histogram grid_value_gradient_histogram(const GridGeometry& grid,
   const std::size_t bins_x = static_cast<std::size_t>(h.axes[0].bins);
   const std::size_t nbins = bins_x * static_cast<std::size_t>(h.axes[1].bins);
   const int zero_bin = bin_grad(0.0f);  // the background's |∇f|
+  const double grad_max = h.axes[1].max;
   const auto row = static_cast<std::uint64_t>(v.nx);
 
   tbb::enumerable_thread_specific<Counts> counts(
@@ -230,6 +248,20 @@ hist::Histogram grid_value_gradient_histogram(const GridGeometry& grid,
         if (c.pending + row > std::numeric_limits<std::uint32_t>::max()) c.fold();
         c.pending += row;
         std::uint32_t* cnt = c.small.data();
+        // Out-of-range codes: kOut, or an overflow (underflow) row entry for a value in bin
+        // bx with |∇f| above (below) the axis: kOver - bx (kOver - bins_x - bx).
+        constexpr std::ptrdiff_t kOut = -1, kOver = -2;
+        const auto edge_code = [&](int bx, float g) {
+          if (bx < 0) return kOut;
+          return kOver - static_cast<std::ptrdiff_t>(bx) -
+                 (g > grad_max ? 0 : static_cast<std::ptrdiff_t>(bins_x));
+        };
+        const auto out = [&](std::ptrdiff_t code, std::uint64_t n) {
+          c.out_of_range += n;
+          if (code == kOut) return;
+          if (c.edges.empty()) c.edges.assign(2 * bins_x, 0);
+          c.edges[static_cast<std::size_t>(kOver - code)] += n;
+        };
         // A background stretch: every kept node lands in (bin(c), bin(0)).
         const auto background = [&](std::int64_t a, std::int64_t b, float value) {
           std::uint64_t kept = static_cast<std::uint64_t>(b - a);
@@ -238,7 +270,7 @@ hist::Histogram grid_value_gradient_histogram(const GridGeometry& grid,
           c.excluded += static_cast<std::uint64_t>(b - a) - kept;
           const int bx = bin_value(value);
           if (bx < 0 || zero_bin < 0)
-            c.out_of_range += kept;
+            out(zero_bin < 0 ? edge_code(bx, 0.0f) : kOut, kept);
           else
             cnt[static_cast<std::size_t>(bx) + bins_x * static_cast<std::size_t>(zero_bin)] +=
                 static_cast<std::uint32_t>(kept);
@@ -247,13 +279,13 @@ hist::Histogram grid_value_gradient_histogram(const GridGeometry& grid,
         background(sp.hi, v.nx, sp.right);
         // Runs of equal (value, |∇f|) pairs share their bin; counted in a register, added once.
         float run_f = std::numeric_limits<float>::quiet_NaN(), run_g = run_f;
-        std::ptrdiff_t run_bin = -1;
+        std::ptrdiff_t run_bin = kOut;
         std::uint32_t run = 0;
         const auto flush = [&] {
           if (run_bin >= 0)
             cnt[run_bin] += run;
           else
-            c.out_of_range += run;
+            out(run_bin, run);
           run = 0;
         };
         std::int32_t* gx = r.bin_x.data();
@@ -280,13 +312,14 @@ hist::Histogram grid_value_gradient_histogram(const GridGeometry& grid,
           const int bx = bin_value.settle(gx[i], fi), by = bin_grad.settle(gy[i], gi);
           run_f = fi, run_g = gi, run = 1;
           run_bin = bx < 0 || by < 0
-                        ? -1
+                        ? (by < 0 ? edge_code(bx, gi) : kOut)
                         : static_cast<std::ptrdiff_t>(static_cast<std::size_t>(bx) +
                                                       bins_x * static_cast<std::size_t>(by));
         }
         flush();
       });
   h.counts.assign(nbins, 0);
+  std::vector<std::uint64_t> edges;
   for (const Counts& c : counts) {  // integer sums: exact in any order
     for (std::size_t b = 0; b < nbins; ++b) h.counts[b] += c.small[b];
     if (!c.big.empty())
@@ -294,6 +327,19 @@ hist::Histogram grid_value_gradient_histogram(const GridGeometry& grid,
     h.out_of_range += c.out_of_range;
     h.nonfinite += c.nonfinite;
     h.excluded += c.excluded;
+    if (c.edges.empty()) continue;
+    if (edges.empty()) edges.assign(2 * bins_x, 0);
+    for (std::size_t b = 0; b < 2 * bins_x; ++b) edges[b] += c.edges[b];
+  }
+  // As hist::histogram: a row only where it holds something.
+  const auto keep_row = [&](std::size_t from, std::vector<std::uint64_t>& to) {
+    const auto a = edges.begin() + static_cast<std::ptrdiff_t>(from),
+               b = a + static_cast<std::ptrdiff_t>(bins_x);
+    if (std::any_of(a, b, [](std::uint64_t n) { return n != 0; })) to.assign(a, b);
+  };
+  if (!edges.empty()) {
+    keep_row(0, h.overflow);
+    keep_row(bins_x, h.underflow);
   }
   h.samples = values.size() - h.out_of_range - h.nonfinite - h.excluded;
   return h;

@@ -4,5 +4,6 @@ add_library(volsig_hist STATIC
   histogram.cpp
   outlier.cpp
   time_stats.cpp
+  tail_sketch.cpp
 )
 target_link_libraries(volsig_hist PUBLIC volsig_core PRIVATE volsig_warnings)

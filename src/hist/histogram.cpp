@@ -173,6 +173,53 @@ void validate(const std::vector<Axis>& axes, const std::vector<std::span<const f
     throw Error("", "histogram", "exclusion mask length differs from the data's");
 }
 
+// The overflow and underflow rows (Histogram::overflow): a second pass, taken only when
+// something was out of range. Chunks count into their own rows, added in chunk order.
+void edge_rows(const std::vector<Axis>& axes, const std::vector<std::span<const float>>& data,
+               std::span<const std::uint8_t> excluded, Histogram& h) {
+  const std::size_t last = axes.size() - 1, n = data[0].size();
+  std::size_t row = 1;
+  for (std::size_t a = 0; a < last; ++a) row *= static_cast<std::size_t>(axes[a].bins);
+  std::vector<detail::Binning> bin;
+  for (const auto& a : axes) bin.emplace_back(a);
+  const Chunks ch(n);
+  std::vector<std::vector<std::uint64_t>> parts(ch.count);
+  tbb::parallel_for(std::size_t{0}, ch.count, [&](std::size_t k) {
+    std::vector<std::uint64_t>& p = parts[k];
+    for (std::size_t i = ch.begin(k); i < ch.end(k); ++i) {
+      if (!excluded.empty() && excluded[i] != 0) continue;
+      const float v = data[last][i];
+      if (!std::isfinite(v) || (v >= axes[last].min && v <= axes[last].max)) continue;
+      std::size_t flat = 0, stride = 1;
+      bool inside = true;
+      for (std::size_t a = 0; a < last && inside; ++a) {
+        const float x = data[a][i];
+        const int b = std::isfinite(x) ? bin[a](x) : -1;
+        inside = b >= 0;
+        flat += static_cast<std::size_t>(b) * stride;
+        stride *= static_cast<std::size_t>(axes[a].bins);
+      }
+      if (!inside) continue;
+      if (p.empty()) p.assign(2 * row, 0);
+      ++p[(v > axes[last].max ? 0 : row) + flat];
+    }
+  });
+  std::vector<std::uint64_t> sum;
+  for (const auto& p : parts) {
+    if (p.empty()) continue;
+    if (sum.empty()) sum.assign(2 * row, 0);
+    for (std::size_t b = 0; b < 2 * row; ++b) sum[b] += p[b];
+  }
+  if (sum.empty()) return;
+  const auto any = [&](std::size_t from) {
+    return std::any_of(sum.begin() + static_cast<std::ptrdiff_t>(from),
+                       sum.begin() + static_cast<std::ptrdiff_t>(from + row),
+                       [](std::uint64_t c) { return c != 0; });
+  };
+  if (any(0)) h.overflow.assign(sum.begin(), sum.begin() + static_cast<std::ptrdiff_t>(row));
+  if (any(row)) h.underflow.assign(sum.begin() + static_cast<std::ptrdiff_t>(row), sum.end());
+}
+
 }  // namespace
 
 Histogram histogram(const std::vector<Axis>& axes, const std::vector<std::span<const float>>& data,
@@ -189,6 +236,7 @@ Histogram histogram(const std::vector<Axis>& axes, const std::vector<std::span<c
     case 2: accumulate(make_classifier<2>(axes, data, excluded), n, h); break;
     default: accumulate(make_classifier<3>(axes, data, excluded), n, h); break;
   }
+  if (h.out_of_range > 0) edge_rows(axes, data, excluded, h);
   return h;
 }
 
@@ -210,6 +258,12 @@ std::uint64_t Histogram::max_count() const {
 
 std::uint64_t Histogram::total() const {
   return std::accumulate(counts.begin(), counts.end(), std::uint64_t{0});
+}
+std::uint64_t Histogram::overflow_total() const {
+  return std::accumulate(overflow.begin(), overflow.end(), std::uint64_t{0});
+}
+std::uint64_t Histogram::underflow_total() const {
+  return std::accumulate(underflow.begin(), underflow.end(), std::uint64_t{0});
 }
 
 }  // namespace volsig::hist

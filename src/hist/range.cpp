@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-// Axis ranges (METHODS.md §5): parsing "a:b" / "pLO:pHI" / "auto", resolving them over the
-// data, and the bin rule of an axis.
+// Axis ranges (METHODS.md §5): parsing "a:b" / "pLO:pHI" / "exact" / "auto", resolving
+// them over the data, and the bin rule of an axis.
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -8,10 +9,12 @@
 #include <charconv>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string_view>
 #include <tuple>
 
 #include "binning.hpp"
+#include "tail_sketch.hpp"
 #include "volsig/error.hpp"
 #include "volsig/histogram.hpp"
 
@@ -36,7 +39,7 @@ std::optional<double> parse_number(std::string_view s) {
 
 [[noreturn]] void bad_range(const std::string& option, const std::string& text,
                             const std::string& why = {}) {
-  std::string msg = "expected a:b or pLO:pHI, got '" + text + "'";
+  std::string msg = "expected a:b, pLO:pHI, exact or auto, got '" + text + "'";
   if (!why.empty()) msg += " (" + why + ")";
   throw Error("", option, msg);
 }
@@ -70,6 +73,24 @@ std::pair<double, double> finite_min_max(std::span<const float> data,
   }
   return {lo, hi};
 }
+
+// The sketch of the counted samples (robust automatic ranges).
+detail::TailSketch sketch_of(std::span<const float> data, std::span<const std::uint8_t> excluded) {
+  constexpr std::size_t kBlock = 1 << 16;
+  tbb::enumerable_thread_specific<detail::TailSketch> parts;
+  tbb::parallel_for(std::size_t{0}, (data.size() + kBlock - 1) / kBlock, [&](std::size_t b) {
+    detail::TailSketch& s = parts.local();
+    const std::size_t end = std::min(data.size(), (b + 1) * kBlock);
+    for (std::size_t i = b * kBlock; i < end; ++i)
+      if (counts(data, excluded, i)) s.add(data[i]);
+  });
+  detail::TailSketch all;
+  for (const auto& p : parts) all.merge(p);  // integer counts: exact in any order
+  return all;
+}
+
+Axis resolve_axis(Quantity quantity, int bins, const RangeSpec& range, std::span<const float> data,
+                  std::span<const std::uint8_t> excluded, bool from_zero);
 
 // Order statistics x_(k) and x_(k+1) of v (x_(k+1) = x_(k) at the end). Only v[first..] is
 // rearranged: everything before `first` must already be ≤ what follows (nth_element's
@@ -105,9 +126,12 @@ std::pair<double, double> percentiles(std::vector<float>& v, double p_lo, double
 
 }  // namespace
 
+bool has_robust_range(Quantity q) { return q == Quantity::gradmag || q == Quantity::d2; }
+
 RangeSpec parse_range(const std::string& text, const std::string& option) {
   const std::string_view s = trim(text);
   if (s.empty() || s == "auto") return {};
+  if (s == "exact") return {.kind = RangeSpec::Kind::exact};
   const auto colon = s.find(':');
   if (colon == std::string_view::npos || s.find(':', colon + 1) != std::string_view::npos)
     bad_range(option, text);
@@ -128,26 +152,42 @@ RangeSpec parse_range(const std::string& text, const std::string& option) {
 
 Axis make_axis(Quantity quantity, int bins, const RangeSpec& range, std::span<const float> data,
                std::span<const std::uint8_t> excluded) {
+  return resolve_axis(quantity, bins, range, data, excluded, false);
+}
+
+Axis make_gradient_axis(int bins, const RangeSpec& range, std::span<const float> data,
+                        std::span<const std::uint8_t> excluded) {
+  const bool extent = range.kind == RangeSpec::Kind::automatic || range.kind == RangeSpec::Kind::exact;
+  return resolve_axis(Quantity::gradmag, bins, range, data, excluded, extent);
+}
+
+namespace {
+
+Axis resolve_axis(Quantity quantity, int bins, const RangeSpec& range, std::span<const float> data,
+                  std::span<const std::uint8_t> excluded, bool from_zero) {
   const char* name = quantity_name(quantity);
   if (bins < 1 || bins > kMaxBins)
     throw Error("", name, "bins must be in 1.." + std::to_string(kMaxBins) + ", got " +
                               std::to_string(bins));
   if (!excluded.empty() && excluded.size() != data.size())
     throw Error("", name, "exclusion mask length differs from the data's");
-  Axis axis{.quantity = quantity, .bins = bins};
   double lo = 0, hi = 0;
   switch (range.kind) {
+    case RangeSpec::Kind::automatic:
+    case RangeSpec::Kind::exact: {
+      std::tie(lo, hi) = finite_min_max(data, excluded);
+      const bool robust = range.kind == RangeSpec::Kind::automatic && has_robust_range(quantity);
+      std::optional<detail::TailSketch> sketch;
+      if (robust) sketch = sketch_of(data, excluded);
+      return detail::extent_axis(quantity, bins, range.kind, lo, hi, sketch ? &*sketch : nullptr,
+                                 from_zero);
+    }
     case RangeSpec::Kind::given:
       if (!(std::isfinite(range.a) && std::isfinite(range.b) && range.a < range.b))
         throw Error("", name, "a given range needs finite a < b");
       lo = range.a;
       hi = range.b;
       break;
-    case RangeSpec::Kind::automatic: {
-      std::tie(lo, hi) = finite_min_max(data, excluded);
-      if (lo > hi) lo = hi = 0;  // nothing finite: a unit range around 0 (widened below)
-      break;
-    }
     case RangeSpec::Kind::percentile: {
       if (!(range.a >= 0 && range.b <= 100 && range.a < range.b))
         throw Error("", name, "percentiles need 0 <= lo < hi <= 100");
@@ -159,15 +199,18 @@ Axis make_axis(Quantity quantity, int bins, const RangeSpec& range, std::span<co
       break;
     }
   }
-  // A constant field (or one percentile band of equal values) still needs a bin to land in.
+  // One percentile band of equal values still needs a bin to land in.
   if (lo == hi) {
     lo -= 0.5;
     hi += 0.5;
   }
+  Axis axis{.quantity = quantity, .bins = bins};
   axis.min = lo;
   axis.max = hi;
   return axis;
 }
+
+}  // namespace
 
 int Axis::bin(double v) const { return detail::Binning(*this)(v); }
 

@@ -73,6 +73,7 @@ void draw_line(Rgb8Image& img, int x0, int y0, int x1, int y1, Rgb8 c) {  // Bre
 struct Layout {
   int ts, gap, th;          // text scale, spacing, text height
   int left, top, w, h;      // the plot rectangle
+  int over_h, under_h;      // room above and below it for the overflow and underflow rows
   int right_extra;          // room right of the plot (colour bar)
   int width, height;        // the whole picture
 };
@@ -81,7 +82,12 @@ struct Labels {
   std::string title, x_name, x_lo, x_hi, y_name, y_lo, y_hi;
 };
 
-Layout make_layout(int w, int h, const Labels& l, int right_extra) {
+// An edge row's label, left of it.
+constexpr const char* kOverLabel = "over";
+constexpr const char* kUnderLabel = "under";
+
+Layout make_layout(int w, int h, const Labels& l, int right_extra, bool over = false,
+                   bool under = false) {
   Layout L{};
   L.ts = std::max(w, h) >= kLargePlot ? 2 : 1;
   L.gap = 4 * L.ts;
@@ -89,14 +95,19 @@ Layout make_layout(int w, int h, const Labels& l, int right_extra) {
   L.w = w;
   L.h = h;
   L.right_extra = right_extra;
-  L.left = 2 * L.gap + std::max({text_width(l.y_lo, L.ts), text_width(l.y_hi, L.ts)});
-  L.top = L.gap + (l.title.empty() ? 0 : L.th + L.gap) + L.th + L.gap;
+  // An edge row is as tall as its label, one gap away from the plot.
+  L.over_h = over ? L.th + L.gap : 0;
+  L.under_h = under ? L.th + L.gap : 0;
+  L.left = 2 * L.gap + std::max({text_width(l.y_lo, L.ts), text_width(l.y_hi, L.ts),
+                                 over ? text_width(kOverLabel, L.ts) : 0,
+                                 under ? text_width(kUnderLabel, L.ts) : 0});
+  L.top = L.gap + (l.title.empty() ? 0 : L.th + L.gap) + L.th + L.gap + L.over_h;
   L.width = L.left + w + std::max(2 * L.gap, right_extra);
   // Wide titles or axis names widen the picture rather than being clipped.
   L.width = std::max({L.width, text_width(l.title, L.ts) + 2 * L.gap,
                       L.left + text_width(l.x_name, L.ts) + L.gap,
                       text_width(l.y_name, L.ts) + 2 * L.gap});
-  L.height = L.top + h + 3 * L.gap + 2 * L.th;
+  L.height = L.top + h + L.under_h + 3 * L.gap + 2 * L.th;
   return L;
 }
 
@@ -104,10 +115,10 @@ Rgb8Image draw_frame(const Layout& L, const Labels& l) {
   Rgb8Image img(L.width, L.height, kBackground);
   const int ts = L.ts, g = L.gap;
   if (!l.title.empty()) draw_text(img, (L.width - text_width(l.title, ts)) / 2, g, l.title, kInk, ts);
-  draw_text(img, g, L.top - g - L.th, l.y_name, kInk, ts);
+  draw_text(img, g, L.top - L.over_h - g - L.th, l.y_name, kInk, ts);
   draw_text(img, L.left - g - text_width(l.y_hi, ts), L.top, l.y_hi, kInk, ts);
   draw_text(img, L.left - g - text_width(l.y_lo, ts), L.top + L.h - L.th, l.y_lo, kInk, ts);
-  const int ly = L.top + L.h + g;
+  const int ly = L.top + L.h + L.under_h + g;
   draw_text(img, L.left, ly, l.x_lo, kInk, ts);
   draw_text(img, L.left + L.w - text_width(l.x_hi, ts), ly, l.x_hi, kInk, ts);
   const int name_x = std::max(0, L.left + (L.w - text_width(l.x_name, ts)) / 2);
@@ -139,9 +150,23 @@ Rgb8Image render_2d(const hist::Histogram& h, const HistogramPictureOptions& o) 
   const std::string max_s = std::to_string(max), mid_s = std::to_string(mid);
   const int bar_w = 10 * ts, g = 4 * ts;
   const int right = 3 * g + bar_w + g + std::max(text_width(max_s, ts), text_width(mid_s, ts)) + g;
-  Layout L = make_layout(nx * sx, ny * sy, l, right);
+  const bool over = !h.overflow.empty(), under = !h.underflow.empty();
+  Layout L = make_layout(nx * sx, ny * sy, l, right, over, under);
   L.width = std::max(L.width, L.left + L.w + 3 * g + text_width(count_label(o.log_counts), ts) + g);
   Rgb8Image img = draw_frame(L, l);
+
+  // The samples beyond the y axis, per x bin, in a row of their own above (below) the plot,
+  // on the plot's colour scale (clamped at its top).
+  const auto edge_row = [&](const std::vector<std::uint64_t>& row, int y, const char* label) {
+    for (int bx = 0; bx < nx; ++bx) {
+      const std::uint64_t c = row[static_cast<std::size_t>(bx)];
+      const Rgb8 col = c == 0 ? kEmptyBin : viridis(fraction(std::min(c, max), max, o.log_counts));
+      fill_rect(img, L.left + bx * sx, y, sx, L.th, col);
+    }
+    draw_text(img, L.left - g - text_width(label, ts), y, label, kInk, ts);
+  };
+  if (over) edge_row(h.overflow, L.top - L.over_h, kOverLabel);
+  if (under) edge_row(h.underflow, L.top + L.h + g, kUnderLabel);
 
   for (int by = 0; by < ny; ++by)
     for (int bx = 0; bx < nx; ++bx) {
@@ -170,7 +195,14 @@ Rgb8Image render_1d(const hist::Histogram& h, const HistogramPictureOptions& o) 
   if (n * bw < kMinBarPlotWidth) bw = (kMinBarPlotWidth + n - 1) / n;
   const std::uint64_t max = h.max_count();
   const auto [x_lo, x_hi] = axis_labels(ax);
-  const Labels l{o.title, quantity_name(ax.quantity), x_lo, x_hi, count_label(o.log_counts), "0",
+  // The samples beyond the axis, which a bar plot has no row for, are said in the title.
+  std::string title = o.title;
+  if (!h.overflow.empty() || !h.underflow.empty()) {
+    const std::string note = std::to_string(h.overflow_total()) + " over, " +
+                             std::to_string(h.underflow_total()) + " under the axis";
+    title = title.empty() ? note : title + " (" + note + ")";
+  }
+  const Labels l{title, quantity_name(ax.quantity), x_lo, x_hi, count_label(o.log_counts), "0",
                  std::to_string(max)};
   const Layout L = make_layout(n * bw, kBarPlotHeight, l, 0);
   Rgb8Image img = draw_frame(L, l);
@@ -197,7 +229,7 @@ hist::Histogram project_xy(const hist::Histogram& h) {
   const auto nxy = static_cast<std::size_t>(h.axes[0].bins) * static_cast<std::size_t>(h.axes[1].bins);
   p.counts.assign(nxy, 0);
   for (std::size_t i = 0; i < h.counts.size(); ++i) p.counts[i % nxy] += h.counts[i];
-  p.samples = h.samples;
+  p.samples = h.samples;  // the edge rows are over (x, y), beyond z: not drawn here
   return p;
 }
 

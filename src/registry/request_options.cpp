@@ -33,9 +33,9 @@ std::vector<RequestOption> build() {
       {"y", "--y", "y axis: gradmag, d2, cov, time or none (a 1D histogram)", quantity_name(*h.y)},
       {"z", "--z", "z axis: d2, with y gradmag, for the histogram volume", "none"},
       {"bins", "--bins", "Bins per axis (at most 1024)", bins},
-      {"range_x", "--range-x", "x range: automatic, given as min and max, or percentiles pLO:pHI", "auto"},
-      {"range_y", "--range-y", "y range: automatic, given as min and max, or percentiles pLO:pHI", "auto"},
-      {"range_z", "--range-z", "z range: automatic, given as min and max, or percentiles pLO:pHI", "auto"},
+      {"range_x", "--range-x", "x range: auto (the data's; a |∇f| or f'' axis ends before a vanishing tail), exact, a:b, or percentiles pLO:pHI", "auto"},
+      {"range_y", "--range-y", "y range: auto (the data's; a |∇f| or f'' axis ends before a vanishing tail), exact, a:b, or percentiles pLO:pHI", "auto"},
+      {"range_z", "--range-z", "z range: auto (the data's; a |∇f| or f'' axis ends before a vanishing tail), exact, a:b, or percentiles pLO:pHI", "auto"},
       // How the statistics are estimated (METHODS.md §2–§4).
       {"gradient", "--gradient",
        "Gradient estimator: " + choice_list("gradient") + " (default: " +

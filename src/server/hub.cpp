@@ -251,9 +251,15 @@ void Hub::broadcast(const json& message) {
 std::string histogram_message(const json& id, const stats::HistogramResult& r, double ms) {
   const hist::Histogram& h = r.histogram;
   json axes = json::array();
-  for (const hist::Axis& a : h.axes)
-    axes.push_back(json{{"quantity", quantity_name(a.quantity)}, {"min", a.min}, {"max", a.max}, {"bins", a.bins}});
+  for (const hist::Axis& a : h.axes) {
+    json axis{{"quantity", quantity_name(a.quantity)}, {"min", a.min}, {"max", a.max}, {"bins", a.bins}};
+    if (a.clipped) axis["exact"] = {a.exact_min, a.exact_max};  // the robust rule cut a tail
+    axes.push_back(std::move(axis));
+  }
+  // The samples beyond the last axis, per bin of the others (hist::Histogram::overflow).
+  const auto row = [](const std::vector<std::uint64_t>& r) { return r.empty() ? json(nullptr) : json(r); };
   const json header{{"type", "histogram"}, {"id", id}, {"axes", axes}, {"samples", h.samples},
+                    {"overflow", row(h.overflow)}, {"underflow", row(h.underflow)},
                     {"out_of_range", h.out_of_range}, {"nonfinite", h.nonfinite}, {"excluded", h.excluded},
                     {"max_count", h.max_count()}, {"gradient", r.gradient}, {"outliers", r.outliers},
                     {"degenerate", r.degenerate}, {"widened", r.widened}, {"ms", ms}};

@@ -191,6 +191,18 @@ stats::HistogramRequest histogram_from_json(const json& j, const stats::Estimato
   };
   read_pairs("ranges", hist::RangeSpec::Kind::given);
   read_pairs("percentile", hist::RangeSpec::Kind::percentile);
+  // "exact": [false, true]: the data's whole range on those axes, with no tail cut.
+  if (const json* e = array_member(j, "exact")) {
+    if (e->size() != quantities.size()) bad("exact", "must hold one boolean per quantity");
+    for (std::size_t i = 0; i < e->size(); ++i) {
+      const json& v = (*e)[i];
+      if (!v.is_boolean()) bad(index_path("exact", i), "must be true or false");
+      if (!v.get<bool>()) continue;
+      if (ranges[i]->kind != hist::RangeSpec::Kind::automatic)
+        bad(index_path("exact", i), "cannot go with a given or percentile range");
+      *ranges[i] = {.kind = hist::RangeSpec::Kind::exact};
+    }
+  }
   const long long steps = static_cast<long long>(data.steps.size());
   if (member(j, "step") != nullptr)
     r.time_step = static_cast<std::size_t>(integer_member(j, "", "step", 0, 0, steps - 1));

@@ -129,17 +129,12 @@ HistogramResult time_histograms(const Dataset& d, const HistogramRequest& r, Mes
 
 bool percentile(const hist::RangeSpec& r) { return r.kind == hist::RangeSpec::Kind::percentile; }
 
-// An automatic |∇f| axis starts at 0, where the arcs have their feet: [0, max], as the
+// An automatic or exact |∇f| axis starts at 0, where the arcs have their feet, as the
 // fused grid path builds it, so both paths give the same histogram for the same request.
 hist::Axis axis_for(Quantity q, int bins, const hist::RangeSpec& range, std::span<const float> data,
                     std::span<const std::uint8_t> excluded) {
-  if (q != Quantity::gradmag || range.kind != hist::RangeSpec::Kind::automatic)
-    return hist::make_axis(q, bins, range, data, excluded);
-  float hi = 0;
-  for (std::size_t i = 0; i < data.size(); ++i)
-    if ((excluded.empty() || !excluded[i]) && std::isfinite(data[i])) hi = std::max(hi, data[i]);
-  const float ends[2] = {0.0f, hi};
-  return hist::make_axis(q, bins, {}, ends);
+  if (q == Quantity::gradmag) return hist::make_gradient_axis(bins, range, data, excluded);
+  return hist::make_axis(q, bins, range, data, excluded);
 }
 
 bool needs_d2(const HistogramRequest& r) {

@@ -110,7 +110,9 @@ void filter_subject(Section& s, const Context& ctx, const Dataset& d, const std:
         after ? std::span<const std::uint8_t>(mask.excluded) : std::span<const std::uint8_t>();
     // Automatic |∇f| range: before the filter the outliers stretch it and squash the arc
     // into the lowest rows, which is what the filter is for (METHODS.md §4).
-    std::vector<hist::Axis> axes{va, hist::make_axis(Quantity::gradmag, ctx.bins, {}, g, ex)};
+    // The exact range, as the source drew it (METHODS.md §5).
+    const hist::RangeSpec exact{.kind = hist::RangeSpec::Kind::exact};
+    std::vector<hist::Axis> axes{va, hist::make_axis(Quantity::gradmag, ctx.bins, exact, g, ex)};
     Figure f =
         make_figure("s9_" + subject + (after ? "_after" : "_before"),
                     label + (after ? ", after the outlier filter" : ", before the outlier filter"));

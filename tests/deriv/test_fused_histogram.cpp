@@ -33,6 +33,8 @@ void expect_same(const hist::Histogram& a, const hist::Histogram& b, const std::
   EXPECT_EQ(a.out_of_range, b.out_of_range) << what;
   EXPECT_EQ(a.nonfinite, b.nonfinite) << what;
   EXPECT_EQ(a.excluded, b.excluded) << what;
+  EXPECT_EQ(a.overflow, b.overflow) << what;
+  EXPECT_EQ(a.underflow, b.underflow) << what;
 }
 
 TEST(FusedHistogram, MatchesNonFusedPathOnTheSphere) {
@@ -182,6 +184,34 @@ TEST(FusedHistogram, PercentileGradmagRangeAsksForTheNonFusedPath) {
   }
   EXPECT_THROW(deriv::grid_value_gradient_histogram(g, std::vector<float>(3), {}), Error);
   EXPECT_THROW(deriv::grid_value_gradient_histogram(g, v, {.gradient = Gradient::knn_ls}), Error);
+}
+
+// A few spikes give ~26 nodes each a |∇f| hundreds of times the sphere's: a vanishing
+// tail, which the automatic axis cuts (METHODS.md §5) exactly as the array path's axis does,
+// the cut nodes going to the overflow row.
+TEST(FusedHistogram, ARobustAxisCutsTheSameTailAsTheArrayPath) {
+  const Dataset ds = synth::sphere_grid({}, 80);
+  std::vector<float> v(ds.steps[0].values.begin(), ds.steps[0].values.end());
+  for (const std::size_t n : {100000u, 200000u, 262000u, 300000u, 400000u}) v[n] = 1000;
+  const auto fused = deriv::grid_value_gradient_histogram(ds.grid(), v, {.bins_gradmag = 128});
+  const auto d = deriv::grid_derivatives(ds.grid(), v, {.second = deriv::SecondDerivative::none});
+  const hist::Axis arrays = hist::make_gradient_axis(128, {}, d.gradmag);
+  const hist::Axis& a = fused.axes[1];
+  EXPECT_TRUE(a.clipped);
+  EXPECT_EQ(a.min, arrays.min);
+  EXPECT_EQ(a.max, arrays.max);
+  EXPECT_EQ(a.clipped, arrays.clipped);
+  EXPECT_EQ(a.exact_max, arrays.exact_max);
+  EXPECT_LT(a.max, a.exact_max / 10);
+  expect_same(fused, reference(ds.grid(), v, Gradient::prewitt, fused.axes), "spiked sphere");
+  EXPECT_GT(fused.overflow_total(), 0u);
+  EXPECT_LE(fused.overflow_total(), static_cast<std::uint64_t>(hist::kTailFraction / 2 * double(v.size())));
+  // Exact: the whole range, no overflow.
+  const auto exact = deriv::grid_value_gradient_histogram(
+      ds.grid(), v, {.bins_gradmag = 128, .gradmag_range = {.kind = hist::RangeSpec::Kind::exact}});
+  EXPECT_FALSE(exact.axes[1].clipped);
+  EXPECT_EQ(exact.axes[1].max, a.exact_max);
+  EXPECT_TRUE(exact.overflow.empty());
 }
 
 }  // namespace

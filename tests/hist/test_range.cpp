@@ -38,14 +38,14 @@ TEST(Range, RejectsBadTextWithExactMessage) {
       ADD_FAILURE() << "accepted '" << bad << "'";
     } catch (const Error& e) {
       EXPECT_EQ(e.field(), "--value-range");
-      EXPECT_EQ(e.detail().rfind("expected a:b or pLO:pHI, got '" + bad + "'", 0), 0u) << e.what();
+      EXPECT_EQ(e.detail().rfind("expected a:b, pLO:pHI, exact or auto, got '" + bad + "'", 0), 0u) << e.what();
     }
   }
   try {
     parse_range("5:1", "--r");
   } catch (const Error& e) {
     EXPECT_STREQ(e.what(),
-                 "--r: expected a:b or pLO:pHI, got '5:1' (the lower bound must be less than the upper)");
+                 "--r: expected a:b, pLO:pHI, exact or auto, got '5:1' (the lower bound must be less than the upper)");
   }
 }
 

@@ -42,6 +42,31 @@ def test_1d_value_histogram_equals_numpy_histogram():
     assert h.out_of_range == int(np.sum(np.abs(f) > 3))
 
 
+def test_a_vanishing_gradient_tail_goes_to_the_overflow_row():
+    # A ramp with three spikes: the spikes' neighbours have |∇f| hundreds of times the
+    # ramp's, a vanishing tail (METHODS.md §5). The overflow row must hold exactly those
+    # samples, binned over value as numpy.histogram bins them; "exact" keeps them all.
+    z, y, x = np.mgrid[0:40, 0:40, 0:40].astype(np.float32)
+    f = (x + 0.5 * y + 0.25 * z) / 40
+    for p in ((10, 10, 10), (20, 25, 30), (30, 5, 12)):
+        f[p] = 500
+    ds = volsig.Dataset.from_numpy(np.ascontiguousarray(f))
+    h = volsig.histogram(ds, bins=(32, 32), gradient="central", second="none")
+    g = np.asarray(volsig.derive(ds, gradient="central", second="none")["gradmag"]).ravel()
+    assert h.clipped == [False, True]
+    top = h.ranges[1][1]
+    beyond = g > top
+    assert 0 < beyond.sum() <= f.size * 0.0005
+    expected, _ = np.histogram(f.ravel()[beyond], bins=h.edges[0])
+    np.testing.assert_array_equal(h.overflow, expected)
+    assert h.underflow.sum() == 0
+    assert h.out_of_range == beyond.sum()
+    exact = volsig.histogram(ds, bins=(32, 32), gradient="central", second="none", range_y="exact")
+    assert exact.clipped == [False, False]
+    assert exact.ranges[1] == h.exact_ranges[1] == (0.0, pytest.approx(float(g.max())))
+    assert exact.overflow.sum() == 0 and exact.out_of_range == 0
+
+
 def test_counts_are_a_read_only_view():
     ds = volsig.Dataset.from_numpy(integer_field())
     h = volsig.histogram(ds, bins=16)

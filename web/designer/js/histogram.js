@@ -84,7 +84,7 @@ export class HistogramView {
 
   percentile() {
     const p = Number(this.percentileSelect.value);
-    if (!p) return null;
+    if (!p) return null; // "auto" or "exact"
     const axis = this.quantities.length - 1;
     if (this.quantities[axis] === 'value' || this.quantities[axis] === 'time') return null;
     const out = this.quantities.map(() => null);
@@ -100,6 +100,7 @@ export class HistogramView {
     } else {
       const p = this.percentile();
       if (p) body.percentile = p;
+      else if (this.percentileSelect.value === 'exact') body.exact = q.map((name) => name !== 'value' && name !== 'time');
     }
     return body;
   }
@@ -191,6 +192,7 @@ export class HistogramView {
     else this.draw1D(ctx, frame, lut);
     if (this.is2D) this.widgets.draw(ctx, frame);
     ctx.restore();
+    if (this.hist.axes.length === 2) this.drawEdgeRows(ctx, frame, lut);
     const names = this.quantities.map((q) => AXIS_NAMES[q]);
     if (this.is2D) {
       drawAxes(ctx, frame, { xName: names[0], yName: names[1] });
@@ -199,6 +201,31 @@ export class HistogramView {
     }
     this.canvas.dataset.kind = this.hist.kind;
     this.canvas.dataset.samples = String(this.hist.samples);
+    const sum = (row) => (row ? row.reduce((a, b) => a + b, 0) : 0);
+    this.canvas.dataset.overflow = String(sum(this.hist.overflow));
+  }
+
+  // The samples above the y axis (the server's overflow row, per x bin) as a strip just
+  // above the plot, on the plot's colour scale: a cut tail stays in sight.
+  drawEdgeRows(ctx, frame, lut) {
+    const row = this.hist.overflow;
+    if (!row) return;
+    const [ax] = this.hist.axes;
+    const max = Math.max(1, this.hist.max_count || 1);
+    const log = this.logBox.checked;
+    const width = (ax.max - ax.min) / ax.bins;
+    const top = frame.rect.y - MARGIN.top + 1;
+    const height = MARGIN.top - 3;
+    for (let i = 0; i < ax.bins; ++i) {
+      const c = row[i];
+      if (c <= 0) continue;
+      const t = Math.min(1, log ? Math.log1p(c) / Math.log1p(max) : c / max);
+      const xa = Math.max(frame.rect.x, frame.px(ax.min + i * width));
+      const xb = Math.min(frame.rect.x + frame.rect.w, frame.px(ax.min + (i + 1) * width));
+      if (xb <= xa) continue;
+      ctx.fillStyle = cssOf(lut, t);
+      ctx.fillRect(xa, top, Math.max(1, xb - xa), height);
+    }
   }
 
   countTicks() {
