@@ -60,6 +60,8 @@ with tempfile.TemporaryDirectory() as tmp:
         g.Update()
         ref = np.linalg.norm(vtk_to_numpy(g.GetOutput().GetPointData().GetArray("vtk_gradient")).astype(np.float64), axis=1)
         ours = vtk_to_numpy(pd.GetArray("gradmag")).astype(np.float64)
+        xyz = vtk_to_numpy(ug.GetPoints().GetData())
+        twins = len(xyz) - len(np.unique(xyz, axis=0))  # points merged for the k-NN search
         finite = np.isfinite(ref)
         vmax = ref[finite].max()
         ok = finite & (ref > 0)
@@ -70,11 +72,11 @@ with tempfile.TemporaryDirectory() as tmp:
             extra = ["--range-y", "exact"] if kind == "exact" else []
             hists[kind] = json.loads(run([volsig, "hist", *inp, "--bins", "256x256", *extra, "-o", png, "--json", "-q"]))
         h = hists["default"]
-        rows.append((name, ug.GetNumberOfPoints(), d.get("widened", 0), vmax, ours[np.isfinite(ours)].max(),
+        rows.append((name, ug.GetNumberOfPoints(), twins, d.get("widened", 0), vmax, ours[np.isfinite(ours)].max(),
                      np.median(rel), np.percentile(rel, 99), rel.max(), int((ours > 3 * vmax).sum()),
                      hists["exact"]["range_y"][1], h["range_y"][1], h["overflow"]))
 
-print("| mesh | points | widened | VTK max | volsig max | rel. diff median | p99 | max | > 3x VTK max | exact axis to | default axis to | overflow |")
-print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+print("| mesh | points | twins | widened | VTK max | volsig max | rel. diff median | p99 | max | > 3x VTK max | exact axis to | default axis to | overflow |")
+print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
 for r in rows:
-    print("| %s | %d | %d | %.4g | %.4g | %.3f | %.3f | %.3g | %d | %.4g | %.4g | %d |" % r)
+    print("| %s | %d | %d | %d | %.4g | %.4g | %.3f | %.3f | %.3g | %d | %.4g | %.4g | %d |" % r)

@@ -34,6 +34,7 @@ struct Neighbours {
   std::vector<std::size_t> offsets;  // size n + 1
   std::vector<std::uint32_t> index;
   std::vector<float> distance;
+  std::size_t merged = 0;  // k-NN: points sharing their exact position with a lower index
 
   std::size_t size() const { return offsets.empty() ? 0 : offsets.size() - 1; }
   std::span<const std::uint32_t> of(std::size_t i) const {
@@ -45,8 +46,9 @@ struct Neighbours {
 };
 
 // k nearest neighbours of every point (k-d tree built once; queries multi-threaded).
-// When k ≥ the point count, every other point is a neighbour. Ties broken by index, so
-// the result is deterministic.
+// Coincident points are merged: each position is found once, as its lowest-indexed point,
+// and never in the rows of the points at it. When k ≥ the number of positions, every other
+// position is a neighbour. Ties broken by index, so the result is deterministic.
 Neighbours knn_neighbours(const std::vector<Vec3>& points, std::size_t k);
 // The points sharing a tet edge with each point (ring1), or those plus their own ring1
 // (ring2).

@@ -5,6 +5,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
 
 #include <algorithm>
 #include <cmath>
@@ -158,38 +159,86 @@ void fill_distances(const std::vector<Vec3>& points, Neighbours& nb) {
   });
 }
 
+// For each point, the lowest index at its exact position (itself where it has no twin),
+// and how many points have a lower-indexed twin. Sorting by position finds the groups.
+std::pair<std::vector<std::uint32_t>, std::size_t> coincident_groups(const std::vector<Vec3>& points) {
+  const std::size_t n = points.size();
+  for (std::size_t i = 0; i < n; ++i)  // the sort below needs an order: no NaN
+    for (double c : points[i])
+      if (!std::isfinite(c))
+        throw Error("neighbours: point " + std::to_string(i) + " has a non-finite coordinate");
+  std::vector<std::uint32_t> order(n), rep(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = rep[i] = static_cast<std::uint32_t>(i);
+  tbb::parallel_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+    return points[a] < points[b] || (points[a] == points[b] && a < b);
+  });
+  std::size_t twins = 0;
+  for (std::size_t a = 1; a < n; ++a)
+    if (points[order[a]] == points[order[a - 1]]) {
+      rep[order[a]] = rep[order[a - 1]];
+      ++twins;
+    }
+  return {std::move(rep), twins};
+}
+
 }  // namespace
 
 Neighbours knn_neighbours(const std::vector<Vec3>& points, std::size_t k) {
   const std::size_t n = points.size();
   check_index_range(n);
-  // k ≥ n − 1: every other point (METHODS.md §2: k larger than the point count).
-  const std::size_t kk = n == 0 ? 0 : std::min(k, n - 1);
+  // Coincident points are merged for the search (METHODS.md §2): the tree holds one point
+  // per position, the lowest-indexed, so a twin neither takes a slot beside its group nor
+  // appears in its own row. Without twins, `unique` is every point.
+  const auto [rep, twins] = coincident_groups(points);
+  std::vector<std::uint32_t> unique;  // tree index → point index
+  std::vector<std::uint32_t> slot(n);  // point index → its position's tree index
+  unique.reserve(n - twins);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (rep[i] == i) unique.push_back(static_cast<std::uint32_t>(i));
+    slot[i] = rep[i] == i ? static_cast<std::uint32_t>(unique.size() - 1) : slot[rep[i]];
+  }
+  std::vector<Vec3> unique_points;
+  if (twins > 0) {
+    unique_points.reserve(unique.size());
+    for (std::uint32_t i : unique) unique_points.push_back(points[i]);
+  }
+  const std::vector<Vec3>& tree_points = twins > 0 ? unique_points : points;
+  const std::size_t m = tree_points.size();
+  // k ≥ m − 1: every other position (METHODS.md §2: k larger than the point count).
+  const std::size_t kk = m == 0 ? 0 : std::min(k, m - 1);
   Neighbours nb;
   nb.kind = NeighbourhoodKind::knn;
+  nb.merged = twins;
   nb.offsets.resize(n + 1);
   for (std::size_t i = 0; i <= n; ++i) nb.offsets[i] = i * kk;
   nb.index.resize(n * kk);
   nb.distance.resize(n * kk);
   if (kk == 0) return nb;
 
-  const PointCloud cloud{points};
+  const PointCloud cloud{tree_points};
   const KdTree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(kLeafSize));
   // Queries run in the tree's leaf order (vAcc), so that consecutive queries walk the
   // same nodes and points: on 10⁶ random points this is several times faster than the
   // input order, whose neighbours are scattered over memory. Each row is still written
-  // at its own point's place, so the order does not show in the result.
+  // at its own point's place, so the order does not show in the result. A twin's row
+  // is its group's, queried once more.
   const std::vector<std::uint32_t>& order = tree.vAcc;
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 256), [&](const auto& r) {
+  std::vector<std::uint32_t> twin_rows;
+  for (std::size_t i = 0; i < n && twins > 0; ++i)
+    if (rep[i] != i) twin_rows.push_back(static_cast<std::uint32_t>(i));
+  const std::size_t queries = m + twin_rows.size();
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, queries, 256), [&](const auto& r) {
     std::vector<double> dist2(kk);
     for (std::size_t pos = r.begin(); pos != r.end(); ++pos) {
-      const std::size_t i = order[pos];
+      const std::size_t i = pos < m ? (twins > 0 ? unique[order[pos]] : order[pos]) : twin_rows[pos - m];
       std::uint32_t* row = nb.index.data() + i * kk;
-      OrderedResultSet result(static_cast<std::uint32_t>(i), kk, row, dist2.data());
+      OrderedResultSet result(slot[i], kk, row, dist2.data());
       tree.findNeighbors(result, points[i].data(), nanoflann::SearchParams());
-      // The squared distances of nanoflann are the metric's; store Euclidean ones.
-      for (std::size_t a = 0; a < kk; ++a)
+      // Tree indices back to point indices; nanoflann's squared distances to Euclidean.
+      for (std::size_t a = 0; a < kk; ++a) {
+        if (twins > 0) row[a] = unique[row[a]];
         nb.distance[i * kk + a] = static_cast<float>(std::sqrt(dist2[a]));
+      }
     }
   });
   return nb;

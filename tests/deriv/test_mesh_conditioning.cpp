@@ -117,5 +117,25 @@ TEST(MeshConditioning, CoincidentPointsKeepTheirTwinsExact) {
   }
 }
 
+TEST(MeshConditioning, TwinsDoNotCrowdOutTheNeighbours) {
+  // Every point of a Delaunay mesh repeated seven more times (outside any tet): with k = 9,
+  // an unmerged search would give each row seven twins and two real neighbours, a fit no
+  // ring can widen for the repeats. Merged, every row holds nine positions.
+  TetMesh m = synth::delaunay(test::random_points(400, 17));
+  const std::size_t n = m.points.size();
+  for (int copy = 0; copy < 7; ++copy)
+    for (std::size_t i = 0; i < n; ++i) m.points.push_back(m.points[i]);
+  const auto f = test::sample(m.points, linear);
+  const auto nb = deriv::knn_neighbours(m.points, 9);
+  EXPECT_EQ(nb.merged, 7 * n);
+  const auto d = deriv::mesh_derivatives(m, f, nb, {.gradient = Gradient::knn_wls, .second = SecondDerivative::none});
+  EXPECT_EQ(d.degenerate, 0u);
+  for (std::size_t i = 0; i < m.points.size(); ++i) {
+    ASSERT_NEAR(d.gx[i], kG[0], 1e-4) << i;
+    ASSERT_NEAR(d.gy[i], kG[1], 1e-4) << i;
+    ASSERT_NEAR(d.gz[i], kG[2], 1e-4) << i;
+  }
+}
+
 }  // namespace
 }  // namespace volsig

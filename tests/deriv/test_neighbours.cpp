@@ -68,17 +68,56 @@ TEST(Neighbours, KnnTiesOnALatticeBrokenByIndex) {
   expect_matches_oracle(p, 20);
 }
 
-TEST(Neighbours, KnnDuplicatesAreNeighboursAtDistanceZero) {
+// The k smallest (distance, index) pairs over the positions other than p[i]'s, each
+// position standing as its lowest index: the merged search's definition, by brute force.
+std::vector<std::uint32_t> brute_force_merged(const std::vector<Vec3>& p, std::size_t i, std::size_t k) {
+  std::vector<std::pair<double, std::uint32_t>> all;
+  for (std::size_t j = 0; j < p.size(); ++j) {
+    bool first = true;
+    for (std::size_t e = 0; e < j && first; ++e) first = p[e] != p[j];
+    if (first && p[j] != p[i]) all.push_back({dist2(p[i], p[j]), static_cast<std::uint32_t>(j)});
+  }
+  std::sort(all.begin(), all.end());
+  all.resize(std::min(k, all.size()));
+  std::vector<std::uint32_t> out;
+  for (const auto& a : all) out.push_back(a.second);
+  return out;
+}
+
+TEST(Neighbours, KnnMergesCoincidentPoints) {
+  // Index 10 three times (10, 200, 201), index 50 twice (50, 202): PLOT3D's collapsed
+  // edges. No row holds a point at its own position or two points at one position; a
+  // twin's row is its group's.
   auto p = test::random_points(200, 3);
-  p.push_back(p[10]);  // index 200
-  p.push_back(p[10]);  // index 201
+  p.push_back(p[10]);
+  p.push_back(p[10]);
+  p.push_back(p[50]);
   const Neighbours nb = knn_neighbours(p, 8);
-  EXPECT_EQ(nb.of(10)[0], 200u);
-  EXPECT_EQ(nb.of(10)[1], 201u);
-  EXPECT_EQ(nb.distances_of(10)[0], 0.0f);
-  EXPECT_EQ(nb.of(200)[0], 10u);
-  EXPECT_EQ(nb.of(200)[1], 201u);
-  expect_matches_oracle(p, 8);
+  EXPECT_EQ(nb.merged, 3u);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const auto row = nb.of(i);
+    ASSERT_EQ(std::vector<std::uint32_t>(row.begin(), row.end()), brute_force_merged(p, i, 8)) << "point " << i;
+    for (std::size_t a = 0; a < row.size(); ++a) {
+      EXPECT_GT(nb.distances_of(i)[a], 0.0f) << "point " << i;
+      EXPECT_FLOAT_EQ(nb.distances_of(i)[a], static_cast<float>(std::sqrt(dist2(p[i], p[row[a]]))));
+    }
+  }
+  const auto same_row = [&](std::size_t a, std::size_t b) {
+    return std::equal(nb.of(a).begin(), nb.of(a).end(), nb.of(b).begin(), nb.of(b).end());
+  };
+  EXPECT_TRUE(same_row(10, 200));
+  EXPECT_TRUE(same_row(10, 201));
+  EXPECT_TRUE(same_row(50, 202));
+  EXPECT_EQ(knn_neighbours(test::random_points(50, 4), 8).merged, 0u);
+  // Two positions only: each point's row is the other position, once.
+  const Neighbours two = knn_neighbours({Vec3{0, 0, 0}, Vec3{0, 0, 0}, Vec3{1, 0, 0}}, 4);
+  EXPECT_EQ(std::vector<std::uint32_t>(two.of(0).begin(), two.of(0).end()), std::vector<std::uint32_t>{2});
+  EXPECT_EQ(std::vector<std::uint32_t>(two.of(1).begin(), two.of(1).end()), std::vector<std::uint32_t>{2});
+  EXPECT_EQ(std::vector<std::uint32_t>(two.of(2).begin(), two.of(2).end()), std::vector<std::uint32_t>{0});
+}
+
+TEST(Neighbours, KnnRejectsNonFinitePoints) {
+  EXPECT_THROW(knn_neighbours({Vec3{0, 0, 0}, Vec3{std::nan(""), 0, 0}}, 4), Error);
 }
 
 TEST(Neighbours, KnnLargerThanPointCountGivesAllOthers) {
