@@ -31,6 +31,7 @@ struct ViewOptions {
   std::string look_at;
   bool orthographic = RenderRequest{}.camera.orthographic;
   std::string shading = RenderRequest{}.shading ? "on" : "off";
+  std::string jitter = RenderRequest{}.jitter ? "on" : "off";
   double step = RenderRequest{}.step_length;
   int subsample = 1;
   int threads = 0;
@@ -52,6 +53,8 @@ void add_view_options(CLI::App* cmd, ViewOptions& o) {
   cmd->add_option("--look-at", o.look_at, "Point X,Y,Z (default: the centre of the bounds)");
   cmd->add_flag("--orthographic", o.orthographic, registry::summary("orthographic"));
   cmd->add_option("--shading", o.shading, registry::summary("shading") + ": on or off")
+      ->check(CLI::IsMember({"on", "off"}))->capture_default_str();
+  cmd->add_option("--jitter", o.jitter, registry::summary("jitter") + ": on or off")
       ->check(CLI::IsMember({"on", "off"}))->capture_default_str();
   cmd->add_option("--step", o.step, registry::summary("step_length"))->capture_default_str();
   cmd->add_option("--subsample", o.subsample, "Trace every n-th pixel (progressive preview): 1, 2, 4 or 8")
@@ -90,6 +93,7 @@ RenderRequest render_request(const ViewOptions& o) {
   if (!(o.step > 0) || o.step > 100) throw Error("", "--step", "expected a step in (0, 100]");
   r.step_length = o.step;
   r.shading = o.shading == "on";
+  r.jitter = o.jitter == "on";
   r.preview_subsample = o.subsample;
   if (o.threads < 0) throw Error("", "--threads", "expected 0 (all) or more");
   r.threads = o.threads;

@@ -59,6 +59,8 @@ struct RenderOptions {
   double reference_step = 1.0;
   Lighting lighting;
   bool empty_space_skipping = true;  // grids: macro-cells whose value range maps to α = 0
+  bool jitter = true;                // grids: each pixel's samples start a fixed fraction of
+                                     // a step in (no wood-grain rings; reproducible)
   double termination = 0.99;         // stop a ray at A ≥ this (≥ 1: never)
   int threads = 0;                   // 0: oneTBB's default; the image does not depend on it
   int tile = 16;                     // pixels per tile side

@@ -116,6 +116,7 @@ struct RenderRequest {
   std::optional<std::size_t> step;   // the series step (overrides `time` for the data)
   double step_length = 0.5;          // in voxels (grids) or mean edges (meshes)
   bool shading = true;
+  bool jitter = true;                // grids: per-pixel ray-start offsets (render.hpp)
   int table_size = 0;                // entries per table axis; 0: the space's bins
   int threads = 0;                   // 0: oneTBB's default
   int preview_subsample = 4;         // Quality::preview traces every n-th pixel: 2, 4 or 8

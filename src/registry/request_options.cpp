@@ -62,6 +62,7 @@ std::vector<RequestOption> build() {
       {"width", "--size", "Image width in pixels", text_of(r.camera.width)},
       {"height", "--size", "Image height in pixels", text_of(r.camera.height)},
       {"shading", "--shading", "Blinn–Phong shading from the gradient", r.shading ? "on" : "off"},
+      {"jitter", "--jitter", "Grids: start each pixel's samples a fixed fraction of a step in, so no wood-grain rings show", r.jitter ? "on" : "off"},
       {"step_length", "--step", "Ray step in voxels (grids) or mean edges (meshes)", text_of(r.step_length)},
       {"time", "--time", "Time of the TF's timeline; the series step nearest it is drawn", ""},
       {"threads", "--threads", "Threads (0: all)", text_of(r.threads)},

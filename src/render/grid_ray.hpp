@@ -251,8 +251,10 @@ struct GridRay {
   }
 #endif
 
+  // `jitter` in [0, 1): the full steps start that fraction of a step after the entry, the
+  // stretch before them is a partial step of its own (grid_renderer.cpp).
   template <int kDims, bool kShade, bool kValueLane>
-  std::array<float, 4> trace(const Ray& ray, RayCounts& counts) const {
+  std::array<float, 4> trace(const Ray& ray, double jitter, RayCounts& counts) const {
     // Entry/exit: the ray in index space, clipped to the node box [0, n − 1]³.
     double o[3], d[3], inv_d[3];
     for (int r = 0; r < 3; ++r) {
@@ -278,21 +280,42 @@ struct GridRay {
     if (!(t1 > t0)) return {0, 0, 0, 0};
     ++counts.rays;
 
-    // Midpoints of N full steps, then the partial step's midpoint (grid_renderer.cpp):
-    // full step k at first + k·delta (index space).
-    const double length = t1 - t0;
+    // The jitter's partial step, then the midpoints of N full steps from ts, then the last
+    // partial step's midpoint (grid_renderer.cpp): full step k at first + k·delta (index
+    // space).
+    const double lead = std::min(jitter * step, t1 - t0), ts = t0 + lead;
+    const double length = t1 - ts;
     const auto full = static_cast<std::int64_t>(std::floor(length / step));
     const double rest = length - static_cast<double>(full) * step;
     const V4 dir{static_cast<float>(ray.direction[0]), static_cast<float>(ray.direction[1]),
                  static_cast<float>(ray.direction[2]), 0.0f};
     V4 first{0, 0, 0, 0}, delta{0, 0, 0, 0};
     for (int a = 0; a < 3; ++a) {
-      first[a] = static_cast<float>(o[a] + (t0 + 0.5 * step) * d[a]);
+      first[a] = static_cast<float>(o[a] + (ts + 0.5 * step) * d[a]);
       delta[a] = static_cast<float>(step * d[a]);
     }
 
     V4 acc{0, 0, 0, 0};
     std::size_t samples = 0, skipped = 0;
+    // A partial step of length r at its midpoint t, α corrected for its own length r/Δs₀.
+    const auto partial = [&](double t, double r) {
+      if (!(r > 1e-6 * step)) return false;
+      const Cell cell = cell_at(V4{static_cast<float>(o[0] + t * d[0]), static_cast<float>(o[1] + t * d[1]),
+                                   static_cast<float>(o[2] + t * d[2]), 0.0f});
+      if (empty != nullptr && is_empty(cell)) {
+        ++skipped;
+        return false;
+      }
+      ++samples;
+      const V4 c = sample<kDims, kShade, kValueLane, true>(cell, dir, r / reference);
+      if (c[3] > 0) acc += (1.0f - acc[3]) * c;
+      return acc[3] >= termination;
+    };
+    if (partial(t0 + 0.5 * lead, lead)) {
+      counts.samples += samples;
+      counts.skipped += skipped;
+      return {acc[0], acc[1], acc[2], acc[3]};
+    }
     std::int64_t k = 0;
     const auto run = [&](std::int64_t end) {
       const std::int64_t from = k;
@@ -305,9 +328,9 @@ struct GridRay {
       samples += static_cast<std::size_t>(k - from);
       return stop;
     };
-    // The first full step whose midpoint t0 + (k + ½)Δs is at or past t.
+    // The first full step whose midpoint ts + (k + ½)Δs is at or past t.
     const auto first_at = [&](double t) {
-      const double f = std::ceil((t - t0) / step - 0.5);
+      const double f = std::ceil((t - ts) / step - 0.5);
       return f <= 0 ? std::int64_t{0} : f >= static_cast<double>(full) ? full : static_cast<std::int64_t>(f);
     };
     bool done = false;
@@ -355,19 +378,8 @@ struct GridRay {
         }
       }
     }
-    // The partial step, α corrected for its own length r/Δs₀.
-    if (!done && rest > 1e-6 * step) {
-      const double t = t0 + static_cast<double>(full) * step + 0.5 * rest;
-      const Cell cell = cell_at(V4{static_cast<float>(o[0] + t * d[0]), static_cast<float>(o[1] + t * d[1]),
-                                   static_cast<float>(o[2] + t * d[2]), 0.0f});
-      if (empty != nullptr && is_empty(cell)) {
-        ++skipped;
-      } else {
-        ++samples;
-        const V4 c = sample<kDims, kShade, kValueLane, true>(cell, dir, rest / reference);
-        if (c[3] > 0) acc += (1.0f - acc[3]) * c;
-      }
-    }
+    // The last partial step.
+    if (!done) partial(ts + static_cast<double>(full) * step + 0.5 * rest, rest);
     counts.samples += samples;
     counts.skipped += skipped;
     return {acc[0], acc[1], acc[2], acc[3]};

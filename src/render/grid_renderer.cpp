@@ -8,6 +8,13 @@
 // midpoint rule of the emission–absorption integral: a homogeneous medium is exact for
 // any step, and the image changes smoothly with the step instead of jumping when a sample
 // enters or leaves the box.
+//
+// Jitter: with the same step everywhere, neighbouring rays sample in lock-step, and a
+// smooth surface crossed between samples shows as wood-grain rings. Each pixel's full
+// steps therefore start u·Δs after the entry, u ∈ [0, 1) from interleaved gradient noise
+// of the pixel (Jimenez 2014), and [t_enter, t_enter + uΔs] is one more partial step
+// (α corrected as above, so a homogeneous medium stays exact). u depends on the pixel
+// only: the image is the same for any thread count and every run (docs/RENDERING.md).
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
@@ -69,9 +76,18 @@ detail::AxisMap axis_map(const tf::SpaceAxis& a) {
 // Chooses the kernel once per render: table dimension × shading.
 template <int kDims>
 std::array<float, 4> trace_dims(const detail::GridRay& k, bool shade, bool value_lane, const Ray& r,
-                                detail::RayCounts& c) {
-  if (!shade) return k.trace<kDims, false, false>(r, c);
-  return value_lane ? k.trace<kDims, true, true>(r, c) : k.trace<kDims, true, false>(r, c);
+                                double u, detail::RayCounts& c) {
+  if (!shade) return k.trace<kDims, false, false>(r, u, c);
+  return value_lane ? k.trace<kDims, true, true>(r, u, c) : k.trace<kDims, true, false>(r, u, c);
+}
+
+// Interleaved gradient noise (Jimenez, "Next generation post processing in Call of Duty:
+// Advanced Warfare", 2014): a per-pixel offset in [0, 1) whose neighbours differ by much,
+// so the jitter reads as fine noise rather than bands.
+double pixel_jitter(int px, int py) {
+  const double f = 0.06711056 * px + 0.00583715 * py;
+  const double g = 52.9829189 * (f - std::floor(f));
+  return g - std::floor(g);
 }
 
 // (gx, gy, gz, value) per node: what the shaded kernel reads at each trilinear corner.
@@ -172,11 +188,12 @@ RgbaFloatImage GridRenderer::render(const tf::Table& table, const RenderOptions&
   try {
     detail::for_each_tile(options, img, [&](int px, int py) {
       const Ray r = view.ray(px + 0.5, py + 0.5);
+      const double u = options.jitter ? pixel_jitter(px, py) : 0.0;
       detail::RayCounts& c = counts.local();
       switch (axes.dims) {
-        case 1: return trace_dims<1>(k, shade, value_lane, r, c);
-        case 2: return trace_dims<2>(k, shade, value_lane, r, c);
-        default: return trace_dims<3>(k, shade, value_lane, r, c);
+        case 1: return trace_dims<1>(k, shade, value_lane, r, u, c);
+        case 2: return trace_dims<2>(k, shade, value_lane, r, u, c);
+        default: return trace_dims<3>(k, shade, value_lane, r, u, c);
       }
     });
   } catch (const Cancelled&) {

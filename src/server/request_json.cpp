@@ -255,6 +255,7 @@ RenderSpec render_from_json(const json& j, const Dataset& data) {
   if (!spec.format.empty() && spec.format != "png" && spec.format != "jpeg")
     bad("format", "expected png or jpeg");
   r.shading = bool_member(j, "", "shading", true);
+  r.jitter = bool_member(j, "", "jitter", true);
   r.step_length = number_member(j, "", "step_length", 0.5);
   if (!(r.step_length >= 0.05 && r.step_length <= 8)) bad("step_length", "must lie in [0.05, 8]");
   r.node = string_member(j, "", "node", "");

@@ -112,6 +112,7 @@ Frame Session::Impl::render(const RenderRequest& r, Quality quality,
   o.camera = r.camera;
   o.step = r.step_length;
   o.lighting.enabled = r.shading;
+  o.jitter = r.jitter;
   o.threads = r.threads;
   o.subsample = quality == Quality::preview ? r.preview_subsample : 1;
   o.cancel = cancel.get();

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <iostream>
 #include <numbers>
+#include <set>
 
 #include "volsig/error.hpp"
 #include "volsig/render.hpp"
@@ -125,6 +126,7 @@ TEST(GridRenderer, EarlyTerminationStopsTheRay) {
   RenderOptions o = options(33);
   o.camera.azimuth = 0, o.camera.elevation = 0, o.lighting.enabled = false;
   o.step = 1, o.termination = 0.9;
+  o.jitter = false;  // samples on whole steps from the entry, so they can be counted
   // α' = 0.5 per step: A = 0.5, 0.75, 0.875, 0.9375 → stops after 4 of the 8 samples.
   EXPECT_NEAR(r.render(table, o).at(16, 16)[3], 0.9375, 1e-6);
   o.termination = 2;
@@ -166,6 +168,64 @@ TEST(GridRenderer, ConvergesWithTheStep) {
   }
 }
 
+// The jitter's leading partial step is α-corrected like the last one, so a homogeneous
+// medium is still exact: A = 1 − 0.5^(L/Δs₀) over the path length L = 8 of a face-on ray.
+TEST(GridRenderer, JitterKeepsAHomogeneousMediumExact) {
+  GridGeometry g = cube_grid(9);
+  SampleChannels ch;
+  ch.value.assign(g.node_count(), 0.5f);
+  const GridRenderer r(g, ch);
+  const tf::Table table = table_1d(4, [](double) { return tf::Rgba{1, 1, 1, 0.5f}; });
+  RenderOptions o = options(33);
+  o.camera.azimuth = 0, o.camera.elevation = 0, o.lighting.enabled = false;
+  o.termination = 2;
+  ASSERT_TRUE(o.jitter);
+  for (const double step : {1.0, 0.7, 0.3}) {
+    o.step = step;
+    const RgbaFloatImage img = r.render(table, o);
+    for (int y = 12; y <= 20; ++y)
+      for (int x = 12; x <= 20; ++x) ASSERT_NEAR(img.at(x, y)[3], 1 - std::pow(0.5, 8), 2e-6) << step << " " << x << "," << y;
+  }
+}
+
+// A thin layer across the view (the one node plane y = 4 at 1, a tent of one cell each
+// side, α = f² through the TF): without jitter every face-on ray samples it at the same
+// places, so the pixels agree and share one error; with jitter each pixel starts its steps
+// elsewhere, the pixels differ, and their mean approaches the fine-step value, as an
+// average over uniformly offset midpoint sums does (stratified sampling, unbiased).
+TEST(GridRenderer, JitterOffsetsEachPixelsSamples) {
+  const GridGeometry g = cube_grid(9);
+  SampleChannels ch;
+  ch.value.assign(g.node_count(), 0.0f);
+  for (std::size_t k = 0; k < 9; ++k)
+    for (std::size_t i = 0; i < 9; ++i) ch.value[i + 9 * (4 + 9 * k)] = 1.0f;  // y = 4 (view along +y)
+  const GridRenderer r(g, ch);
+  const tf::Table table = table_1d(1024, [](double v) { return tf::Rgba{1, 1, 1, static_cast<float>(v * v)}; });
+  RenderOptions o = options(33);
+  o.camera.azimuth = 0, o.camera.elevation = 0, o.lighting.enabled = false, o.termination = 2;
+  o.jitter = false;
+  o.step = 0.02;
+  const double reference = r.render(table, o).at(16, 16)[3];
+  o.step = 1;
+  const RgbaFloatImage locked = r.render(table, o);
+  o.jitter = true;
+  const RgbaFloatImage jittered = r.render(table, o);
+  std::set<float> distinct;
+  double mean = 0;
+  for (int y = 12; y <= 20; ++y)
+    for (int x = 12; x <= 20; ++x) {
+      EXPECT_FLOAT_EQ(locked.at(x, y)[3], locked.at(16, 16)[3]) << x << "," << y;
+      distinct.insert(jittered.at(x, y)[3]);
+      mean += jittered.at(x, y)[3] / 81.0;
+    }
+  const double e_locked = std::abs(locked.at(16, 16)[3] - reference), e_mean = std::abs(mean - reference);
+  std::cout << "[ layer, step 1 ] fine " << reference << ", locked " << locked.at(16, 16)[3] << ", jittered mean "
+            << mean << " over " << distinct.size() << " distinct pixels\n";
+  EXPECT_GE(distinct.size(), 20u);
+  EXPECT_LT(e_mean, 0.5 * e_locked);
+}
+
+// Jitter on (the default): the per-pixel offsets depend on the pixel only.
 TEST(GridRenderer, ImageDoesNotDependOnThreadsOrTiles) {
   const Scene s = sphere_scene(32);
   const GridRenderer r(s.grid, s.channels);
