@@ -135,7 +135,8 @@ nlohmann::json summary(const stats::HistogramResult& res, double read_s, double 
   return j;
 }
 
-// ", 12 beyond the gradmag axis's tail cut at 61.2 (exact range: --range-y exact)".
+// For the stderr line: ", the gradmag axis's tail cut at [0, 43] of [0, 168.3] (--range-y
+// exact), 20 in the edge rows".
 std::string clipped_note(const hist::Histogram& h) {
   std::string note;
   for (std::size_t a = 0; a < h.axes.size(); ++a) {
