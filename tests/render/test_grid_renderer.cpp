@@ -116,15 +116,25 @@ TEST(GridRenderer, HomogeneousCubeHasTheAnalyticTransmittance) {
   }
 }
 
-// Early termination stops at the first sample with A ≥ termination.
-TEST(GridRenderer, EarlyTerminationStopsTheRay) {
-  GridGeometry g = cube_grid(9);
+// A constant cube of α = 0.5 per Δs₀ seen face-on, unshaded: every central ray crosses
+// 8 cells.
+struct FaceOnCube {
+  GridRenderer renderer;
+  tf::Table table;
+  RenderOptions options;
+};
+FaceOnCube face_on_cube() {
+  const GridGeometry g = cube_grid(9);
   SampleChannels ch;
   ch.value.assign(g.node_count(), 0.5f);
-  const GridRenderer r(g, ch);
-  const tf::Table table = table_1d(4, [](double) { return tf::Rgba{1, 1, 1, 0.5f}; });
-  RenderOptions o = options(33);
-  o.camera.azimuth = 0, o.camera.elevation = 0, o.lighting.enabled = false;
+  FaceOnCube c{GridRenderer(g, ch), table_1d(4, [](double) { return tf::Rgba{1, 1, 1, 0.5f}; }), options(33)};
+  c.options.camera.azimuth = 0, c.options.camera.elevation = 0, c.options.lighting.enabled = false;
+  return c;
+}
+
+// Early termination stops at the first sample with A ≥ termination.
+TEST(GridRenderer, EarlyTerminationStopsTheRay) {
+  auto [r, table, o] = face_on_cube();
   o.step = 1, o.termination = 0.9;
   o.jitter = false;  // samples on whole steps from the entry, so they can be counted
   // α' = 0.5 per step: A = 0.5, 0.75, 0.875, 0.9375 → stops after 4 of the 8 samples.
@@ -171,13 +181,7 @@ TEST(GridRenderer, ConvergesWithTheStep) {
 // The jitter's leading partial step is α-corrected like the last one, so a homogeneous
 // medium is still exact: A = 1 − 0.5^(L/Δs₀) over the path length L = 8 of a face-on ray.
 TEST(GridRenderer, JitterKeepsAHomogeneousMediumExact) {
-  GridGeometry g = cube_grid(9);
-  SampleChannels ch;
-  ch.value.assign(g.node_count(), 0.5f);
-  const GridRenderer r(g, ch);
-  const tf::Table table = table_1d(4, [](double) { return tf::Rgba{1, 1, 1, 0.5f}; });
-  RenderOptions o = options(33);
-  o.camera.azimuth = 0, o.camera.elevation = 0, o.lighting.enabled = false;
+  auto [r, table, o] = face_on_cube();
   o.termination = 2;
   ASSERT_TRUE(o.jitter);
   for (const double step : {1.0, 0.7, 0.3}) {
