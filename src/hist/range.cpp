@@ -89,6 +89,8 @@ detail::TailSketch sketch_of(std::span<const float> data, std::span<const std::u
   return all;
 }
 
+// from_zero: an automatic or exact range starts at 0 (given and percentile ranges are as
+// asked).
 Axis resolve_axis(Quantity quantity, int bins, const RangeSpec& range, std::span<const float> data,
                   std::span<const std::uint8_t> excluded, bool from_zero);
 
@@ -157,8 +159,7 @@ Axis make_axis(Quantity quantity, int bins, const RangeSpec& range, std::span<co
 
 Axis make_gradient_axis(int bins, const RangeSpec& range, std::span<const float> data,
                         std::span<const std::uint8_t> excluded) {
-  const bool extent = range.kind == RangeSpec::Kind::automatic || range.kind == RangeSpec::Kind::exact;
-  return resolve_axis(Quantity::gradmag, bins, range, data, excluded, extent);
+  return resolve_axis(Quantity::gradmag, bins, range, data, excluded, true);
 }
 
 namespace {

@@ -55,9 +55,8 @@ TEST(RobustRange, AHeavyTailIsCutAtTheTopOfTheBulk) {
 }
 
 TEST(RobustRange, ATailLongerThanTheBudgetIsCutOnlyByTheBudget) {
-  // 200 tail samples: at most 50 may be cut, so the axis ends inside the tail, at the key
-  // above the 51st largest sample, and exactly the 50 largest samples are over it... or
-  // fewer, where the key holding the 51st holds some of them too.
+  // 200 tail samples: at most 50 may be cut, so the axis ends inside the tail, at the upper
+  // edge of the key holding the 51st largest sample; at most 50 samples lie above it.
   const std::vector<float> v = bulk_and_tail(100000, 200, 10, 1e6);
   const Axis a = make_axis(Quantity::gradmag, 256, {}, v);
   std::vector<float> sorted = v;
