@@ -12,7 +12,11 @@ find_package(CLI11 REQUIRED)
 find_package(CGAL REQUIRED)
 find_package(VTK 9 REQUIRED COMPONENTS
   CommonCore CommonDataModel CommonExecutionModel
-  IOLegacy IOXML IOImage IOParallel FiltersGeneral)
+  IOLegacy IOXML IOImage IOParallel IOGeometry IOEnSight IOExodus FiltersCore FiltersGeneral)
+
+# GDCM reads DICOM (src/io/dicom_io.cpp); its config package also describes the VTK
+# bridge (libvtkgdcm), which volsig does not use.
+find_package(GDCM 3 REQUIRED)
 
 # Teem's installed TeemConfig.cmake points at Debian's build folder: link the library directly.
 find_library(TEEM_LIB teem REQUIRED)

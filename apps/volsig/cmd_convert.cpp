@@ -19,7 +19,7 @@ void register_convert(CLI::App& app, const GlobalOptions& global) {
   auto st = std::make_shared<State>();
   CLI::App* cmd = app.add_subcommand(
       "convert", "Convert between formats (.nrrd .vti .vtu .off; series: pattern with %03d or .pvd)");
-  cmd->add_option("IN", st->inputs, "Input file, pattern or list of files")->required();
+  cmd->add_option("IN", st->inputs, "Input file or folder (DICOM series, OpenFOAM case), pattern or list of files")->required();
   cmd->add_option("-o,--output", st->output, "Output file (pattern with %03d or .pvd for every step)")
       ->required();
   add_input_options(cmd, st->in);

@@ -157,7 +157,7 @@ std::string clipped_note(const hist::Histogram& h) {
 void register_hist(CLI::App& app, const GlobalOptions& global) {
   auto st = std::make_shared<HistState>();
   CLI::App* cmd = app.add_subcommand("hist", "Histograms of value, |∇f|, f'' or CoV as pictures and counts");
-  cmd->add_option("FILE", st->inputs, "Input file, pattern or list of files (a time series)")->required();
+  cmd->add_option("FILE", st->inputs, "Input file or folder (DICOM series, OpenFOAM case), pattern or list of files (a time series)")->required();
   add_input_options(cmd, st->in);
   cmd->add_option("--x", st->x, registry::summary("x"))->capture_default_str();
   cmd->add_option("--y", st->y, registry::summary("y"))->capture_default_str();

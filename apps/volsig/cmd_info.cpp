@@ -23,6 +23,12 @@ void print_text(const DatasetSummary& s, const std::string& file) {
   row("points") << s.points << "\n";
   row(s.dims ? "cells" : "tetrahedra") << s.cells << "\n";
   if (s.spacing) row("spacing") << (*s.spacing)[0] << " " << (*s.spacing)[1] << " " << (*s.spacing)[2] << "\n";
+  if (s.origin) row("origin") << (*s.origin)[0] << " " << (*s.origin)[1] << " " << (*s.origin)[2] << "\n";
+  if (s.direction && *s.direction != std::array<double, 9>{1, 0, 0, 0, 1, 0, 0, 0, 1}) {
+    const auto& m = *s.direction;
+    row("direction") << m[0] << " " << m[3] << " " << m[6] << ", " << m[1] << " " << m[4] << " "
+                     << m[7] << ", " << m[2] << " " << m[5] << " " << m[8] << " (axes)\n";
+  }
   row("bounds") << "[" << s.bounds[0] << ", " << s.bounds[1] << "] x [" << s.bounds[2] << ", "
                 << s.bounds[3] << "] x [" << s.bounds[4] << ", " << s.bounds[5] << "]\n";
   row("array") << s.array << " (" << scalar_type_name(s.original_type)
@@ -49,7 +55,7 @@ void register_info(CLI::App& app, const GlobalOptions& global) {
   };
   auto st = std::make_shared<State>();
   CLI::App* cmd = app.add_subcommand("info", "Describe a dataset: kind, sizes, bounds, scalar range, time steps, edges");
-  cmd->add_option("FILE", st->inputs, "Input file, file pattern (step_%03d.vti) or list of files (a time series)")
+  cmd->add_option("FILE", st->inputs, "Input file or folder (DICOM series, OpenFOAM case), file pattern (step_%03d.vti) or list of files (a time series)")
       ->required();
   add_input_options(cmd, st->in);
   cmd->add_flag("--json", st->json, "Print one JSON object instead of text");

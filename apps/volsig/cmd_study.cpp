@@ -12,6 +12,7 @@
 
 #include "cli_common.hpp"
 #include "volsig/error.hpp"
+#include "volsig/io.hpp"
 #include "volsig/report.hpp"
 #include "volsig/study.hpp"
 
@@ -27,11 +28,11 @@ struct StudyState {
   bool quick = false;
   std::uint64_t seed = 1;
   std::string only;
-  std::string data, real, real_mesh;
+  std::string data, real, real_mesh, reference_case;
   int bins = 0;  // 0: 512, or 256 with --quick
 };
 
-// "1,5" / "1 5" → {1, 5}; every entry an integer section number 1..10.
+// "1,5" / "1 5" → {1, 5}; every entry an integer section number 1..11.
 std::vector<int> parse_sections(const std::string& text) {
   std::string t = text;
   for (char& c : t)
@@ -46,11 +47,11 @@ std::vector<int> parse_sections(const std::string& text) {
     } catch (const std::exception&) {
       used = 0;
     }
-    if (used != word.size() || n < 1 || n > 10)
-      throw Error("", "--only", "expected section numbers 1 to 10 (e.g. 1,5), got '" + word + "'");
+    if (used != word.size() || n < 1 || n > 11)
+      throw Error("", "--only", "expected section numbers 1 to 11 (e.g. 1,5), got '" + word + "'");
     sections.push_back(n);
   }
-  if (sections.empty()) throw Error("", "--only", "expected section numbers 1 to 10 (e.g. 1,5)");
+  if (sections.empty()) throw Error("", "--only", "expected section numbers 1 to 11 (e.g. 1,5)");
   return sections;
 }
 
@@ -73,7 +74,7 @@ std::string default_file(const fs::path& folder, const char* relative) {
 
 void require_file(const std::string& path, const std::string& option) {
   std::error_code ec;
-  if (!path.empty() && !fs::is_regular_file(path, ec))
+  if (!path.empty() && !fs::is_regular_file(path, ec) && !io::is_dataset_folder(path))
     throw Error(path, option, "no such file");
 }
 
@@ -125,6 +126,10 @@ void run(const StudyState& st, bool quiet) {
   options.real_mesh = !st.real_mesh.empty() ? st.real_mesh : default_file(folder, "loxpost_tets/post.vtk");
   require_file(options.real_data, "--real");
   require_file(options.real_mesh, "--real-mesh");
+  options.reference_case = !st.reference_case.empty()
+                               ? st.reference_case
+                               : default_file(folder, "openfoam_flange/flange.foam");
+  require_file(options.reference_case, "--reference-case");
 
   study::StudyResult result;
   {
@@ -152,12 +157,15 @@ void register_study(CLI::App& app, const GlobalOptions& global) {
   cmd->add_flag("--quick", st->quick, "Smaller sizes: finishes in under a minute");
   cmd->add_option("--seed", st->seed, "Random seed (the study is deterministic for a seed)")
       ->capture_default_str();
-  cmd->add_option("--only", st->only, "Run only these sections, e.g. 1,5 (1 to 10)");
+  cmd->add_option("--only", st->only, "Run only these sections, e.g. 1,5 (1 to 11)");
   cmd->add_option("--data", st->data, "Run sections 5-9 on this dataset instead of the sphere");
   cmd->add_option("--real", st->real,
                   "Real dataset for sections 8-9 (default: $VOLSIG_DATA or ../shared/data tooth/tooth.nrrd)");
   cmd->add_option("--real-mesh", st->real_mesh,
                   "Real mesh for section 9 (default: $VOLSIG_DATA or ../shared/data loxpost_tets/post.vtk)");
+  cmd->add_option("--reference-case", st->reference_case,
+                  "OpenFOAM case with gradTx/gradTy/gradTz for section 11 (default: $VOLSIG_DATA or "
+                  "../shared/data openfoam_flange/flange.foam)");
   cmd->add_option("--bins", st->bins, "Histogram bins per axis (default 512, 256 with --quick)");
   cmd->callback([st, &global] { run(*st, global.quiet); });
 }

@@ -4,7 +4,9 @@
 // content where the extension says nothing (.vtk legacy, .bin PLOT3D, raw).
 //
 // Readers (src/io/): NRRD .nrrd/.nhdr (Teem); VTK legacy .vtk, XML .vti/.vtu/.vts, .pvd
-// series, MetaImage .mhd/.mha, SLC .slc, PLOT3D .xyz/.bin + --q (VTK); .off tetrahedral
+// series, MetaImage .mhd/.mha, SLC .slc, PLOT3D .xyz/.bin + --q, NIfTI .nii/.nii.gz,
+// OpenFOAM cases (.foam or the case folder), EnSight .case, Exodus II .e/.exo/.ex2
+// (VTK); .off tetrahedral
 // meshes and headerless raw volumes (our own). Writers: .nrrd, .vti, .vtu, .off; only
 // .vti and .vtu hold extra and vector arrays.
 // Every failure is a volsig::Error naming the file and the field.
@@ -84,6 +86,11 @@ void write(const Dataset& data, const std::filesystem::path& path,
 // file (steps written beside it as <stem>_<NNN>.vti/.vtu, listed with their times).
 void write_series(const Dataset& data, const std::string& target,
                   const WriteOptions& options = {});
+
+// A folder read() opens as one dataset: an OpenFOAM case (constant/polyMesh or
+// system/controlDict), or a folder holding DICOM files (the slices of one series).
+bool is_dataset_folder(const std::filesystem::path& folder);
+bool is_dicom_folder(const std::filesystem::path& folder);
 
 // Formats by extension, for --help and error messages.
 std::vector<std::string> readable_extensions();

@@ -55,10 +55,13 @@ GradientMetrics gradient_metrics(std::span<const float> ax, std::span<const floa
 struct StudyOptions {
   bool quick = false;            // smaller sizes: finishes in under a minute (tests)
   std::uint64_t seed = 1;
-  std::vector<int> only;         // section numbers 1..10; empty = all
+  std::vector<int> only;         // section numbers 1..11; empty = all (11 with reference_case)
   std::string data_file;         // --data: sections 5–9 on this dataset instead of the sphere
   std::string real_data;         // a real dataset for sections 8–9 (empty: none)
   std::string real_mesh;         // a real mesh for section 9 (empty: none)
+  // Section 11: an OpenFOAM case that wrote gradTx/gradTy/gradTz beside T (empty: the
+  // section does not run).
+  std::string reference_case;
   int bins = 0;                  // histogram bins per axis; 0: 512, or 256 with quick
   // Called with a stage description and the overall fraction done, from the calling thread.
   std::function<void(const std::string& stage, double fraction)> progress;
@@ -82,7 +85,7 @@ struct Value {
 // Metrics of one reconstruction method (sections 5–7).
 struct MethodMetrics {
   std::string method;     // "prewitt", "ls6", "wls", "wls-dc", "knn-ls", "knn-wls", "knn-wls-dc"
-  std::string data_kind;  // "grid" or "mesh"
+  std::string data_kind;  // "grid" or "mesh"; "openfoam" in section 11
   std::uint64_t samples = 0;
   Summary dm, rm, ldv, dp;
   // f'' against the analytic second derivative, |f''_r − f''_a|, per f'' method used
@@ -91,9 +94,10 @@ struct MethodMetrics {
 };
 
 struct Section {
-  int number = 0;          // 1..10
+  int number = 0;          // 1..11
   std::string id;          // "sampling", "grids", "unstructured", "width", "grid_reconstruction",
-                           // "mesh_reconstruction", "metrics", "smoothing", "outliers", "conclusions"
+                           // "mesh_reconstruction", "metrics", "smoothing", "outliers", "conclusions",
+                           // "real_gradients"
   std::string title;
   std::string text;        // a short paragraph: what was done, sizes, parameters
   std::vector<Figure> figures;

@@ -15,6 +15,8 @@ struct DatasetSummary {
   DatasetKind kind = DatasetKind::structured;
   std::optional<Index3> dims;           // grids only
   std::optional<Vec3> spacing;          // grids only
+  std::optional<Vec3> origin;           // grids only: the world position of node (0,0,0)
+  std::optional<std::array<double, 9>> direction;  // grids only: row-major, columns = axes
   std::size_t points = 0;               // grid nodes or mesh points
   std::size_t cells = 0;                // grid cells or tetrahedra
   std::array<double, 6> bounds{};

@@ -200,6 +200,14 @@ void bind_dataset(py::module_& m) {
         if (!d.data().structured()) throw Error("", "origin", "a mesh has no origin");
         return d.data().grid().origin;
       }, "Grids: (x, y, z) of node (0, 0, 0)")
+      .def_property_readonly("direction", [](const PyDataset& d) {
+        if (!d.data().structured()) throw Error("", "direction", "a mesh has no direction");
+        const auto& m = d.data().grid().direction;
+        py::array_t<double> out({3, 3});
+        std::copy(m.begin(), m.end(), out.mutable_data());
+        return out;
+      }, "Grids: the 3×3 direction matrix, one column per grid axis: node (i, j, k) is at "
+         "origin + direction @ (i·sx, j·sy, k·sz)")
       .def_property_readonly("points", [](py::object self) {
         const PyDataset& d = self.cast<const PyDataset&>();
         if (d.data().structured()) throw Error("", "points", "a grid has no point list (see spacing, origin)");
@@ -245,8 +253,9 @@ void bind_dataset(py::module_& m) {
     if (q_file) options.q_file = *q_file;
     return open_dataset(read_interruptibly(inputs_of(path), options));
   }, py::arg("path"), py::arg("array") = "", py::arg("q_file") = py::none(),
-        ("Reads a file, a printf-style pattern of a series, or a list of files (a series): every format "
-         "`volsig formats` lists; array='' reads the first scalar array." + keywords({"array", "q_file"}))
+        ("Reads a file, a folder (a DICOM series or an OpenFOAM case), a printf-style pattern of a series, "
+         "or a list of files (a series; several DICOM files are the slices of one volume): every format "
+         "docs/FORMATS.md lists; array='' reads the first scalar array." + keywords({"array", "q_file"}))
             .c_str());
 
   m.def("write", [](const PyDataset& d, const py::object& path, std::size_t step, bool compress) {

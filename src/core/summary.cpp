@@ -53,6 +53,8 @@ DatasetSummary summarize(const Dataset& data) {
     const GridGeometry& g = data.grid();
     s.dims = g.dims;
     s.spacing = g.spacing;
+    s.origin = g.origin;
+    s.direction = g.direction;
     s.cells = 1;
     for (auto d : g.dims) s.cells *= static_cast<std::size_t>(std::max<std::int64_t>(d - 1, 0));
     s.edges = grid_edges(g);

@@ -27,6 +27,8 @@ std::string summary_json(const DatasetSummary& s, const std::string& file) {
   for (double b : s.bounds) j["bounds"].push_back(number_or_null(b));
   j["spacing"] = s.spacing ? json{(*s.spacing)[0], (*s.spacing)[1], (*s.spacing)[2]}
                            : json(nullptr);
+  j["origin"] = s.origin ? json{(*s.origin)[0], (*s.origin)[1], (*s.origin)[2]} : json(nullptr);
+  j["direction"] = s.direction ? json(*s.direction) : json(nullptr);
   j["range"] = {number_or_null(s.range.min), number_or_null(s.range.max)};
   j["mean"] = number_or_null(s.range.mean);
   j["nonfinite"] = s.range.nonfinite;

@@ -9,8 +9,11 @@ add_library(volsig_io STATIC
   series.cpp
   series_writer.cpp
   read_cancel.cpp
+  dicom_io.cpp
+  stderr_capture.cpp
 )
 add_subdirectory(vtk)
 target_include_directories(volsig_io PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(volsig_io PUBLIC volsig_core PRIVATE volsig_teem ZLIB::ZLIB
+target_include_directories(volsig_io SYSTEM PRIVATE ${GDCM_INCLUDE_DIRS})
+target_link_libraries(volsig_io PUBLIC volsig_core PRIVATE volsig_teem ZLIB::ZLIB gdcmMSFF
   volsig_warnings)

@@ -13,6 +13,32 @@
 
 namespace volsig::io::detail {
 
+void orthonormalise(std::array<double, 9>& m) {
+  auto column = [&m](int c) { return std::array<double, 3>{m[static_cast<std::size_t>(c)], m[static_cast<std::size_t>(3 + c)], m[static_cast<std::size_t>(6 + c)]}; };
+  auto dot = [](const std::array<double, 3>& a, const std::array<double, 3>& b) {
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+  };
+  auto unit = [&dot](std::array<double, 3> a) {
+    const double n = std::sqrt(dot(a, a));
+    if (n > 0)
+      for (double& v : a) v /= n;
+    return a;
+  };
+  const std::array<double, 3> x = unit(column(0));
+  std::array<double, 3> y = column(1);
+  const double xy = dot(x, y);
+  for (int r = 0; r < 3; ++r) y[static_cast<std::size_t>(r)] -= xy * x[static_cast<std::size_t>(r)];
+  y = unit(y);
+  std::array<double, 3> z{x[1] * y[2] - x[2] * y[1], x[2] * y[0] - x[0] * y[2], x[0] * y[1] - x[1] * y[0]};
+  if (dot(z, column(2)) < 0)
+    for (double& v : z) v = -v;  // a left-handed frame stays left-handed
+  for (int r = 0; r < 3; ++r) {
+    m[static_cast<std::size_t>(3 * r)] = x[static_cast<std::size_t>(r)];
+    m[static_cast<std::size_t>(3 * r + 1)] = y[static_cast<std::size_t>(r)];
+    m[static_cast<std::size_t>(3 * r + 2)] = z[static_cast<std::size_t>(r)];
+  }
+}
+
 std::string format_number(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.9g", v);

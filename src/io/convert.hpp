@@ -2,6 +2,7 @@
 #pragma once
 // Internal helpers shared by every reader: size checks before allocating, and conversion
 // of native scalar arrays to volsig's float fields with both ranges recorded.
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -9,6 +10,12 @@
 #include "volsig/scalars.hpp"
 
 namespace volsig::io::detail {
+
+// Makes a nearly orthonormal direction matrix (row-major, columns = axes) exactly so, by
+// Gram–Schmidt in axis order, keeping its handedness. Headers store their directions to
+// a few decimals (DICOM's ImageOrientationPatient, a NIfTI sform in float), and the grid
+// derivatives need them orthonormal to 1e-6; the change is below the stored precision.
+void orthonormalise(std::array<double, 9>& direction);
 
 // A number for an error message: %.9g, enough to tell float values apart.
 std::string format_number(double v);

@@ -27,9 +27,10 @@ struct Format {
   Reader reader;               // never null
   Writer writer;               // null: read-only
   bool vector_arrays = false;  // the writer holds WriteOptions::vector_arrays
+  bool may_be_empty = false;   // a marker file (OpenFOAM's .foam): the data is beside it
 };
 
-constexpr std::array<Format, 13> kFormats{{
+constexpr std::array<Format, 21> kFormats{{
     {".nrrd", detail::read_nrrd, detail::write_nrrd},
     {".nhdr", detail::read_nrrd, nullptr},
     {".vtk", detail::read_vtk_legacy, nullptr},
@@ -43,12 +44,27 @@ constexpr std::array<Format, 13> kFormats{{
     {".off", detail::read_off, detail::write_off},
     {".xyz", detail::read_plot3d, nullptr},
     {".bin", detail::read_plot3d, nullptr},
+    {".nii", detail::read_nifti, nullptr},
+    {".nii.gz", detail::read_nifti, nullptr},
+    {".foam", detail::read_openfoam, nullptr, false, true},
+    {".case", detail::read_ensight, nullptr},
+    {".e", detail::read_exodus, nullptr},
+    {".exo", detail::read_exodus, nullptr},
+    {".ex2", detail::read_exodus, nullptr},
+    {".dcm", detail::read_dicom_file, nullptr},
 }};
 
 std::string lower_extension(const fs::path& p) {
   std::string ext = p.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  // The one two-part extension volsig reads: a gzip-compressed NIfTI file.
+  if (ext == ".gz") {
+    std::string stem = p.stem().extension().string();
+    std::transform(stem.begin(), stem.end(), stem.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    if (stem == ".nii") return ".nii.gz";
+  }
   return ext;
 }
 
@@ -110,6 +126,7 @@ Reader sniff(const fs::path& path, const std::string& file) {
   const std::size_t first = h.find_first_not_of(" \t\r\n");
   const std::string_view t = first == std::string_view::npos ? "" : h.substr(first);
   if (starts_with(h, "NRRD000")) return detail::read_nrrd;
+  if (h.size() >= 132 && h.substr(128, 4) == "DICM") return detail::read_dicom_file;
   if (starts_with(h, "# vtk DataFile")) return detail::read_vtk_legacy;
   if (starts_with(t, "<?xml") || starts_with(t, "<VTKFile")) {
     if (h.find("type=\"ImageData\"") != std::string_view::npos) return detail::read_vti;
@@ -133,6 +150,22 @@ Reader sniff(const fs::path& path, const std::string& file) {
 
 }  // namespace
 
+bool is_dicom_folder(const fs::path& folder) {
+  std::error_code ec;
+  int looked = 0;
+  for (fs::directory_iterator it(folder, ec), end; !ec && it != end && looked < 16; it.increment(ec)) {
+    if (!it->is_regular_file(ec)) continue;
+    ++looked;
+    if (detail::is_dicom_file(it->path())) return true;
+  }
+  return false;
+}
+
+bool is_dataset_folder(const fs::path& folder) {
+  std::error_code ec;
+  return fs::is_directory(folder, ec) && (detail::is_openfoam_case(folder) || is_dicom_folder(folder));
+}
+
 std::vector<std::string> readable_extensions() {
   std::vector<std::string> out;
   for (const Format& f : kFormats) out.emplace_back(f.extension);
@@ -151,20 +184,35 @@ Dataset read(const fs::path& path, const ReadOptions& options) {
   std::error_code ec;
   const fs::file_status st = fs::status(path, ec);
   if (!fs::exists(st)) throw Error(file, "", "no such file");
-  if (fs::is_directory(st)) throw Error(file, "", "is a directory, expected a data file");
-  if (!fs::is_regular_file(st)) throw Error(file, "", "not a regular file");
-  if (fs::file_size(path, ec) == 0 && !ec) throw Error(file, "", "empty file");
+  const Format* format = find_format(lower_extension(path));
+  const bool case_folder = fs::is_directory(st) && detail::is_openfoam_case(path);
+  std::vector<fs::path> dicom;
+  if (fs::is_directory(st) && !case_folder) {
+    dicom = detail::dicom_files_in(path);
+    if (dicom.empty())
+      throw Error(file, "",
+                  "is a directory, expected a data file, a folder of DICOM files or an OpenFOAM "
+                  "case folder");
+  }
+  const bool folder = case_folder || !dicom.empty();
+  if (!folder && !fs::is_regular_file(st)) throw Error(file, "", "not a regular file");
+  if (!folder && fs::file_size(path, ec) == 0 && !ec && !(format && format->may_be_empty))
+    throw Error(file, "", "empty file");
   if (!options.q_file.empty() && !fs::is_regular_file(options.q_file, ec))
     throw Error(options.q_file.string(), "", "no such file (the PLOT3D solution given with --q)");
 
   try {
     Dataset data;
-    if (options.raw) {
+    if (case_folder) {
+      data = detail::read_openfoam(path, options);
+    } else if (!dicom.empty()) {
+      data = detail::read_dicom(dicom, file, options);
+    } else if (options.raw) {
       data = detail::read_raw(path, *options.raw, options);
     } else if (!options.q_file.empty()) {
       data = detail::read_plot3d(path, options);
-    } else if (const Format* f = find_format(lower_extension(path))) {
-      data = f->reader(path, options);
+    } else if (format != nullptr) {
+      data = format->reader(path, options);
     } else if (const Reader r = sniff(path, file)) {
       data = r(path, options);
     } else {

@@ -6,8 +6,10 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <new>
 #include <string>
 
+#include "io/formats.hpp"
 #include "volsig/error.hpp"
 #include "volsig/read_cancel.hpp"
 #include "volsig/io.hpp"
@@ -108,7 +110,24 @@ Dataset read_series(const std::vector<fs::path>& files, const ReadOptions& optio
 
 Dataset read_inputs(const std::vector<std::string>& inputs, const ReadOptions& options) {
   if (inputs.empty()) throw Error("", "inputs", "expected an input file");
-  if (inputs.size() > 1) return read_series(std::vector<fs::path>(inputs.begin(), inputs.end()), options);
+  if (inputs.size() > 1) {
+    std::vector<fs::path> files(inputs.begin(), inputs.end());
+    // Several DICOM files are the slices of one volume, not a time series.
+    if (std::all_of(files.begin(), files.end(), [](const fs::path& f) {
+          std::error_code ec;
+          return fs::is_regular_file(f, ec) && detail::is_dicom_file(f);
+        })) {
+      try {
+        Dataset data = detail::read_dicom(files, files.front().string(), options);
+        data.source = files.front().parent_path().string();
+        data.validate();
+        return data;
+      } catch (const std::bad_alloc&) {
+        throw Error(files.front().string(), "", "out of memory while reading");
+      }
+    }
+    return read_series(files, options);
+  }
   const std::string& one = inputs.front();
   if (one.find('%') != std::string::npos && !fs::exists(one)) return read_series(expand_pattern(one), options);
   return read(one, options);

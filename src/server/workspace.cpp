@@ -28,13 +28,21 @@ bool readable_extension(const fs::path& p) {
     std::erase_if(e, [](const std::string& x) { return x == ".raw" || x == ".bin" || x == ".q" || x == ".xyz"; });
     return e;
   }();
+  if (p.filename().string().ends_with(".nii.gz")) return true;
   const std::string ext = p.extension().string();
   return std::find(exts.begin(), exts.end(), ext) != exts.end();
 }
 
-std::string kind_of(const fs::path& p) {
+// `full`, when given, is the path on disk: a folder is a DICOM series (a grid) or an
+// OpenFOAM case (a mesh over time).
+std::string kind_of(const fs::path& p, const fs::path& full = {}) {
+  std::error_code ec;
+  if (!full.empty() && fs::is_directory(full, ec)) return io::is_dicom_folder(full) ? "grid" : "series";
   const std::string ext = p.extension().string();
   if (ext == ".vtu" || ext == ".off") return "mesh";
+  // Simulation formats hold a mesh over many times.
+  if (ext == ".foam" || ext == ".case" || ext == ".e" || ext == ".exo" || ext == ".ex2")
+    return "series";
   if (ext == ".pvd") return "series";
   if (ext == ".vtk") return "vtk";
   return "grid";
@@ -161,7 +169,8 @@ fs::path Workspace::presets_dir() const { return root_ / kStateFolder / "presets
 void Workspace::open_dataset(const std::string& relative) {
   const fs::path path = resolve(relative, "path");
   std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) throw Error(relative, "path", "is not a file under the data root");
+  if (!fs::is_regular_file(path, ec) && !io::is_dataset_folder(path))
+    throw Error(relative, "path", "is not a file (or a DICOM or OpenFOAM folder) under the data root");
   SessionOptions so;
   so.memory_budget = options_.memory_budget;
   std::shared_ptr<Session> session = Session::open({path.string()}, {}, so);
@@ -235,7 +244,7 @@ json Workspace::datasets() const {
   const auto add = [&](const std::string& rel) {
     if (std::find(seen.begin(), seen.end(), rel) != seen.end()) return;
     seen.push_back(rel);
-    list.push_back(json{{"path", rel}, {"kind", kind_of(rel)}});
+    list.push_back(json{{"path", rel}, {"kind", kind_of(rel, root_ / rel)}});
   };
   for (const std::string& rel : listed_) add(rel);
   std::error_code ec;
@@ -247,7 +256,21 @@ json Workspace::datasets() const {
       continue;
     }
     if (it.depth() >= 3) it.disable_recursion_pending();
-    if (!it->is_regular_file(ec) || !readable_extension(p)) continue;
+    // A DICOM folder is one dataset, not its slices; an OpenFOAM case folder is offered
+    // when no .foam marker in it stands for it (and may hold an EnSight export too).
+    bool folder = false;
+    if (it->is_directory(ec)) {
+      if (io::is_dicom_folder(p)) {
+        it.disable_recursion_pending();
+        folder = true;
+      } else if (io::is_dataset_folder(p)) {
+        bool marker = false;
+        for (fs::directory_iterator f(p, ec), e; !ec && f != e && !marker; f.increment(ec))
+          marker = f->path().extension() == ".foam";
+        folder = !marker;
+      }
+    }
+    if (!folder && (!it->is_regular_file(ec) || !readable_extension(p))) continue;
     const std::string rel = p.lexically_relative(root_).generic_string();
     try {
       resolve(rel, "path");  // a symbolic link that leads out is not offered
@@ -297,7 +320,7 @@ json Workspace::open(const json& body) {
     std::lock_guard lock(mutex_);
     if (relative != relative_) {
       if (std::find(listed_.begin(), listed_.end(), relative) == listed_.end())
-        if (!readable_extension(relative))
+        if (!readable_extension(relative) && !io::is_dataset_folder(resolve(relative, "path")))
           throw Error(relative, "path", "is not a dataset volsig reads (" + kind_of(relative) + ")");
       open_dataset(relative);
     }

@@ -4,6 +4,7 @@ add_library(volsig_study STATIC
   sections_sampling.cpp
   sections_reconstruction.cpp
   sections_filters.cpp
+  sections_real_gradients.cpp
   conclusions.cpp
   study.cpp
   report.cpp

@@ -262,6 +262,8 @@ std::string index_html(const StudyResult& r) {
     o << "Real dataset: " << (opt.real_data.empty() ? std::string("none") : escape(opt.real_data))
       << " (sections 8&ndash;9); real mesh: "
       << (opt.real_mesh.empty() ? std::string("none") : escape(opt.real_mesh)) << " (section 9).";
+  if (!opt.reference_case.empty())
+    o << " Solver gradients: " << escape(opt.reference_case) << " (section 11).";
   o << "</p></header>\n";
   o << "<nav><h2>Contents</h2><ol>\n";
   for (const auto& s : r.sections)
@@ -308,6 +310,7 @@ std::string summary_json(const StudyResult& r) {
   doc["data_file"] = r.options.data_file;  // "" = the sphere
   doc["real_data"] = r.options.real_data;  // "" = none given
   doc["real_mesh"] = r.options.real_mesh;
+  doc["reference_case"] = r.options.reference_case;
   doc["seconds"] = number(r.seconds);
   doc["sections"] = json::array();
   for (const auto& s : r.sections) {

@@ -94,6 +94,7 @@ Section section_metrics(const Context& ctx, const Reconstruction& grid,
                         const Reconstruction& mesh);  // 7
 Section section_smoothing(const Context& ctx);        // 8
 Section section_outliers(const Context& ctx);         // 9
+Section section_real_gradients(const Context& ctx);   // 11 (options.reference_case)
 // 10: sentences from the measured numbers of the sections that ran.
 std::vector<std::string> conclusions(const std::vector<Section>& sections,
                                      const std::vector<MethodMetrics>& metrics, bool data_mode);

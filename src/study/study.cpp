@@ -29,6 +29,11 @@
 //                  sphere_outliers, real (options.real_mesh) or data (--data); values
 //                  outlier_vertices, dropped_<subject>, threshold_<subject>
 // 10 conclusions   no figures; StudyResult::conclusions (also joined into Section::text)
+// 11 real_gradients  only with options.reference_case (an OpenFOAM case): figures
+//                  s11_openfoam, s11_<m> for <m> ∈ knn-ls, knn-wls, knn-wls_ring1;
+//                  values median_relative_ldv_<m>, median_dp_<m>, points,
+//                  times; metrics: one MethodMetrics per <m> (data_kind "openfoam").
+//                  Runs after the conclusions, which are about the sphere.
 //
 // Determinism: every random draw comes from std::mt19937_64 seeded with options.seed +
 // the section number, turned into doubles by bit arithmetic (sections.hpp), and every
@@ -54,7 +59,7 @@ double since(Clock::time_point t0) {
 }
 
 // Relative cost of each section (full run), for the overall progress fraction.
-constexpr double kWeight[11] = {0, 1, 1, 2, 4, 30, 30, 2, 25, 3, 0.1};
+constexpr double kWeight[12] = {0, 1, 1, 2, 4, 30, 30, 2, 25, 3, 0.1, 2};
 
 struct Plan {
   std::vector<int> sections;  // ascending, unique
@@ -64,11 +69,18 @@ struct Plan {
 Plan plan(const StudyOptions& o) {
   Plan p;
   for (int n : o.only)
-    if (n < 1 || n > 10)
-      throw Error("", "study/only", "unknown section " + std::to_string(n) + " (expected 1..10)");
-  for (int n = 1; n <= 10; ++n)
+    if (n < 1 || n > 11)
+      throw Error("", "study/only", "unknown section " + std::to_string(n) + " (expected 1..11)");
+  const bool eleven = std::find(o.only.begin(), o.only.end(), 11) != o.only.end();
+  if (eleven && o.reference_case.empty())
+    throw Error("", "study/reference_case",
+                "section 11 compares with a solver's own gradients: give an OpenFOAM case "
+                "that wrote gradTx, gradTy and gradTz");
+  for (int n = 1; n <= 11; ++n) {
+    if (n == 11 && o.reference_case.empty()) continue;
     if (o.only.empty() || std::find(o.only.begin(), o.only.end(), n) != o.only.end())
       p.sections.push_back(n);
+  }
   // Quick mode halves the default 512² resolution; an explicit other value is kept.
   p.bins = o.bins != 0 ? o.bins : (o.quick ? 256 : 512);  // an explicit count is kept
   if (p.bins < 2 || p.bins > hist::kMaxBins)
@@ -167,6 +179,9 @@ StudyResult run_study(const StudyOptions& options) {
         break;
       case 9:
         s = detail::section_outliers(ctx);
+        break;
+      case 11:
+        s = detail::section_real_gradients(ctx);
         break;
       default:
         break;

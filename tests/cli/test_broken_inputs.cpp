@@ -88,6 +88,16 @@ std::vector<Broken> corpus() {
       {"wrong_size.raw", std::string(100, 'x'), "needs 64", {"--dims", "4x4x4", "--type", "uint8"}},
       {"bad_type.raw", std::string(64, 'x'), "--type", {"--dims", "4x4x4", "--type", "floaty"}},
       {"bad_dims.raw", std::string(64, 'x'), "--dims", {"--dims", "4x0x4", "--type", "uint8"}},
+      {"empty.nii", "", ""},
+      {"garbage.nii", garbage(4096, 10), "sizeof_hdr"},
+      {"garbage.nii.gz", garbage(4096, 11), ""},
+      {"lonely.foam", "", "constant/polyMesh"},
+      {"garbage.case", garbage(4096, 12), "FORMAT"},
+      {"no_geometry.case", "FORMAT\ntype: ensight gold\nGEOMETRY\nmodel: missing.geo\n", ""},
+      {"garbage.exo", garbage(4096, 13), "Exodus"},
+      {"fake_netcdf.e", "CDF\x01" + garbage(4096, 14), ""},
+      {"garbage.dcm", garbage(4096, 15), ""},
+      {"fake_preamble.dcm", std::string(128, '\0') + "DICM" + garbage(4096, 16), ""},
   };
   return c;
 }
@@ -145,6 +155,21 @@ TEST(BrokenInputs, TruncatedRealFilesAreRefusedNotCrashed) {
     const auto r = run_cli({"info", cut});
     EXPECT_EQ(r.exit_code, 2) << ext << ": " << r.err;
     EXPECT_NE(r.err.find("_cut"), std::string::npos) << r.err;
+  }
+}
+
+TEST(BrokenInputs, TruncatedScansAreRefusedNotCrashed) {
+  VOLSIG_REQUIRE_SHARED_DATA();
+  TempDir dir;
+  for (const char* file : {"nifti/anatomical.nii", "nifti/functional.nii", "nifti/example4d.nii.gz"}) {
+    const std::string bytes = test::read_text(test::shared_data() / file);
+    const std::string name = std::filesystem::path(file).filename().string();
+    const std::string cut = (dir / ("cut_" + name)).string();
+    test::write_text(cut, bytes.substr(0, bytes.size() / 2));
+    const auto r = run_cli({"info", cut});
+    EXPECT_EQ(r.exit_code, 2) << file << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find("cut_"), std::string::npos) << r.err;
   }
 }
 

@@ -71,11 +71,21 @@ double value(const json& s, const std::string& key) {
   return v[key].get<double>();
 }
 
+// Section 11 runs when the study finds the OpenFOAM flange (its default reference case).
+bool flange_present() {
+  std::error_code ec;
+  return !test::shared_data().empty() &&
+         fs::is_regular_file(test::shared_data() / "openfoam_flange" / "flange.foam", ec);
+}
+
 TEST(StudyCmd, QuickRunHasAllTenSectionsInOrder) {
   REQUIRE_QUICK_REPORT();
   EXPECT_EQ(summary["quick"], true);
   EXPECT_TRUE(summary["seed"].is_number_unsigned());
-  ASSERT_EQ(summary["sections"].size(), 10u);
+  ASSERT_EQ(summary["sections"].size(), flange_present() ? 11u : 10u);
+  if (flange_present()) {
+    EXPECT_EQ(summary["sections"][10]["number"], 11);
+  }
   for (int n = 1; n <= 10; ++n) {
     const json& s = summary["sections"][static_cast<std::size_t>(n - 1)];
     EXPECT_EQ(s["number"], n);
@@ -116,6 +126,25 @@ TEST(StudyCmd, MetricsAreWithinTheirBoundsAndCountsAddUp) {
       for (const auto& [name, d2] : m["d2_error"].items()) EXPECT_GE(d2["min"].get<double>(), 0.0) << what << " " << name;
     }
   EXPECT_GE(methods, 8) << "sections 5 and 6 report every reconstruction method";
+}
+
+TEST(StudyCmd, MeshGradientsAgreeWithTheSolversOwnOnTheFlange) {
+  if (!flange_present()) GTEST_SKIP() << "../shared/data/openfoam_flange is absent";
+  REQUIRE_QUICK_REPORT();
+  const json* s11 = section(summary, 11);
+  ASSERT_NE(s11, nullptr);
+  // 7,189 points at t = 1, 2, 3. T varies by up to 300 K across the flange and in time,
+  // so a gradient compared at the wrong time or point, or with its components mixed,
+  // is far off; the point fits and OpenFOAM's cell gradient agree in direction nearly
+  // everywhere, and in magnitude to some ten per cent (its cell-to-point interpolation
+  // and the fits' smoothing differ).
+  EXPECT_EQ(value(*s11, "points"), 7189);
+  EXPECT_EQ(value(*s11, "times"), 3);
+  for (const char* m : {"knn-ls", "knn-wls", "knn-wls_ring1"}) {
+    EXPECT_GT(value(*s11, std::string("median_dp_") + m), 0.99) << m;
+    EXPECT_LT(value(*s11, std::string("median_relative_ldv_") + m), 0.25) << m;
+  }
+  for (const auto& m : (*s11)["metrics"]) EXPECT_EQ(m["samples"], 3 * 7189) << m["method"];
 }
 
 TEST(StudyCmd, EveryFigureListedHasItsPicture) {

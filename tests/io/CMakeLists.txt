@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: MIT
-volsig_add_test(volsig_io_tests LIBS volsig_io SOURCES
+volsig_add_test(volsig_io_tests LIBS volsig_io volsig_deriv SOURCES
   test_nrrd.cpp
   test_off.cpp
   test_raw.cpp
@@ -8,5 +8,6 @@ volsig_add_test(volsig_io_tests LIBS volsig_io SOURCES
   test_vtk_xml.cpp
   test_vtk_image_formats.cpp
   test_plot3d.cpp
+  test_vtk_scan_formats.cpp
 )
 target_sources(volsig_io_tests PRIVATE test_vtk_writers.cpp)

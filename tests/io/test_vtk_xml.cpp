@@ -163,7 +163,7 @@ TEST(VtkXml, SplitCellsKeepTheirVolume) {
   VOLSIG_REQUIRE_PYTHON_VTK();
   TempDir dir;
   const std::vector<std::pair<std::string, std::size_t>> kinds{
-      {"hex", 5}, {"voxel", 5}, {"wedge", 3}, {"pyramid", 2}, {"tetra", 1}};
+      {"hex", 6}, {"voxel", 6}, {"wedge", 3}, {"pyramid", 2}, {"tetra", 1}};
   for (const auto& [kind, tets] : kinds) {
     SCOPED_TRACE(kind);
     const std::string f = (dir / (kind + ".vtu")).string();
@@ -180,6 +180,60 @@ TEST(VtkXml, SplitCellsKeepTheirVolume) {
     for (std::size_t i = 0; i < d.steps[0].values.size(); ++i)
       EXPECT_FLOAT_EQ(d.steps[0].values[i], 1.5f * static_cast<float>(i));
   }
+}
+
+// A block of n³ hexahedra whose last column of cells (i = n − 1) is cut into stacked
+// wedges, as a prism layer would be, with the point indices shuffled and each cell's
+// corners listed from a random start round its faces (all valid VTK orderings). A split
+// that conforms leaves no face unpaired inside: the only unpaired triangles are the
+// outer surface's, two per outer quadrilateral.
+const char* kMixedBlockFixture = R"PY(
+import sys, random, vtk
+out, n = sys.argv[1], int(sys.argv[2])
+random.seed(7)
+m = n + 1
+perm = list(range(m ** 3)); random.shuffle(perm)
+node = lambda i, j, k: perm[i + m * (j + m * k)]
+p = vtk.vtkPoints(); p.SetDataTypeToDouble(); p.SetNumberOfPoints(m ** 3)
+for k in range(m):
+  for j in range(m):
+    for i in range(m): p.SetPoint(node(i, j, k), (i + 0.1 * j, j + 0.05 * k, k))
+g = vtk.vtkUnstructuredGrid(); g.SetPoints(p)
+def cell(t, c):
+  ids = vtk.vtkIdList()
+  for x in c: ids.InsertNextId(x)
+  g.InsertNextCell(t, ids)
+column = [random.randrange(4) for j in range(n)]  # one cut per wedge column: they stack
+for k in range(n):
+  for j in range(n):
+    for i in range(n):
+      b = [node(i, j, k), node(i + 1, j, k), node(i + 1, j + 1, k), node(i, j + 1, k)]
+      t = [node(i, j, k + 1), node(i + 1, j, k + 1), node(i + 1, j + 1, k + 1), node(i, j + 1, k + 1)]
+      r = random.randrange(4) if i < n - 1 else column[j]
+      b = b[r:] + b[:r]; t = t[r:] + t[:r]
+      if i < n - 1:
+        cell(vtk.VTK_HEXAHEDRON, b + t)
+      else:
+        cell(vtk.VTK_WEDGE, [b[0], b[1], b[3], t[0], t[1], t[3]])
+        cell(vtk.VTK_WEDGE, [b[1], b[2], b[3], t[1], t[2], t[3]])
+a = vtk.vtkFloatArray(); a.SetName("s"); a.SetNumberOfTuples(m ** 3); a.Fill(1)
+g.GetPointData().AddArray(a)
+w = vtk.vtkXMLUnstructuredGridWriter(); w.SetInputData(g); w.SetFileName(out); w.Write()
+)PY";
+
+TEST(VtkXml, SplitCellsConformAcrossSharedFaces) {
+  VOLSIG_REQUIRE_PYTHON_VTK();
+  TempDir dir;
+  const int n = 4;
+  const std::string f = (dir / "block.vtu").string();
+  python_ok(kMixedBlockFixture, {f, std::to_string(n)});
+  const Dataset d = read_vtu(f, {});
+  const FaceAdjacency adj = compute_face_adjacency(d.mesh());
+  EXPECT_EQ(adj.nonmanifold_faces, 0u);
+  EXPECT_EQ(adj.boundary_faces, static_cast<std::size_t>(12 * n * n));
+  double sum = 0;  // the sheared block's volume is n³ (shear keeps volume)
+  for (const Tet& t : d.mesh().tets) sum += std::abs(signed_volume(d.mesh(), t));
+  EXPECT_NEAR(sum, n * n * n, 1e-9);
 }
 
 TEST(VtkXml, UnsupportedCellTypesAreErrors) {

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <string>
 
 #include "server/histogram_wire.hpp"
@@ -437,6 +438,47 @@ TEST_F(ServerApi, OpensTheMesh) {
   // Back to the grid: its document is as it was.
   const Json grid_state = post_json("/api/open", {{"path", kGridFile}});
   EXPECT_NE(grid_state["dataset"].dump().find(kGridFile), std::string::npos);
+}
+
+// The page offers a DICOM folder and an OpenFOAM case as one dataset each (not their
+// slices, not their time folders) and opens them as volsig reads them.
+TEST_F(ServerApi, OffersAndOpensDicomFoldersAndOpenFoamCases) {
+  VOLSIG_REQUIRE_SHARED_DATA();
+  VOLSIG_REQUIRE_PYTHON_VTK();
+  if (run({"/usr/bin/python3", "-c", "import pydicom"}).exit_code != 0)
+    GTEST_SKIP() << "python3-pydicom is absent";
+  io::write(synth::sphere_grid({}, 12), root() / "small.vti");
+  const RunResult w = run({"/usr/bin/python3", (fs::path(VOLSIG_SOURCE_DIR) / "scripts" / "volume-to-dicom").string(),
+                           (root() / "small.vti").string(), (root() / "ct").string(), "--shuffle", "5"});
+  ASSERT_EQ(w.exit_code, 0) << w.err;
+  fs::create_directories(root() / "flange");
+  fs::copy(shared_data() / "openfoam_flange", root() / "flange", fs::copy_options::recursive);
+  // The shared files are read-only: the copies must be removable with the data root.
+  for (const auto& e : fs::recursive_directory_iterator(root() / "flange"))
+    fs::permissions(e.path(), fs::perms::owner_write, fs::perm_options::add);
+  fs::permissions(root() / "flange", fs::perms::owner_write, fs::perm_options::add);
+  fs::remove(root() / "flange" / "flange.foam");  // the folder stands for the case itself
+
+  std::map<std::string, std::string> kinds;
+  for (const Json& d : get_json("/api/datasets")) kinds[d.at("path").get<std::string>()] = d.at("kind").get<std::string>();
+  EXPECT_EQ(kinds["ct"], "grid") << "a DICOM series is a volume";
+  EXPECT_EQ(kinds["flange"], "series") << "an OpenFOAM case is a mesh over time";
+  EXPECT_EQ(kinds.count("flange/EnSight/flange.case"), 1u) << "the EnSight export inside the case";
+  for (const auto& [path, kind] : kinds)
+    EXPECT_EQ(path.find(".dcm"), std::string::npos) << "a DICOM slice offered alone: " << path;
+
+  for (const char* path : {"ct", "flange"}) {
+    SCOPED_TRACE(path);
+    const Json state = post_json("/api/open", {{"path", path}});
+    const RunResult cli = run_cli({"info", "--json", (root() / path).string()});
+    ASSERT_EQ(cli.exit_code, 0) << cli.err;
+    Json expected = Json::parse(cli.out);
+    Json info = state.at("info");
+    expected.erase("file");
+    info.erase("file");
+    EXPECT_EQ(info, expected);
+  }
+  expect_alive();
 }
 
 }  // namespace

@@ -167,8 +167,15 @@ TEST(StudyQuick, ExplicitBinCountIsKeptInQuickMode) {
 TEST(StudyQuick, BadOptionsThrow) {
   StudyOptions o;
   o.quick = true;
-  o.only = {11};
+  o.only = {12};
   EXPECT_THROW(run_study(o), Error);
+  o.only = {11};  // section 11 needs a solver's gradients to compare with
+  try {
+    run_study(o);
+    ADD_FAILURE() << "section 11 ran without a reference case";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("reference_case"), std::string::npos) << e.what();
+  }
   o.only = {0};
   EXPECT_THROW(run_study(o), Error);
   o.only = {1};

@@ -9,6 +9,11 @@ target_sources(volsig_io PRIVATE
   vtk_slc.cpp
   vtk_plot3d.cpp
   vtk_writers.cpp
+  vtk_nifti.cpp
+  vtk_mesh_series.cpp
+  vtk_openfoam.cpp
+  vtk_ensight.cpp
+  vtk_exodus.cpp
 )
 target_link_libraries(volsig_io PRIVATE ${VTK_LIBRARIES})
 vtk_module_autoinit(TARGETS volsig_io MODULES ${VTK_LIBRARIES})

@@ -210,26 +210,66 @@ std::vector<Vec3> points_of(vtkPointSet* data) {
 
 namespace {
 
-// grid_to_tets' even split (corner bits: 1 = +i, 2 = +j, 4 = +k), so a hexahedron read
-// from a file is cut exactly as the same hexahedron of a structured grid would be.
-constexpr int kFive[5][4] = {{1, 2, 4, 7}, {0, 1, 2, 4}, {3, 1, 2, 7}, {5, 1, 4, 7}, {6, 2, 4, 7}};
-// VTK_HEXAHEDRON numbers its corners around the bottom face, then the top one.
-constexpr int kHexOfCorner[8] = {0, 1, 3, 2, 4, 5, 7, 6};
-// VTK_VOXEL numbers them by the same bits as grid_to_tets.
-constexpr int kVoxelOfCorner[8] = {0, 1, 2, 3, 4, 5, 6, 7};
-// Wedge 0,1,2 (bottom) – 3,4,5 (top): each quad face is cut by one diagonal, consistently.
-constexpr int kWedge[3][4] = {{0, 1, 2, 3}, {1, 2, 3, 4}, {2, 3, 4, 5}};
-// Pyramid: base 0,1,2,3 cut along 0–2, apex 4.
-constexpr int kPyramid[2][4] = {{0, 1, 2, 4}, {0, 2, 3, 4}};
+// Cells are cut as Dompierre et al. (1999) do for mixed meshes: every quadrilateral face
+// by its diagonal through the face's smallest global point index, and the cell into the
+// cone from its own smallest point over the faces that do not hold it. Two cells sharing
+// a face see the same smallest index on it, so they cut it the same way and the tets
+// conform across the face, whatever order the file lists the cells in; the faces that
+// hold the apex are cut through it, which is also their smallest point. The cost is one
+// tet more per hexahedron (6 instead of a structured grid's alternating 5).
+struct CellFaces {
+  int points;
+  int faces;
+  int face[6][4];  // local corners around each face; face[f][3] = -1 for a triangle
+};
+// VTK's corner numbering (vtkCellType.h): the hexahedron's bottom 0-3 and top 4-7 run
+// the same way round, the wedge's triangles are 0,1,2 and 3,4,5, the pyramid's apex is 4.
+constexpr CellFaces kHexahedron{8, 6, {{0, 1, 2, 3}, {4, 5, 6, 7}, {0, 1, 5, 4},
+                                       {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}}};
+constexpr CellFaces kVoxel{8, 6, {{0, 1, 3, 2}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                                  {1, 3, 7, 5}, {3, 2, 6, 7}, {2, 0, 4, 6}}};
+constexpr CellFaces kWedge{6, 5, {{0, 1, 2, -1}, {3, 4, 5, -1}, {0, 1, 4, 3},
+                                  {1, 2, 5, 4}, {2, 0, 3, 5}}};
+constexpr CellFaces kPyramid{5, 5, {{0, 1, 2, 3}, {0, 1, 4, -1}, {1, 2, 4, -1},
+                                    {2, 3, 4, -1}, {3, 0, 4, -1}}};
+
+const CellFaces* faces_of(int type) {
+  switch (type) {
+    case VTK_HEXAHEDRON: return &kHexahedron;
+    case VTK_VOXEL: return &kVoxel;
+    case VTK_WEDGE: return &kWedge;
+    case VTK_PYRAMID: return &kPyramid;
+    default: return nullptr;
+  }
+}
 
 int expected_points(int type) {
-  switch (type) {
-    case VTK_TETRA: return 4;
-    case VTK_HEXAHEDRON:
-    case VTK_VOXEL: return 8;
-    case VTK_WEDGE: return 6;
-    case VTK_PYRAMID: return 5;
-    default: return -1;
+  if (type == VTK_TETRA) return 4;
+  const CellFaces* c = faces_of(type);
+  return c != nullptr ? c->points : -1;
+}
+
+void split_cell(const CellFaces& cell, const std::uint32_t* p, std::vector<Tet>& out) {
+  int apex = 0;
+  for (int k = 1; k < cell.points; ++k)
+    if (p[k] < p[apex]) apex = k;
+  for (int f = 0; f < cell.faces; ++f) {
+    const int* q = cell.face[f];
+    const int n = q[3] < 0 ? 3 : 4;
+    bool holds_apex = false;
+    for (int k = 0; k < n; ++k) holds_apex = holds_apex || q[k] == apex;
+    if (holds_apex) continue;
+    if (n == 3) {
+      out.push_back({p[apex], p[q[0]], p[q[1]], p[q[2]]});
+      continue;
+    }
+    int m = 0;
+    for (int k = 1; k < 4; ++k)
+      if (p[q[k]] < p[q[m]]) m = k;
+    const std::uint32_t a = p[q[m]], b = p[q[(m + 1) % 4]], c = p[q[(m + 2) % 4]],
+                        d = p[q[(m + 3) % 4]];
+    out.push_back({p[apex], a, b, c});
+    out.push_back({p[apex], a, c, d});
   }
 }
 
@@ -268,23 +308,10 @@ TetMesh mesh_from_unstructured(vtkUnstructuredGrid* grid, const std::string& fil
                         ", but there are only " + std::to_string(np) + " points");
       p[k] = static_cast<std::uint32_t>(id);
     }
-    auto emit = [&](const int (*split)[4], int count, const int* corner) {
-      for (int t = 0; t < count; ++t) {
-        Tet tet;
-        for (int v = 0; v < 4; ++v)
-          tet[static_cast<std::size_t>(v)] =
-              p[corner != nullptr ? corner[split[t][v]] : split[t][v]];
-        mesh.tets.push_back(tet);
-      }
-    };
-    switch (type) {
-      case VTK_TETRA: mesh.tets.push_back({p[0], p[1], p[2], p[3]}); break;
-      case VTK_HEXAHEDRON: emit(kFive, 5, kHexOfCorner); break;
-      case VTK_VOXEL: emit(kFive, 5, kVoxelOfCorner); break;
-      case VTK_WEDGE: emit(kWedge, 3, nullptr); break;
-      case VTK_PYRAMID: emit(kPyramid, 2, nullptr); break;
-      default: break;
-    }
+    if (type == VTK_TETRA)
+      mesh.tets.push_back({p[0], p[1], p[2], p[3]});
+    else
+      split_cell(*faces_of(type), p, mesh.tets);
   }
   return mesh;
 }

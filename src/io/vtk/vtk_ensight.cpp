@@ -1,0 +1,75 @@
+// SPDX-License-Identifier: MIT
+// EnSight Gold and EnSight 6 cases (.case) through vtkGenericEnSightReader. A case holds
+// parts: the volume parts are joined into one mesh and the surface parts (boundary
+// patches) left out; cell variables are averaged to the points as VTK's
+// vtkCellDataToPointData does (docs/FORMATS.md, "EnSight"). Every time of the case's
+// first time set becomes a step.
+#include <vtkDataArrayCollection.h>
+#include <vtkDataArray.h>
+#include <vtkGenericEnSightReader.h>
+#include <vtkMultiBlockDataSet.h>
+#include <vtkSmartPointer.h>
+#include <vtkUnstructuredGrid.h>
+
+#include <fstream>
+#include <vector>
+
+#include "io/formats.hpp"
+#include "io/vtk/vtk_capture.hpp"
+#include "io/vtk/vtk_convert.hpp"
+#include "io/vtk/vtk_mesh_series.hpp"
+#include "volsig/error.hpp"
+
+namespace volsig::io::detail {
+
+namespace {
+
+// The reader crashes on a .case file that is not one rather than saying so: the FORMAT
+// section is looked for first.
+void check_case_file(const std::string& file) {
+  std::ifstream in(file);
+  std::string line;
+  for (int i = 0; i < 64 && std::getline(in, line); ++i)
+    if (line.rfind("FORMAT", 0) == 0) return;
+  throw Error(file, "FORMAT", "no FORMAT section: not an EnSight case file");
+}
+
+}  // namespace
+
+Dataset read_ensight(const fs::path& path, const ReadOptions& options) {
+  const std::string file = path.string();
+  require_nonempty_file(file);
+  check_case_file(file);
+  VtkCapture capture(file, "");
+  auto reader = vtkSmartPointer<vtkGenericEnSightReader>::New();
+  capture.watch(reader);
+  reader->SetCaseFileName(file.c_str());
+  reader->ReadAllVariablesOn();
+  reader->UpdateInformation();
+  capture.check(reader, "VTK could not read the EnSight case");
+  std::vector<double> times;
+  if (vtkDataArrayCollection* sets = reader->GetTimeSets();
+      sets != nullptr && sets->GetNumberOfItems() > 0) {
+    vtkDataArray* t = sets->GetItem(0);
+    for (vtkIdType i = 0; t != nullptr && i < t->GetNumberOfTuples(); ++i)
+      times.push_back(t->GetComponent(i, 0));
+  }
+  const bool timed = !times.empty();
+  if (!timed) times.push_back(0.0);
+
+  MeshSeries series(file, options);
+  for (const double t : times) {
+    if (timed) reader->SetTimeValue(t);
+    reader->Update();
+    capture.check(reader, "VTK could not read the EnSight case");
+    std::string skipped;
+    vtkSmartPointer<vtkUnstructuredGrid> mesh = volume_parts(reader->GetOutput(), skipped);
+    if (mesh == nullptr)
+      throw Error(file, "parts",
+                  "no part holds volume cells" + (skipped.empty() ? "" : " (surface parts: " + skipped + ")"));
+    series.add(mesh, t);
+  }
+  return series.finish();
+}
+
+}  // namespace volsig::io::detail
