@@ -7,6 +7,8 @@ option(VOLSIG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 option(VOLSIG_BUILD_TESTS "Build the test suite" ON)
 option(VOLSIG_BUILD_BENCH "Build the benchmarks" ON)
 option(VOLSIG_BUILD_PYTHON "Build the Python module (python/)" ON)
+# libFuzzer builds of the fuzz targets (clang only; `make fuzz`, fuzz/README.md).
+option(VOLSIG_FUZZ "Build the fuzz targets with libFuzzer (clang)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -33,6 +35,14 @@ target_compile_options(volsig_warnings INTERFACE -Wall -Wextra -Wpedantic
   $<$<BOOL:${VOLSIG_WERROR}>:-Werror>)
 
 add_library(volsig_sanitize INTERFACE)
+if(VOLSIG_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "VOLSIG_FUZZ needs clang (CXX=clang++-14)")
+  endif()
+  # Coverage for libFuzzer in every volsig library; the targets add -fsanitize=fuzzer.
+  target_compile_options(volsig_sanitize INTERFACE -fsanitize=fuzzer-no-link)
+  set(VOLSIG_SANITIZE ON)
+endif()
 if(VOLSIG_SANITIZE)
   target_compile_options(volsig_sanitize INTERFACE -fsanitize=address,undefined
     -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -65,6 +75,7 @@ if(VOLSIG_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+add_subdirectory(fuzz)
 if(VOLSIG_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

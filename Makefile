@@ -15,7 +15,7 @@ export CCACHE_BASEDIR ?= $(CURDIR)
 # cache names the folder that first compiled it, which is harmless.
 export CCACHE_NOHASHDIR ?= true
 
-.PHONY: all deps configure build run demo test test-sanitize bench clean
+.PHONY: all deps configure build run demo test test-sanitize bench fuzz clean
 
 all: build
 
@@ -54,5 +54,15 @@ test-sanitize: deps
 bench: build
 	@bench/run-benchmarks $(BUILD)
 
+# Coverage-guided fuzzing (fuzz/README.md): every target under libFuzzer with ASan +
+# UBSan, built by clang-14 in its own folder, FUZZ_SECONDS each.
+FUZZ_BUILD   ?= build-fuzz
+FUZZ_SECONDS ?= 60
+fuzz: deps
+	@CC=clang-14 CXX=clang++-14 cmake -S . -B $(FUZZ_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  -DVOLSIG_FUZZ=ON -DVOLSIG_BUILD_TESTS=OFF -DVOLSIG_BUILD_BENCH=OFF -DVOLSIG_BUILD_PYTHON=OFF >/dev/null
+	@cmake --build $(FUZZ_BUILD) --target volsig_fuzz_targets
+	@FUZZ_BUILD=$(FUZZ_BUILD) FUZZ_SECONDS=$(FUZZ_SECONDS) fuzz/run-fuzz
+
 clean:
-	@rm -rf $(BUILD) $(SAN_BUILD) out
+	@rm -rf $(BUILD) $(SAN_BUILD) $(FUZZ_BUILD) out

@@ -3,7 +3,9 @@
 # (VTK, Teem) in the same run and report ratios (docs/PERFORMANCE.md).
 find_package(benchmark REQUIRED)
 add_executable(volsig_bench_io bench_io.cpp)
-target_link_libraries(volsig_bench_io PRIVATE volsig benchmark::benchmark volsig_warnings)
+target_link_libraries(volsig_bench_io PRIVATE volsig volsig_io benchmark::benchmark volsig_warnings)
+# The legacy cell-list check is private to the library (src/io/vtk/vtk_legacy_check.hpp).
+target_include_directories(volsig_bench_io PRIVATE ${PROJECT_SOURCE_DIR}/src)
 add_executable(volsig_bench_mesh bench_mesh.cpp)
 target_link_libraries(volsig_bench_mesh PRIVATE volsig_deriv benchmark::benchmark volsig_warnings)
 add_executable(volsig_bench_grid_hist bench_grid_hist.cpp)

@@ -5,7 +5,10 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <stdexcept>
+#include <string>
 
+#include "io/vtk/vtk_legacy_check.hpp"
 #include "volsig/geometry.hpp"
 #include "volsig/io.hpp"
 #include "volsig/synth.hpp"
@@ -42,6 +45,37 @@ void BM_ReadVtiZlib(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(volsig::io::read(f));
 }
 BENCHMARK(BM_ReadVtiZlib)->Arg(128)->Arg(256)->Unit(benchmark::kMillisecond);
+
+// A Delaunay sphere mesh of n points as a BINARY legacy .vtk (VTK's own writer, through
+// /usr/bin/python3, once): what the cell-list walk costs beside the whole read.
+std::filesystem::path legacy_mesh(int n) {
+  const auto dir = bench_dir();
+  std::filesystem::create_directories(dir);
+  const auto vtu = dir / ("mesh" + std::to_string(n) + ".vtu");
+  const auto vtk = dir / ("mesh" + std::to_string(n) + ".vtk");
+  if (!std::filesystem::exists(vtk)) {
+    volsig::io::write(volsig::synth::sphere_mesh({}, volsig::synth::PointDistribution::random, n, 1), vtu);
+    const std::string cmd = "/usr/bin/python3 -c \"import vtk; r = vtk.vtkXMLUnstructuredGridReader(); "
+                            "r.SetFileName('" + vtu.string() + "'); w = vtk.vtkUnstructuredGridWriter(); "
+                            "w.SetInputConnection(r.GetOutputPort()); w.SetFileTypeToBinary(); "
+                            "w.SetFileName('" + vtk.string() + "'); w.Write()\"";
+    if (std::system(cmd.c_str()) != 0) throw std::runtime_error("cannot write " + vtk.string());
+  }
+  return vtk;
+}
+
+void BM_LegacyCellCheck(benchmark::State& state) {
+  const auto f = legacy_mesh(static_cast<int>(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(volsig::io::detail::check_legacy_cells(f, f.string(), true));
+  state.SetBytesProcessed(state.iterations() * std::filesystem::file_size(f));
+}
+BENCHMARK(BM_LegacyCellCheck)->Arg(200000)->Unit(benchmark::kMillisecond);
+
+void BM_ReadVtkLegacyMesh(benchmark::State& state) {  // the check included
+  const auto f = legacy_mesh(static_cast<int>(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(volsig::io::read(f));
+}
+BENCHMARK(BM_ReadVtkLegacyMesh)->Arg(200000)->Unit(benchmark::kMillisecond);
 
 void BM_FaceAdjacency(benchmark::State& state) {
   volsig::GridGeometry g;

@@ -189,7 +189,11 @@ Neighbours knn_neighbours(const std::vector<Vec3>& points, std::size_t k) {
   // Coincident points are merged for the search (METHODS.md §2): the tree holds one point
   // per position, the lowest-indexed, so a twin neither takes a slot beside its group nor
   // appears in its own row. Without twins, `unique` is every point.
-  const auto [rep, twins] = coincident_groups(points);
+  // Named members, not a structured binding: the lambdas below use the count, and
+  // clang before 16 cannot capture a binding.
+  const auto groups = coincident_groups(points);
+  const auto& rep = groups.first;
+  const std::size_t twins = groups.second;
   std::vector<std::uint32_t> unique;  // tree index → point index
   std::vector<std::uint32_t> slot(n);  // point index → its position's tree index
   unique.reserve(n - twins);

@@ -11,6 +11,7 @@ add_library(volsig_io STATIC
   read_cancel.cpp
   dicom_io.cpp
   stderr_capture.cpp
+  isolated.cpp
 )
 add_subdirectory(vtk)
 target_include_directories(volsig_io PRIVATE ${PROJECT_SOURCE_DIR}/src)

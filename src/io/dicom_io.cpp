@@ -24,6 +24,7 @@
 
 #include "io/convert.hpp"
 #include "io/formats.hpp"
+#include "io/isolated.hpp"
 #include "volsig/error.hpp"
 
 namespace volsig::io::detail {
@@ -108,6 +109,28 @@ Dataset read_dicom(const std::vector<fs::path>& paths, const std::string& what,
   for (const auto& p : paths) files.push_back(p.string());
   if (files.empty()) throw Error(what, "", "no DICOM files");
   const std::string label = name_of(what, files);
+
+  // Debian's GDCM is built with its assertions on: a truncated or damaged file aborts the
+  // process inside it. Everything below is done once in a child process first.
+  dry_run_isolated(
+      label, "",
+      [&](const Progress& progress) {
+        for (std::size_t i = 0; i < files.size(); ++i) {
+          progress(static_cast<int>(i));
+          gdcm::Scanner dry;  // one file at a time, so a crash names its file
+          dry.AddTag(kSeries);
+          dry.Scan({files[i]});
+          gdcm::ImageReader r;
+          r.SetFileName(files[i].c_str());
+          if (!r.Read()) continue;
+          const gdcm::Image& image = r.GetImage();
+          const unsigned long length = image.GetBufferLength();
+          if (length == 0 || length / 8 > options.max_samples) continue;  // refused below
+          std::vector<char> pixels(length);
+          image.GetBuffer(pixels.data());
+        }
+      },
+      [&](int i) { return i >= 0 ? files[static_cast<std::size_t>(i)] : label; });
 
   gdcm::Scanner scanner;
   for (const gdcm::Tag& t : {kSeries, kPosition, kOrientation, kRows, kColumns, kPixelSpacing, kFrames})
@@ -252,6 +275,18 @@ Dataset read_dicom(const std::vector<fs::path>& paths, const std::string& what,
       if (image.GetColumns() != static_cast<unsigned>(nx) || image.GetRows() != static_cast<unsigned>(ny))
         throw Error(f, "Rows", "the image's size differs from its header's");
       const std::size_t bytes = image.GetBufferLength();
+      // GDCM reads a file cut short inside its pixels without a word; the element must
+      // hold every byte (uncompressed data; a compressed stream fails to decode).
+      if (!image.GetTransferSyntax().IsEncapsulated()) {
+        const gdcm::ByteValue* stored_bytes = image.GetDataElement().GetByteValue();
+        std::error_code ec;
+        const auto file_size = fs::file_size(f, ec);
+        if (stored_bytes == nullptr || stored_bytes->GetLength() < bytes || ec || file_size < bytes)
+          throw Error(f, "PixelData",
+                      "holds " + std::to_string(stored_bytes ? static_cast<std::uint64_t>(stored_bytes->GetLength()) : std::uint64_t{0}) +
+                          " bytes of pixels in a file of " + std::to_string(ec ? 0 : file_size) +
+                          ", expected " + std::to_string(bytes) + " (a truncated file?)");
+      }
       if (bytes != per_slice * scalar_type_size(*type))
         throw Error(f, "PixelData",
                     "holds " + std::to_string(bytes) + " bytes, expected " +

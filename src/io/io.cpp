@@ -7,6 +7,7 @@
 #include <cctype>
 #include <fstream>
 #include <new>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 
@@ -227,6 +228,9 @@ Dataset read(const fs::path& path, const ReadOptions& options) {
     throw e.with_file(file);
   } catch (const std::bad_alloc&) {
     throw Error(file, "", "out of memory while reading");
+  } catch (const std::length_error&) {
+    // VTK's XML parser sizes vectors from the file's compression header unchecked.
+    throw Error(file, "", "a size in the file is impossibly large (a damaged header?)");
   } catch (const std::filesystem::filesystem_error& e) {
     // File-system trouble is the input's (or the output folder's); any other exception
     // is a bug and reaches the CLI as an internal error (exit 1).

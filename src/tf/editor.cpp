@@ -133,7 +133,13 @@ std::vector<Edit> edits_from_json(const detail::Obj& history) {
 // A document problem met while replaying edit i, reported at the edit's patch.
 Document replay(const json& before, const std::string& patch, const std::string& field) {
   try {
-    return patched(before, json::parse(patch), field);
+    json edit;
+    try {
+      edit = json::parse(patch);
+    } catch (const json::exception& e) {
+      throw Error({}, field, std::string("is not valid JSON: ") + e.what());
+    }
+    return patched(before, edit, field);
   } catch (const Error& e) {
     if (e.field().rfind(field, 0) == 0) throw;  // the patch itself failed
     throw Error({}, field, "gives an invalid document: " + e.field() + ": " + e.detail());

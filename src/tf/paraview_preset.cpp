@@ -217,7 +217,7 @@ Document import_paraview_preset(const std::string& json_text, const std::string&
   json root;
   try {
     root = json::parse(json_text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for a number too large
     throw Error(file, {}, std::string("not valid JSON: ") + e.what());
   }
   // (path, preset) for every preset in the file.

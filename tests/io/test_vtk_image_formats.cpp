@@ -46,8 +46,11 @@ for name, comp in (("a.mhd", 0), ("b.mha", 1)):
   write_text(cutmha, mha.substr(0, mha.size() - 20));
   expect_error_naming([&] { read_metaimage(cutmha, {}); }, cutmha);
   const std::string junk = (dir / "j.mha").string();
-  write_text(junk, "hello\x01\x02 world");
+  write_text(junk, "hello world\n");
   expect_error_naming([&] { read_metaimage(junk, {}); }, junk, "ElementDataFile");
+  // Binary bytes in the header: MetaIO would copy them into its fixed buffers.
+  write_text(junk, "ObjectType = Image\nNDims = 3\nComp\xff\xff\xffressedData = True\nElementDataFile = LOCAL\n");
+  expect_error_naming([&] { read_metaimage(junk, {}); }, junk, "not text");
   const std::string big = (dir / "big.mhd").string();
   std::string huge = text;
   huge.replace(huge.find("DimSize = 5 4 3"), 15, "DimSize = 50000 40000 3000");

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "io/formats.hpp"
 #include "io/vtk_test_util.hpp"
@@ -183,6 +184,72 @@ TEST(VtkLegacy, RealData) {
   std::size_t negative = 0;
   for (const Tet& t : tm.mesh().tets) negative += signed_volume(tm.mesh(), t) < 0;
   EXPECT_EQ(negative, 80u);  // orientation kept as in the file
+}
+
+// Real binary unstructured grids with bytes changed at random, in the cell list and
+// anywhere: one file in five crashed VTK's reader (vtkCellArray::AppendLegacyFormat,
+// vtkUnstructuredGridReader::ReadMeshSimple) before volsig walked the cells first. Each
+// must now read, or be an Error naming the file; a crash ends this test.
+TEST(VtkLegacy, DamagedCellListsAreErrorsNotCrashes) {
+  VOLSIG_REQUIRE_SHARED_DATA();
+  TempDir dir;
+  std::mt19937 rng(20261217);
+  int errors = 0, reads = 0;
+  for (const char* name : {"cylinder_tets/CylinderLinear.vtk", "loxpost_tets/post.vtk"}) {
+    const std::string bytes = read_text(shared_data() / name);
+    const std::size_t cells = bytes.find("CELLS");
+    ASSERT_NE(cells, std::string::npos);
+    for (int trial = 0; trial < 150; ++trial) {
+      std::string damaged = bytes;
+      const std::size_t from = trial % 2 == 0 ? cells : 0;
+      const int edits = 1 + static_cast<int>(rng() % 8);
+      for (int e = 0; e < edits; ++e)
+        damaged[from + rng() % (damaged.size() - from)] = static_cast<char>(rng() & 0xff);
+      const std::string f = (dir / ("damaged_" + std::to_string(trial) + ".vtk")).string();
+      write_text(f, damaged);
+      try {
+        read_vtk_legacy(f, {});
+        ++reads;
+      } catch (const Error& e) {
+        ++errors;
+        EXPECT_NE(std::string(e.what()).find(f), std::string::npos) << e.what();
+      }
+    }
+  }
+  EXPECT_GT(errors, 100) << "most damage is caught";
+  EXPECT_GT(reads, 0) << "damage to the values alone still reads";
+}
+
+// The walk accepts what VTK 9.1 writes: the 5.1 layout (OFFSETS, CONNECTIVITY) and the
+// 4.2 one (counts and points), ASCII and BINARY, with a FIELD block and METADATA.
+TEST(VtkLegacy, EveryLayoutVtkWritesStillReads) {
+  VOLSIG_REQUIRE_PYTHON_VTK();
+  TempDir dir;
+  for (const char* version : {"51", "42"})
+    for (const char* encoding : {"ascii", "binary"}) {
+      SCOPED_TRACE(std::string(version) + " " + encoding);
+      const std::string f = (dir / (std::string("mesh_") + version + encoding + ".vtk")).string();
+      python_ok(R"PY(
+import sys, vtk
+img = vtk.vtkImageData(); img.SetDimensions(4, 3, 3)
+tets = vtk.vtkDataSetTriangleFilter(); tets.SetInputData(img); tets.Update()
+g = tets.GetOutput()
+f = vtk.vtkFloatArray(); f.SetName("f")
+for i in range(g.GetNumberOfPoints()): f.InsertNextValue(g.GetPoint(i)[0])
+g.GetPointData().AddArray(f)
+v = vtk.vtkDoubleArray(); v.SetName("v"); v.SetNumberOfComponents(3); v.SetNumberOfTuples(g.GetNumberOfPoints()); v.Fill(1.0)
+v.SetComponentName(0, "vx")  # written as METADATA
+g.GetPointData().AddArray(v)
+fd = vtk.vtkIntArray(); fd.SetName("Properties"); fd.InsertNextValue(7); g.GetFieldData().AddArray(fd)
+w = vtk.vtkUnstructuredGridWriter(); w.SetInputData(g); w.SetFileName(sys.argv[1])
+w.SetFileVersion(int(sys.argv[2]))
+(w.SetFileTypeToBinary if sys.argv[3] == "binary" else w.SetFileTypeToASCII)()
+w.Write()
+)PY", {f, version, encoding});
+      const Dataset d = read_vtk_legacy(f, {});
+      EXPECT_EQ(d.mesh().points.size(), 36u);
+      EXPECT_EQ(d.mesh().tets.size(), 12u * 5u);  // 3 × 2 × 2 voxels, 5 tets each
+    }
 }
 
 }  // namespace

@@ -271,3 +271,21 @@ def test_dicom_folder_with_a_missing_slice_or_two_series_is_refused(tmp_path, cl
         assert e.value.returncode == 2
         lines = e.value.stderr.strip().splitlines()
         assert len(lines) == 1 and str(tmp_path / folder) in lines[0] and field in lines[0], lines
+
+
+@pytest.mark.parametrize("keep, message", [(200, "crashed"), (5000, "PixelData")])
+def test_a_truncated_dicom_slice_is_one_error_line(tmp_path, cli, keep, message):
+    # Cut in its header, GDCM (built with assertions) aborts: volsig's dry run in a child
+    # turns that into an error. Cut in its pixels, GDCM reads zeros: volsig checks sizes.
+    pytest.importorskip("pydicom")
+    import subprocess
+    vti = tmp_path / "v.vti"
+    volsig.write(volsig.Dataset.from_numpy(np.zeros((3, 64, 64), dtype=np.float32)), vti)
+    write_dicom(vti, tmp_path / "s")
+    first = sorted((tmp_path / "s").iterdir())[0]
+    first.write_bytes(first.read_bytes()[:keep])
+    with pytest.raises(subprocess.CalledProcessError) as e:
+        cli("info", tmp_path / "s")
+    assert e.value.returncode == 2
+    lines = e.value.stderr.strip().splitlines()
+    assert len(lines) == 1 and message in lines[0] and first.name in lines[0], lines

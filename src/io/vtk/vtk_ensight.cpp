@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "io/formats.hpp"
+#include "io/isolated.hpp"
 #include "io/vtk/vtk_capture.hpp"
 #include "io/vtk/vtk_convert.hpp"
 #include "io/vtk/vtk_mesh_series.hpp"
@@ -24,7 +25,7 @@ namespace volsig::io::detail {
 
 namespace {
 
-// The reader crashes on a .case file that is not one rather than saying so: the FORMAT
+// A file that is not a case file gets a vague message from the reader: the FORMAT
 // section is looked for first.
 void check_case_file(const std::string& file) {
   std::ifstream in(file);
@@ -36,10 +37,10 @@ void check_case_file(const std::string& file) {
 
 }  // namespace
 
-Dataset read_ensight(const fs::path& path, const ReadOptions& options) {
-  const std::string file = path.string();
-  require_nonempty_file(file);
-  check_case_file(file);
+namespace {
+
+// Reads every time of the case into `series`, or only reads it (the dry run) when null.
+void read_case(const std::string& file, MeshSeries* series) {
   VtkCapture capture(file, "");
   auto reader = vtkSmartPointer<vtkGenericEnSightReader>::New();
   capture.watch(reader);
@@ -56,8 +57,6 @@ Dataset read_ensight(const fs::path& path, const ReadOptions& options) {
   }
   const bool timed = !times.empty();
   if (!timed) times.push_back(0.0);
-
-  MeshSeries series(file, options);
   for (const double t : times) {
     if (timed) reader->SetTimeValue(t);
     reader->Update();
@@ -67,8 +66,20 @@ Dataset read_ensight(const fs::path& path, const ReadOptions& options) {
     if (mesh == nullptr)
       throw Error(file, "parts",
                   "no part holds volume cells" + (skipped.empty() ? "" : " (surface parts: " + skipped + ")"));
-    series.add(mesh, t);
+    if (series != nullptr) series->add(mesh, t);
   }
+}
+
+}  // namespace
+
+Dataset read_ensight(const fs::path& path, const ReadOptions& options) {
+  const std::string file = path.string();
+  require_nonempty_file(file);
+  check_case_file(file);
+  // vtkGenericEnSightReader crashes on some damaged case files: read once in a child first.
+  dry_run_isolated(file, "", [&](const Progress&) { read_case(file, nullptr); });
+  MeshSeries series(file, options);
+  read_case(file, &series);
   return series.finish();
 }
 

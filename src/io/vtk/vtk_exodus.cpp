@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "io/formats.hpp"
+#include "io/isolated.hpp"
 #include "io/stderr_capture.hpp"
 #include "io/vtk/vtk_capture.hpp"
 #include "io/vtk/vtk_convert.hpp"
@@ -36,10 +37,10 @@ void check_magic(const std::string& file) {
 
 }  // namespace
 
-Dataset read_exodus(const fs::path& path, const ReadOptions& options) {
-  const std::string file = path.string();
-  require_nonempty_file(file);
-  check_magic(file);
+namespace {
+
+// Reads every time step into `series`, or only reads them (the dry run) when null.
+void read_steps(const std::string& file, MeshSeries* series) {
   VtkCapture capture(file, "");
   auto reader = vtkSmartPointer<vtkExodusIIReader>::New();
   capture.watch(reader);
@@ -66,7 +67,6 @@ Dataset read_exodus(const fs::path& path, const ReadOptions& options) {
     times.assign(t, t + n);
   }
 
-  MeshSeries series(file, options);
   for (int s = 0; s < std::max(steps, 1); ++s) {
     reader->SetTimeStep(s);
     {
@@ -79,8 +79,21 @@ Dataset read_exodus(const fs::path& path, const ReadOptions& options) {
     vtkSmartPointer<vtkUnstructuredGrid> mesh = volume_parts(reader->GetOutput(), skipped);
     if (mesh == nullptr)
       throw Error(file, "blocks", "no element block holds volume elements");
-    series.add(mesh, static_cast<std::size_t>(s) < times.size() ? times[static_cast<std::size_t>(s)] : 0.0);
+    if (series != nullptr)
+      series->add(mesh, static_cast<std::size_t>(s) < times.size() ? times[static_cast<std::size_t>(s)] : 0.0);
   }
+}
+
+}  // namespace
+
+Dataset read_exodus(const fs::path& path, const ReadOptions& options) {
+  const std::string file = path.string();
+  require_nonempty_file(file);
+  check_magic(file);
+  // The Exodus library crashes on some damaged files: read once in a child first.
+  dry_run_isolated(file, "", [&](const Progress&) { read_steps(file, nullptr); });
+  MeshSeries series(file, options);
+  read_steps(file, &series);
   return series.finish();
 }
 

@@ -106,11 +106,25 @@ MetaHeader read_meta_header(const std::string& file, std::uintmax_t size) {
   MetaHeader h;
   bool data_file = false;
   while (std::getline(lines, line)) {
+    // MetaIO copies header values into fixed buffers: a header line with binary bytes in
+    // it (a damaged file) overflows them. A header is text.
+    if (!std::all_of(line.begin(), line.end(), [](unsigned char c) {
+          return (c >= 0x20 && c < 0x7f) || c == '\t' || c == '\r';
+        }))
+      throw Error(file, "header", "a header line holds bytes that are not text (a damaged file)");
     const auto eq = line.find('=');
     if (eq == std::string::npos) continue;
     std::string key = line.substr(0, eq);
     key.erase(key.find_last_not_of(" \t") + 1);
     key.erase(0, key.find_first_not_of(" \t"));
+    // MetaIO copies each key into a fixed buffer: a long or binary one (a damaged header)
+    // corrupts its heap. Keys are names.
+    if (key.empty() || key.size() > 64 ||
+        !std::all_of(key.begin(), key.end(),
+                     [](unsigned char c) { return std::isalnum(c) || c == '_'; }))
+      throw Error(file, "header",
+                  "line \"" + line.substr(0, 40) + "\" is not a MetaImage \"Key = Value\" line");
+    if (line.size() > 4000) throw Error(file, key, "a header line longer than 4000 bytes");
     std::istringstream values(line.substr(eq + 1));
     std::string word;
     if (key == "ElementType") {
@@ -132,6 +146,8 @@ MetaHeader read_meta_header(const std::string& file, std::uintmax_t size) {
       std::getline(values >> std::ws, h.data_file);
       while (!h.data_file.empty() && std::isspace(static_cast<unsigned char>(h.data_file.back())))
         h.data_file.pop_back();
+      if (h.data_file.size() > 255)
+        throw Error(file, "ElementDataFile", "a file name longer than 255 characters");
       h.data_offset = static_cast<std::uint64_t>(lines.tellg());
       data_file = true;
       break;

@@ -3,7 +3,8 @@
 // STRUCTURED_GRID (curvilinear → tets), ASCII and BINARY. VTK's legacy parser trusts the
 // sizes in the header and allocates them before looking at the data, so the header is
 // checked here first: the sizes against ReadOptions::max_samples and, for binary files,
-// against what the file can hold at all.
+// against what the file can hold at all. An unstructured grid's cell list is walked in
+// full before VTK sees it (vtk_legacy_check.cpp): a damaged one crashes VTK's reader.
 #include <vtkDataReader.h>
 #include <vtkSmartPointer.h>
 #include <vtkStructuredGrid.h>
@@ -22,6 +23,7 @@
 #include "io/formats.hpp"
 #include "io/vtk/vtk_capture.hpp"
 #include "io/vtk/vtk_convert.hpp"
+#include "io/vtk/vtk_legacy_check.hpp"
 #include "volsig/error.hpp"
 
 namespace volsig::io::detail {
@@ -45,7 +47,7 @@ enum class LegacyKind { structured_points, structured_grid, unstructured_grid };
 
 // Reads the text header: the four fixed lines and the geometry keywords that follow them
 // before any binary block. Returns the dataset kind.
-LegacyKind check_header(const fs::path& path, const ReadOptions& options) {
+LegacyKind check_header(const fs::path& path, const ReadOptions& options, bool& binary_out) {
   const std::string file = path.string();
   std::error_code ec;
   const auto size = fs::file_size(path, ec);
@@ -76,6 +78,7 @@ LegacyKind check_header(const fs::path& path, const ReadOptions& options) {
   if (encoding != "ASCII" && encoding != "BINARY")
     throw Error(file, "header", "expected ASCII or BINARY on line 3, got \"" + line + "\"");
   const bool binary = encoding == "BINARY";
+  binary_out = binary;
   std::string key, type;
   if (!next_word_line(line)) throw Error(file, "DATASET", "truncated header");
   std::istringstream(line) >> key >> type;
@@ -146,7 +149,9 @@ vtkSmartPointer<Reader> run_reader(const fs::path& path, VtkCapture& capture) {
 
 Dataset read_vtk_legacy(const fs::path& path, const ReadOptions& options) {
   const std::string file = path.string();
-  const LegacyKind kind = check_header(path, options);
+  bool binary = false;
+  const LegacyKind kind = check_header(path, options, binary);
+  if (kind == LegacyKind::unstructured_grid) check_legacy_cells(path, file, binary);
   VtkCapture capture(file, "");
   switch (kind) {
     case LegacyKind::structured_points: {

@@ -1,0 +1,100 @@
+// SPDX-License-Identifier: MIT
+// See isolated.hpp. The child only runs the third-party reader (no TBB, no volsig
+// threads): after fork() it holds one thread, and glibc's allocator is fork-safe.
+#include "io/isolated.hpp"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <filesystem>
+#include <cstdio>
+#include <cstring>
+
+#include "volsig/error.hpp"
+
+// Sanitizer builds (the fuzz targets) report a child's crash as their own and write it
+// down as a finding; the child must die quietly instead. Null outside them.
+extern "C" void __sanitizer_set_death_callback(void (*callback)(void)) __attribute__((weak));
+
+namespace volsig::io::detail {
+
+void dry_run_isolated(const std::string& file, const std::string& field,
+                      const std::function<void(const Progress&)>& dry_run,
+                      const std::function<std::string(int)>& name_of_input) {
+  int fds[2];
+  if (::pipe(fds) != 0) return;  // no isolation possible: the real read goes ahead
+  std::fflush(stderr);
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    ::close(fds[0]);
+    ::close(fds[1]);
+    return;
+  }
+  if (pid == 0) {
+    ::close(fds[0]);
+    // The parent's crash handlers (libFuzzer's, a sanitizer's) are not the child's.
+    for (const int sig : {SIGSEGV, SIGBUS, SIGABRT, SIGFPE, SIGILL, SIGTRAP})
+      ::signal(sig, SIG_DFL);
+    if (__sanitizer_set_death_callback != nullptr) __sanitizer_set_death_callback(nullptr);
+    const int null = ::open("/dev/null", O_WRONLY);
+    if (null >= 0) ::dup2(null, 2);
+    const Progress progress = [fd = fds[1]](int i) {
+      [[maybe_unused]] const ssize_t n = ::write(fd, &i, sizeof i);
+    };
+    try {
+      dry_run(progress);
+    } catch (...) {
+    }
+    ::_exit(0);
+  }
+  ::close(fds[1]);
+  // A reader that loops forever on a damaged file would hang the real read too. The dry
+  // run gets 20 s plus 1 s per 20 MB of input; then it is stopped and the file refused.
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(file, ec);
+  const auto limit = std::chrono::steady_clock::now() +
+                     std::chrono::seconds(20 + (ec ? 0 : static_cast<long long>(size / 20'000'000)));
+  int last = -1, value = 0;
+  bool timed_out = false;
+  while (true) {
+    pollfd p{fds[0], POLLIN, 0};
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(limit - std::chrono::steady_clock::now()).count();
+    if (left <= 0) {
+      timed_out = true;
+      break;
+    }
+    const int ready = ::poll(&p, 1, static_cast<int>(std::min<long long>(left, 1000)));
+    if (ready < 0 && errno == EINTR) continue;
+    if (ready <= 0) continue;
+    const ssize_t n = ::read(fds[0], &value, sizeof value);
+    if (n == static_cast<ssize_t>(sizeof value)) {
+      last = value;
+      continue;
+    }
+    if (n < 0 && errno == EINTR) continue;
+    break;  // the child closed its end: it has finished
+  }
+  ::close(fds[0]);
+  if (timed_out) ::kill(pid, SIGKILL);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (timed_out) {
+    const std::string where = last >= 0 && name_of_input ? name_of_input(last) : file;
+    throw Error(where, field, "the reader did not finish on this file (it loops on damaged data)");
+  }
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return;
+  const std::string where = last >= 0 && name_of_input ? name_of_input(last) : file;
+  const std::string how = WIFSIGNALED(status) ? std::string(strsignal(WTERMSIG(status)))
+                                              : "exit " + std::to_string(WEXITSTATUS(status));
+  throw Error(where, field,
+              "the reader crashed on this file (" + how + "): it is damaged or truncated");
+}
+
+}  // namespace volsig::io::detail

@@ -1,0 +1,24 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// Internal: runs a library's reader once in a child process first, where its crash
+// cannot take volsig down (docs/FORMATS.md, "Readers that crash"). Debian builds GDCM
+// with its assertions on, so a truncated DICOM file aborts the process inside GDCM;
+// VTK's EnSight and MetaImage readers crash on some damaged files. A dry run in a fork
+// tells whether the real read is safe: it costs the read once more.
+#include <functional>
+#include <string>
+
+namespace volsig::io::detail {
+
+// Forks; the child runs `dry_run` with stderr silenced and exits. `progress(i)` may be
+// called by the dry run to say which input it is on (sent to the parent over a pipe),
+// so that the Error names the file that crashed it. Throws Error(file, field, ...) when
+// the child died of a signal, or did not finish within 20 s plus 1 s per 20 MB of
+// `file` (it is killed); returns normally when it exited.
+// Exceptions inside the child are its own business (the real read reports them).
+using Progress = std::function<void(int)>;
+void dry_run_isolated(const std::string& file, const std::string& field,
+                      const std::function<void(const Progress&)>& dry_run,
+                      const std::function<std::string(int)>& name_of_input = {});
+
+}  // namespace volsig::io::detail

@@ -1,0 +1,384 @@
+// SPDX-License-Identifier: MIT
+// The legacy UNSTRUCTURED_GRID walk of vtk_legacy_check.hpp. It follows vtkDataReader's
+// own reading order: a keyword line, then its data, in BINARY directly after the line's
+// newline (big-endian), in ASCII as whitespace-separated tokens. Blocks it only needs to
+// pass (FIELD arrays, POINTS) are skipped by their byte size in binary files; the cell
+// list and the cell types are read and checked value by value.
+#include "io/vtk/vtk_legacy_check.hpp"
+
+#include <vtkCellType.h>
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <charconv>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+#include "volsig/error.hpp"
+
+namespace volsig::io::detail {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return s;
+}
+
+// The types VTK's legacy reader knows; any other makes it misread what follows.
+bool known_type(const std::string& t) {
+  static const char* kTypes[] = {"bit", "char", "unsigned_char", "signed_char", "short", "unsigned_short",
+                                 "int", "unsigned_int", "long", "unsigned_long", "float", "double",
+                                 "vtkidtype", "vtktypeint64", "vtktypeuint64", "string", "utf8_string",
+                                 "variant"};
+  const std::string l = lower(t);
+  return std::any_of(std::begin(kTypes), std::end(kTypes), [&](const char* k) { return l == k; });
+}
+
+// Bytes per value of a legacy array type in BINARY files; 0 for the variable-size ones
+// (bits, strings, variants), which end the walk. vtkIdType is written as 32-bit ints.
+std::uint64_t binary_size(std::string type) {
+  type = lower(type);
+  if (type == "char" || type == "unsigned_char" || type == "signed_char") return 1;
+  if (type == "short" || type == "unsigned_short") return 2;
+  if (type == "int" || type == "unsigned_int" || type == "float" || type == "vtkidtype" ||
+      type == "vtktypeint32" || type == "vtktypeuint32")
+    return 4;
+  if (type == "long" || type == "unsigned_long" || type == "double" || type == "vtktypeint64" ||
+      type == "vtktypeuint64")
+    return 8;
+  return 0;
+}
+
+// Whitespace-separated tokens of an ASCII block, read through a buffer of its own (a
+// stream's operator>> costs a string per token); the stream is left right after the
+// last token taken, where VTK's reader will be.
+class Tokens {
+ public:
+  explicit Tokens(std::ifstream& in) : in_(in), base_(in.tellg()) {}
+  ~Tokens() {
+    in_.clear();
+    in_.seekg(base_ + static_cast<std::streamoff>(consumed_));
+  }
+  Tokens(const Tokens&) = delete;
+  Tokens& operator=(const Tokens&) = delete;
+
+  bool next(std::string_view& out) {
+    spill_.clear();
+    while (true) {  // skip whitespace
+      if (pos_ == len_ && !refill()) return false;
+      if (!std::isspace(static_cast<unsigned char>(buf_[pos_]))) break;
+      ++pos_;
+      ++consumed_;
+    }
+    const std::size_t start = pos_;
+    while (pos_ < len_ && !std::isspace(static_cast<unsigned char>(buf_[pos_]))) ++pos_;
+    if (pos_ < len_ || in_.eof()) {
+      consumed_ += pos_ - start;
+      out = std::string_view(buf_.data() + start, pos_ - start);
+      return true;
+    }
+    // The token runs past the buffer: gather it.
+    spill_.assign(buf_.data() + start, pos_ - start);
+    consumed_ += pos_ - start;
+    while (refill()) {
+      std::size_t e = 0;
+      while (e < len_ && !std::isspace(static_cast<unsigned char>(buf_[e]))) ++e;
+      spill_.append(buf_.data(), e);
+      consumed_ += e;
+      pos_ = e;
+      if (e < len_ || spill_.size() > 4096) break;
+    }
+    out = spill_;
+    return true;
+  }
+
+ private:
+  bool refill() {
+    if (!in_) return false;
+    in_.read(buf_.data(), static_cast<std::streamsize>(buf_.size()));
+    len_ = static_cast<std::size_t>(in_.gcount());
+    pos_ = 0;
+    return len_ > 0;
+  }
+  std::ifstream& in_;
+  std::streamoff base_;
+  std::array<char, 1 << 16> buf_{};
+  std::size_t pos_ = 0, len_ = 0, consumed_ = 0;
+  std::string spill_;
+};
+
+class Walk {
+ public:
+  Walk(const fs::path& path, std::string file, bool binary)
+      : in_(path, std::ios::binary), file_(std::move(file)), binary_(binary) {
+    std::error_code ec;
+    size_ = fs::file_size(path, ec);
+    if (!in_ || ec) throw Error(file_, "", "cannot open");
+  }
+
+  // The next line, without its newline; false at the end of the file.
+  bool raw_line(std::string& out) {
+    out.clear();
+    char c;
+    bool any = false;
+    while (in_.get(c)) {
+      any = true;
+      if (c == '\n') return true;
+      if (out.size() > 4096) throw Error(file_, "header", "a keyword line longer than 4096 bytes");
+      out += c;
+    }
+    in_.clear(std::ios::eofbit);
+    return any;
+  }
+  static bool blank(const std::string& l) { return l.find_first_not_of(" \t\r") == std::string::npos; }
+  // The next non-blank line.
+  bool line(std::string& out) {
+    while (raw_line(out))
+      if (!blank(out)) return true;
+    return false;
+  }
+
+  std::uint64_t left() {
+    const auto pos = in_.tellg();
+    return pos < 0 ? 0 : size_ - static_cast<std::uint64_t>(pos);
+  }
+
+  // Passes `count` values of `type`: by size in binary, token by token in ASCII.
+  // False when the type has no fixed size (the walk cannot go on).
+  bool skip(std::uint64_t count, const std::string& type, const std::string& field) {
+    if (!known_type(type)) throw Error(file_, field, "the unknown data type \"" + type.substr(0, 40) + "\"");
+    if (binary_) {
+      const std::uint64_t each = binary_size(type);
+      if (each == 0) return false;
+      if (count > left() / each)
+        throw Error(file_, field,
+                    std::to_string(count) + " values of " + type + " do not fit in the " +
+                        std::to_string(left()) + " bytes left");
+      in_.seekg(static_cast<std::streamoff>(count * each), std::ios::cur);
+      return true;
+    }
+    if (type == "string" || type == "utf8_string" || type == "variant") return false;
+    Tokens tokens(in_);
+    std::string_view t;
+    for (std::uint64_t i = 0; i < count; ++i)
+      if (!tokens.next(t)) throw Error(file_, field, "the file ends after " + std::to_string(i) + " of " + std::to_string(count) + " values");
+    return true;
+  }
+
+  // Reads `count` integers of `type` into `sink(value)`, in chunks.
+  template <typename Sink>
+  void integers(std::uint64_t count, const std::string& type, const std::string& field, Sink&& sink) {
+    if (!binary_) {
+      Tokens tokens(in_);
+      std::string_view t;
+      for (std::uint64_t i = 0; i < count; ++i) {
+        if (!tokens.next(t))
+          throw Error(file_, field, "the file ends after " + std::to_string(i) + " of " + std::to_string(count) + " values");
+        std::int64_t v = 0;
+        const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+        if (ec != std::errc() || end != t.data() + t.size())
+          throw Error(file_, field, "\"" + std::string(t.substr(0, 40)) + "\" is not an integer");
+        sink(v);
+      }
+      return;
+    }
+    const std::uint64_t each = binary_size(type);
+    if (each != 4 && each != 8) throw Error(file_, field, "integers of type " + type + " are not supported");
+    if (count > left() / each)
+      throw Error(file_, field,
+                  std::to_string(count) + " values do not fit in the " + std::to_string(left()) +
+                      " bytes left");
+    std::vector<unsigned char> buffer(std::size_t{1} << 18);
+    std::uint64_t done = 0;
+    while (done < count) {
+      const std::uint64_t n = std::min<std::uint64_t>(count - done, buffer.size() / each);
+      in_.read(reinterpret_cast<char*>(buffer.data()), static_cast<std::streamsize>(n * each));
+      if (static_cast<std::uint64_t>(in_.gcount()) != n * each)
+        throw Error(file_, field, "the file ends inside the block");
+      // Big-endian on disk.
+      if (each == 4) {
+        for (std::uint64_t i = 0; i < n; ++i) {
+          std::uint32_t u;
+          std::memcpy(&u, buffer.data() + i * 4, 4);
+          sink(static_cast<std::int64_t>(static_cast<std::int32_t>(__builtin_bswap32(u))));
+        }
+      } else {
+        for (std::uint64_t i = 0; i < n; ++i) {
+          std::uint64_t u;
+          std::memcpy(&u, buffer.data() + i * 8, 8);
+          sink(static_cast<std::int64_t>(__builtin_bswap64(u)));
+        }
+      }
+      done += n;
+    }
+  }
+
+  const std::string& file() const { return file_; }
+
+ private:
+  std::ifstream in_;
+  std::string file_;
+  bool binary_;
+  std::uint64_t size_ = 0;
+};
+
+std::string upper(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::toupper(c)); });
+  return s;
+}
+
+}  // namespace
+
+LegacyCellSummary check_legacy_cells(const fs::path& path, const std::string& file, bool binary) {
+  Walk w(path, file, binary);
+  LegacyCellSummary out;
+  std::string line;
+  if (!w.line(line)) return out;
+  // "# vtk DataFile Version 5.1" writes its cells as OFFSETS and CONNECTIVITY arrays.
+  const bool offsets_layout = line.find("Version 5") != std::string::npos;
+  for (int i = 0; i < 3; ++i)  // title, encoding, DATASET
+    if (!w.line(line)) return out;
+  std::uint64_t cells = 0;
+  bool have_points = false, have_cells = false;
+  std::string key;
+  std::istringstream rest;
+  // The next keyword line. After a data block VTK (≥ 8) may write a METADATA section,
+  // which runs to the next blank line; it is passed over like VTK does.
+  auto next_keyword = [&]() {
+    while (w.line(line)) {
+      rest = std::istringstream(line);
+      rest >> key;
+      key = upper(key);
+      if (key != "METADATA") return true;
+      std::string l;
+      while (w.raw_line(l) && !Walk::blank(l)) {
+      }
+    }
+    return false;
+  };
+  while (next_keyword()) {
+    if (key == "FIELD") {
+      std::string name;
+      std::int64_t arrays = -1;
+      if (!(rest >> name >> arrays) || arrays < 0)
+        throw Error(file, "FIELD", "expected a name and an array count");
+      for (std::int64_t a = 0; a < arrays; ++a) {
+        if (!w.line(line)) throw Error(file, "FIELD", "the file ends before array " + std::to_string(a));
+        std::istringstream al(line);
+        std::string aname, type;
+        std::int64_t comps = -1, tuples = -1;
+        al >> aname;
+        if (aname == "NULL_ARRAY") continue;
+        if (!(al >> comps >> tuples >> type) || comps < 0 || tuples < 0)
+          throw Error(file, "FIELD",
+                      "array \"" + aname.substr(0, 40) + "\": expected components, tuples and a type");
+        if (comps > 0 &&
+            static_cast<std::uint64_t>(tuples) > (std::uint64_t{1} << 56) / static_cast<std::uint64_t>(comps))
+          throw Error(file, "FIELD", "array \"" + aname.substr(0, 40) + "\" claims an absurd size");
+        if (!w.skip(static_cast<std::uint64_t>(comps) * static_cast<std::uint64_t>(tuples), type, "FIELD"))
+          return out;
+      }
+    } else if (key == "POINTS") {
+      std::int64_t n = -1;
+      std::string type;
+      if (!(rest >> n >> type) || n < 0) throw Error(file, "POINTS", "expected a count and a type");
+      if (static_cast<std::uint64_t>(n) > (std::uint64_t{1} << 56)) throw Error(file, "POINTS", "an absurd count");
+      if (!w.skip(3 * static_cast<std::uint64_t>(n), type, "POINTS")) return out;
+      out.points = static_cast<std::uint64_t>(n);
+      have_points = true;
+    } else if (key == "CELLS") {
+      std::int64_t a = -1, b = -1;
+      if (!(rest >> a >> b) || a < 0 || b < 0) throw Error(file, "CELLS", "expected two counts");
+      if (!have_points) throw Error(file, "CELLS", "the cells come before the POINTS");
+      const auto np = static_cast<std::int64_t>(out.points);
+      auto point_in_range = [&](std::int64_t v, std::uint64_t cell) {
+        if (v < 0 || v >= np)
+          throw Error(file, "CELLS",
+                      "cell " + std::to_string(cell) + " uses point " + std::to_string(v) +
+                          ", but there are " + std::to_string(np) + " points");
+      };
+      if (offsets_layout) {
+        // a offsets (a − 1 cells), then b connectivity entries.
+        std::string sub, type;
+        if (!w.line(line) || !(std::istringstream(line) >> sub >> type) || upper(sub) != "OFFSETS")
+          throw Error(file, "CELLS", "expected an OFFSETS line after CELLS (a version 5 file)");
+        std::int64_t previous = -1;
+        std::uint64_t i = 0;
+        w.integers(static_cast<std::uint64_t>(a), type, "OFFSETS", [&](std::int64_t v) {
+          if ((i == 0 && v != 0) || v < previous || v > b)
+            throw Error(file, "OFFSETS",
+                        "offset " + std::to_string(i) + " is " + std::to_string(v) +
+                            ": offsets must start at 0, not decrease and not pass " + std::to_string(b));
+          previous = v;
+          ++i;
+        });
+        if (a > 0 && previous != b)
+          throw Error(file, "OFFSETS", "the last offset is " + std::to_string(previous) + ", expected " + std::to_string(b));
+        if (!w.line(line) || !(std::istringstream(line) >> sub >> type) || upper(sub) != "CONNECTIVITY")
+          throw Error(file, "CELLS", "expected a CONNECTIVITY line after the offsets");
+        w.integers(static_cast<std::uint64_t>(b), type, "CONNECTIVITY",
+                   [&](std::int64_t v) { point_in_range(v, 0); });
+        cells = a > 0 ? static_cast<std::uint64_t>(a - 1) : 0;
+      } else {
+        // b integers: each cell's point count, then its points.
+        std::int64_t left_in_cell = 0;
+        std::uint64_t counted = 0, index = 0;
+        w.integers(static_cast<std::uint64_t>(b), "int", "CELLS", [&](std::int64_t v) {
+          ++index;
+          if (left_in_cell > 0) {
+            point_in_range(v, counted - 1);
+            --left_in_cell;
+            return;
+          }
+          const std::uint64_t remaining = static_cast<std::uint64_t>(b) - index;
+          if (v < 0 || static_cast<std::uint64_t>(v) > remaining)
+            throw Error(file, "CELLS",
+                        "cell " + std::to_string(counted) + " lists " + std::to_string(v) +
+                            " points, but " + std::to_string(remaining) + " values are left in the block");
+          if (++counted > static_cast<std::uint64_t>(a))
+            throw Error(file, "CELLS", "more cells than the " + std::to_string(a) + " the header states");
+          left_in_cell = v;
+        });
+        if (counted != static_cast<std::uint64_t>(a))
+          throw Error(file, "CELLS",
+                      "the block holds " + std::to_string(counted) + " cells, the header states " +
+                          std::to_string(a));
+        cells = counted;
+      }
+      have_cells = true;
+    } else if (key == "CELL_TYPES") {
+      std::int64_t n = -1;
+      if (!(rest >> n) || n < 0) throw Error(file, "CELL_TYPES", "expected a count");
+      if (!have_cells || static_cast<std::uint64_t>(n) != cells)
+        throw Error(file, "CELL_TYPES", std::to_string(n) + " types for " + std::to_string(cells) + " cells");
+      std::uint64_t i = 0;
+      w.integers(static_cast<std::uint64_t>(n), "int", "CELL_TYPES", [&](std::int64_t t) {
+        if (t < 0 || t >= VTK_NUMBER_OF_CELL_TYPES)
+          throw Error(file, "CELL_TYPES", "cell " + std::to_string(i) + " has the unknown type " + std::to_string(t));
+        ++i;
+      });
+      out.cells = cells;
+      out.checked = true;
+      // Only attributes may follow; VTK's reader returns early from anything else
+      // without freeing the cells it read.
+      if (next_keyword() && key != "POINT_DATA" && key != "CELL_DATA")
+        throw Error(file, "CELL_TYPES",
+                    "\"" + key.substr(0, 40) + "\" after the cell types, where POINT_DATA or CELL_DATA belongs");
+      return out;  // the attributes are VTK's to check
+    } else if (key == "POINT_DATA" || key == "CELL_DATA") {
+      return out;  // attributes before any cells: VTK reads no cells after them
+    } else {
+      // VTK's reader stops at a keyword it does not know, but not always cleanly.
+      throw Error(file, "DATASET", "the unknown keyword \"" + key.substr(0, 40) + "\" in an unstructured grid");
+    }
+  }
+  return out;
+}
+
+}  // namespace volsig::io::detail
