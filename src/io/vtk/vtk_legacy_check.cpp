@@ -252,7 +252,8 @@ LegacyCellSummary check_legacy_cells(const fs::path& path, const std::string& fi
   // which runs to the next blank line; it is passed over like VTK does.
   auto next_keyword = [&]() {
     while (w.line(line)) {
-      rest = std::istringstream(line);
+      rest.clear();  // reused: a move-assigned stream trips a GCC 12 -Wstringop-overflow false positive
+      rest.str(line);
       rest >> key;
       key = upper(key);
       if (key != "METADATA") return true;
