@@ -5,6 +5,8 @@
 #include <vtkAppendFilter.h>
 #include <vtkCellData.h>
 #include <vtkCellType.h>
+#include <vtkCellTypes.h>
+#include <vtkGenericCell.h>
 #include <vtkCompositeDataIterator.h>
 #include <vtkCompositeDataSet.h>
 #include <vtkDataArray.h>
@@ -65,9 +67,16 @@ Dataset MeshSeries::finish() {
 }
 
 namespace {
+// Whether any of the part's cell types is three-dimensional (asked of VTK's own cell for
+// each distinct type: cell type ids are not ordered by dimension).
 bool has_volume_cells(vtkDataSet* d) {
-  for (vtkIdType c = 0; c < d->GetNumberOfCells(); ++c)
-    if (d->GetCellType(c) >= VTK_TETRA) return true;  // 3D linear and higher cell ids
+  auto types = vtkSmartPointer<vtkCellTypes>::New();
+  d->GetCellTypes(types);
+  auto cell = vtkSmartPointer<vtkGenericCell>::New();
+  for (vtkIdType i = 0; i < types->GetNumberOfTypes(); ++i) {
+    cell->SetCellType(types->GetCellType(i));
+    if (cell->GetCellDimension() == 3) return true;
+  }
   return false;
 }
 }  // namespace
