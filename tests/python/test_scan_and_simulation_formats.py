@@ -289,3 +289,36 @@ def test_a_truncated_dicom_slice_is_one_error_line(tmp_path, cli, keep, message)
     assert e.value.returncode == 2
     lines = e.value.stderr.strip().splitlines()
     assert len(lines) == 1 and message in lines[0] and first.name in lines[0], lines
+
+
+QUADRATIC_SURFACE_BLOCK = """
+import sys, vtk
+img = vtk.vtkImageData(); img.SetDimensions(3, 3, 3); img.SetSpacing(0.5, 0.5, 0.5)
+tets = vtk.vtkDataSetTriangleFilter(); tets.SetInputData(img); tets.Update()
+ug = vtk.vtkUnstructuredGrid(); ug.DeepCopy(tets.GetOutput())
+pts = ug.GetPoints(); base = pts.GetNumberOfPoints()
+for p in [(0, 0, 0), (1, 0, 0), (0, 1, 0), (0.5, 0, 0), (0.5, 0.5, 0), (0, 0.5, 0)]:
+    pts.InsertNextPoint(p)
+ids = vtk.vtkIdList()
+for i in range(6):
+    ids.InsertNextId(base + i)
+ug.InsertNextCell(vtk.VTK_QUADRATIC_TRIANGLE, ids)
+f = vtk.vtkDoubleArray(); f.SetName("f")
+for i in range(ug.GetNumberOfPoints()):
+    f.InsertNextValue(ug.GetPoint(i)[0])
+ug.GetPointData().AddArray(f)
+w = vtk.vtkExodusIIWriter(); w.SetInputData(ug); w.SetFileName(sys.argv[1]); w.Write()
+"""
+
+
+def test_a_quadratic_surface_block_is_left_out_of_the_volume(tmp_path):
+    # Cell type ids do not follow dimension: a quadratic triangle (22) is 2D, and a block of
+    # them (a boundary patch) must be left out, not refused as an unsupported volume cell.
+    import subprocess
+    import sys
+    path = tmp_path / "with_surface.exo"
+    subprocess.run([sys.executable, "-c", QUADRATIC_SURFACE_BLOCK, str(path)], check=True, capture_output=True)
+    data = volsig.read(path, array="f")
+    assert len(np.asarray(data.tets)) == 8 * 5  # the 8 voxels' tets only
+    p = np.asarray(data.points)
+    np.testing.assert_allclose(np.asarray(data.values(0)), p[:, 0], rtol=1e-6)
