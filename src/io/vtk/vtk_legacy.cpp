@@ -30,19 +30,6 @@ namespace volsig::io::detail {
 
 namespace {
 
-std::uint64_t legacy_type_size(std::string type) {
-  std::transform(type.begin(), type.end(), type.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  if (type == "bit") return 0;
-  if (type == "char" || type == "unsigned_char") return 1;
-  if (type == "short" || type == "unsigned_short") return 2;
-  if (type == "int" || type == "unsigned_int" || type == "float") return 4;
-  if (type == "long" || type == "unsigned_long" || type == "double" || type == "vtktypeint64" ||
-      type == "vtktypeuint64" || type == "vtkidtype")
-    return 8;
-  return 0;
-}
-
 enum class LegacyKind { structured_points, structured_grid, unstructured_grid };
 
 // Reads the text header: the four fixed lines and the geometry keywords that follow them
@@ -116,7 +103,7 @@ LegacyKind check_header(const fs::path& path, const ReadOptions& options, bool& 
         throw Error(file, "POINTS", "expected a count and a type, got \"" + line + "\"");
       check_sample_count(static_cast<std::uint64_t>(n), options.max_samples, file, "POINTS");
       const std::uint64_t bytes = binary ? static_cast<std::uint64_t>(n) * 3 *
-                                               std::max<std::uint64_t>(legacy_type_size(ptype), 1)
+                                               std::max<std::uint64_t>(legacy_binary_size(ptype), 1)
                                          : static_cast<std::uint64_t>(n) * 6;
       if (bytes > size)
         throw Error(file, "POINTS",

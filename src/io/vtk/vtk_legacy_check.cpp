@@ -40,9 +40,9 @@ bool known_type(const std::string& t) {
   return std::any_of(std::begin(kTypes), std::end(kTypes), [&](const char* k) { return l == k; });
 }
 
-// Bytes per value of a legacy array type in BINARY files; 0 for the variable-size ones
-// (bits, strings, variants), which end the walk. vtkIdType is written as 32-bit ints.
-std::uint64_t binary_size(std::string type) {
+}  // namespace
+
+std::uint64_t legacy_binary_size(std::string type) {
   type = lower(type);
   if (type == "char" || type == "unsigned_char" || type == "signed_char") return 1;
   if (type == "short" || type == "unsigned_short") return 2;
@@ -54,6 +54,8 @@ std::uint64_t binary_size(std::string type) {
     return 8;
   return 0;
 }
+
+namespace {
 
 // Whitespace-separated tokens of an ASCII block, read through a buffer of its own (a
 // stream's operator>> costs a string per token); the stream is left right after the
@@ -154,7 +156,7 @@ class Walk {
   bool skip(std::uint64_t count, const std::string& type, const std::string& field) {
     if (!known_type(type)) throw Error(file_, field, "the unknown data type \"" + type.substr(0, 40) + "\"");
     if (binary_) {
-      const std::uint64_t each = binary_size(type);
+      const std::uint64_t each = legacy_binary_size(type);
       if (each == 0) return false;
       if (count > left() / each)
         throw Error(file_, field,
@@ -188,7 +190,7 @@ class Walk {
       }
       return;
     }
-    const std::uint64_t each = binary_size(type);
+    const std::uint64_t each = legacy_binary_size(type);
     if (each != 4 && each != 8) throw Error(file_, field, "integers of type " + type + " are not supported");
     if (count > left() / each)
       throw Error(file_, field,

@@ -13,6 +13,10 @@
 
 namespace volsig::io::detail {
 
+// Bytes per value of a legacy array type in BINARY files; 0 for the variable-size ones
+// (bits, strings, variants) and unknown names. vtkIdType is written as 32-bit ints.
+std::uint64_t legacy_binary_size(std::string type);
+
 struct LegacyCellSummary {
   bool checked = false;  // false: the walk stopped at a section it does not know
   std::uint64_t points = 0, cells = 0;

@@ -10,7 +10,6 @@
 #include <vtkDataArray.h>
 #include <vtkImageData.h>
 #include <vtkMatrix4x4.h>
-#include <vtkNIFTIImageHeader.h>
 #include <vtkNIFTIImageReader.h>
 #include <vtkPointData.h>
 #include <vtkSmartPointer.h>
