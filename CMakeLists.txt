@@ -9,6 +9,7 @@ option(VOLSIG_BUILD_BENCH "Build the benchmarks" ON)
 option(VOLSIG_BUILD_PYTHON "Build the Python module (python/)" ON)
 # libFuzzer builds of the fuzz targets (clang only; `make fuzz`, fuzz/README.md).
 option(VOLSIG_FUZZ "Build the fuzz targets with libFuzzer (clang)" OFF)
+option(VOLSIG_COVERAGE "Clang source-based coverage in every volsig library (make fuzz-coverage)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -42,6 +43,13 @@ if(VOLSIG_FUZZ)
   # Coverage for libFuzzer in every volsig library; the targets add -fsanitize=fuzzer.
   target_compile_options(volsig_sanitize INTERFACE -fsanitize=fuzzer-no-link)
   set(VOLSIG_SANITIZE ON)
+endif()
+if(VOLSIG_COVERAGE)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "VOLSIG_COVERAGE needs clang (CXX=clang++-14)")
+  endif()
+  target_compile_options(volsig_sanitize INTERFACE -fprofile-instr-generate -fcoverage-mapping)
+  target_link_options(volsig_sanitize INTERFACE -fprofile-instr-generate)
 endif()
 if(VOLSIG_SANITIZE)
   target_compile_options(volsig_sanitize INTERFACE -fsanitize=address,undefined

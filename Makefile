@@ -15,7 +15,7 @@ export CCACHE_BASEDIR ?= $(CURDIR)
 # cache names the folder that first compiled it, which is harmless.
 export CCACHE_NOHASHDIR ?= true
 
-.PHONY: all deps configure build run demo test test-sanitize bench fuzz clean
+.PHONY: all deps configure build run demo test test-sanitize bench fuzz fuzz-coverage clean
 
 all: build
 
@@ -64,5 +64,14 @@ fuzz: deps
 	@cmake --build $(FUZZ_BUILD) --target volsig_fuzz_targets
 	@FUZZ_BUILD=$(FUZZ_BUILD) FUZZ_SECONDS=$(FUZZ_SECONDS) fuzz/run-fuzz
 
+# Lines each fuzz target covers (fuzz/coverage): the targets replayed over their inputs
+# in a clang build with source-based coverage, in its own folder.
+COV_BUILD ?= build-cov
+fuzz-coverage: deps
+	@CC=clang-14 CXX=clang++-14 cmake -S . -B $(COV_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  -DVOLSIG_COVERAGE=ON -DVOLSIG_BUILD_TESTS=OFF -DVOLSIG_BUILD_BENCH=OFF -DVOLSIG_BUILD_PYTHON=OFF >/dev/null
+	@cmake --build $(COV_BUILD) --target volsig_fuzz_replays
+	@COV_BUILD=$(COV_BUILD) FUZZ_BUILD=$(FUZZ_BUILD) fuzz/coverage
+
 clean:
-	@rm -rf $(BUILD) $(SAN_BUILD) $(FUZZ_BUILD) out
+	@rm -rf $(BUILD) $(SAN_BUILD) $(FUZZ_BUILD) $(COV_BUILD) out

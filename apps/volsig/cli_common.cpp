@@ -14,6 +14,7 @@ namespace volsig::cli {
 void add_input_options(CLI::App* cmd, InputOptions& in) {
   cmd->add_option("--array", in.array, registry::summary("array") + " (default: the first scalar array)");
   cmd->add_option("--q", in.q_file, registry::summary("q_file"));
+  cmd->add_option("--max-memory", in.max_memory, registry::summary("max_memory"));
   cmd->add_option("--dims", in.dims, "Read as a headerless raw volume of these sizes: NXxNYxNZ");
   cmd->add_option("--type", in.type, "Raw volume scalar type (uint8, int16, float32, ...)");
   cmd->add_option("--endian", in.endian, "Raw volume byte order: little or big")
@@ -39,6 +40,7 @@ io::ReadOptions to_read_options(const InputOptions& in) {
   io::ReadOptions r;
   r.array = in.array;
   r.q_file = in.q_file;
+  if (!in.max_memory.empty()) r.max_memory = io::parse_memory_size(in.max_memory, "--max-memory");
   if (!in.dims.empty()) {
     io::RawLayout raw;
     const auto d = parse_triple(in.dims, "--dims");

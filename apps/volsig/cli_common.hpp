@@ -17,6 +17,7 @@ namespace volsig::cli {
 struct InputOptions {
   std::string array;       // --array NAME
   std::string q_file;      // --q FILE (PLOT3D solution)
+  std::string max_memory;  // --max-memory 8G (empty: the available memory)
   std::string dims;        // --dims 64x64x93 (makes the input a headerless raw volume)
   std::string type = "uint8";
   std::string endian = "little";

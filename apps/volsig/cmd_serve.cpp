@@ -7,6 +7,7 @@
 
 #include "cli_common.hpp"
 #include "volsig/error.hpp"
+#include "volsig/request_options.hpp"
 #include "volsig/server.hpp"
 
 namespace volsig::cli {
@@ -18,6 +19,7 @@ void register_serve(CLI::App& app, const GlobalOptions& global) {
     int port = 8080;
     std::string data_root;
     std::string web_dir;
+    std::string max_memory;
     bool open = false;
   };
   auto st = std::make_shared<State>();
@@ -30,6 +32,7 @@ void register_serve(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("--web-dir", st->web_dir,
                   "Serve the page from this folder instead of the built-in copy (for working on the page; "
                   "also $VOLSIG_WEB_DIR)");
+  cmd->add_option("--max-memory", st->max_memory, registry::summary("max_memory"));
   cmd->add_flag("--open", st->open, "Open the URL in the desktop's browser (xdg-open)");
   cmd->callback([st, &global] {
     server::Options o;
@@ -38,6 +41,7 @@ void register_serve(CLI::App& app, const GlobalOptions& global) {
     o.port = static_cast<std::uint16_t>(st->port);
     o.data_root = st->data_root;
     o.web_dir = st->web_dir;
+    if (!st->max_memory.empty()) o.max_memory = io::parse_memory_size(st->max_memory, "--max-memory");
     if (o.web_dir.empty())
       if (const char* env = std::getenv("VOLSIG_WEB_DIR"); env != nullptr) o.web_dir = env;
     o.quiet = global.quiet;

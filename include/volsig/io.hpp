@@ -37,7 +37,21 @@ struct ReadOptions {
   std::optional<RawLayout> raw;      // read the file as a headerless raw volume
   // Sizes above this are refused before allocating (absurd headers, corrupt files).
   std::uint64_t max_samples = std::uint64_t{1} << 31;
+  // The memory a read may fill, in bytes (the CLI's --max-memory); 0 = what the machine
+  // has available when the read starts. Samples count 4 bytes each (the floats volsig
+  // keeps), so a header whose sizes need more is refused before anything is allocated.
+  std::uint64_t max_memory = 0;
 };
+
+// The number of samples a read with these options may hold: max_samples, lowered to
+// max_memory (or the available memory) / 4 bytes.
+std::uint64_t sample_limit(const ReadOptions& options);
+// Bytes the machine has available now: MemAvailable of /proc/meminfo, else the free
+// physical pages.
+std::uint64_t available_memory();
+// Parses a size for --max-memory: bytes, or a number with K, M, G or T (powers of 1024;
+// "1.5G"); throws Error(field) on anything else.
+std::uint64_t parse_memory_size(const std::string& text, const std::string& field);
 
 // Reads one file (a .pvd reads the whole series it lists).
 Dataset read(const std::filesystem::path& path, const ReadOptions& options = {});

@@ -23,6 +23,7 @@ struct Options {
   // working on the page without rebuilding); empty: the built-in copy.
   std::filesystem::path web_dir;
   std::uint64_t memory_budget = 0;     // the session's cache (0: half of RAM)
+  std::uint64_t max_memory = 0;        // a dataset read's limit (io::ReadOptions; 0: available)
   bool quiet = false;                  // no log lines on stderr
 };
 

@@ -247,15 +247,23 @@ void bind_dataset(py::module_& m) {
         return s.str();
       });
 
-  m.def("read", [](const py::object& path, const std::string& array, const std::optional<std::string>& q_file) {
+  m.def("read", [](const py::object& path, const std::string& array, const std::optional<std::string>& q_file,
+                   const py::object& max_memory) {
     io::ReadOptions options;
     options.array = array;
     if (q_file) options.q_file = *q_file;
+    if (py::isinstance<py::str>(max_memory)) {
+      options.max_memory = io::parse_memory_size(max_memory.cast<std::string>(), "max_memory");
+    } else if (!max_memory.is_none()) {
+      const long long bytes = max_memory.cast<long long>();
+      if (bytes < 1) throw Error("", "max_memory", "expected a positive number of bytes, got " + std::to_string(bytes));
+      options.max_memory = static_cast<std::uint64_t>(bytes);
+    }
     return open_dataset(read_interruptibly(inputs_of(path), options));
-  }, py::arg("path"), py::arg("array") = "", py::arg("q_file") = py::none(),
+  }, py::arg("path"), py::arg("array") = "", py::arg("q_file") = py::none(), py::arg("max_memory") = py::none(),
         ("Reads a file, a folder (a DICOM series or an OpenFOAM case), a printf-style pattern of a series, "
          "or a list of files (a series; several DICOM files are the slices of one volume): every format "
-         "docs/FORMATS.md lists; array='' reads the first scalar array." + keywords({"array", "q_file"}))
+         "docs/FORMATS.md lists; array='' reads the first scalar array." + keywords({"array", "q_file", "max_memory"}))
             .c_str());
 
   m.def("write", [](const PyDataset& d, const py::object& path, std::size_t step, bool compress) {

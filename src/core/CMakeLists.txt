@@ -8,6 +8,7 @@ add_library(volsig_core STATIC
   grid_to_tets.cpp
   dataset.cpp
   atomic_file.cpp
+  json_limits.cpp
   summary.cpp
   summary_json.cpp
   quantity.cpp

@@ -3,9 +3,11 @@
 add_library(volsig_io STATIC
   io.cpp
   convert.cpp
+  memory_limit.cpp
   nrrd_io.cpp
   off_io.cpp
   raw_reader.cpp
+  block_reader.cpp
   series.cpp
   series_writer.cpp
   read_cancel.cpp

@@ -45,13 +45,39 @@ std::string format_number(double v) {
   return buf;
 }
 
+namespace {
+
+// "32 GiB": what a sample count takes as floats, for the messages below.
+std::string float_bytes(std::uint64_t samples) {
+  const double bytes = static_cast<double>(samples) * sizeof(float);
+  static const char* const units[] = {"bytes", "KiB", "MiB", "GiB", "TiB", "PiB", "EiB"};
+  double v = bytes;
+  int u = 0;
+  while (v >= 1024 && u < 6) {
+    v /= 1024;
+    ++u;
+  }
+  char buf[48];
+  std::snprintf(buf, sizeof buf, u == 0 ? "%.0f %s" : "%.3g %s", v, units[u]);
+  return buf;
+}
+
+std::string over_limit(std::uint64_t count_or_zero, std::uint64_t max_samples) {
+  const std::string claim =
+      count_or_zero == 0 ? std::string("more than ") + float_bytes(max_samples)
+                         : float_bytes(count_or_zero);
+  return " (" + claim + " as floats), more than the limit of " + std::to_string(max_samples) +
+         " samples (" + float_bytes(max_samples) +
+         "; --max-memory sets it, by default the available memory): refused before allocating";
+}
+
+}  // namespace
+
 void check_sample_count(std::uint64_t count, std::uint64_t max_samples, const std::string& file,
                         const std::string& field) {
   if (count == 0) throw Error(file, field, "expected at least one sample, got 0");
   if (count > max_samples)
-    throw Error(file, field,
-                "claims " + std::to_string(count) + " samples, more than the limit of " +
-                    std::to_string(max_samples) + " (refused before allocating)");
+    throw Error(file, field, "claims " + std::to_string(count) + " samples" + over_limit(count, max_samples));
 }
 
 std::uint64_t checked_product(std::int64_t a, std::int64_t b, std::int64_t c,
@@ -61,16 +87,18 @@ std::uint64_t checked_product(std::int64_t a, std::int64_t b, std::int64_t c,
     if (d < 1)
       throw Error(file, field, "expected sizes ≥ 1, got " + std::to_string(a) + " " +
                                    std::to_string(b) + " " + std::to_string(c));
-  // Each factor is bounded by max_samples first, so the products cannot overflow 64 bits
-  // as long as max_samples < 2^32... check step by step instead of assuming.
+  // Divisions, not products, so that no size can overflow 64 bits whatever the limit.
   const auto ua = static_cast<std::uint64_t>(a), ub = static_cast<std::uint64_t>(b),
              uc = static_cast<std::uint64_t>(c);
-  if (ua > max_samples || ub > max_samples || uc > max_samples || ua * ub > max_samples ||
-      ua * ub * uc > max_samples)
+  const bool over = ua > max_samples || ub > max_samples / ua || uc > max_samples / (ua * ub);
+  if (over) {
+    // The product is shown when it fits in 64 bits.
+    const bool fits = ub <= UINT64_MAX / ua && uc <= UINT64_MAX / (ua * ub);
     throw Error(file, field,
                 "sizes " + std::to_string(a) + " " + std::to_string(b) + " " + std::to_string(c) +
-                    " exceed the limit of " + std::to_string(max_samples) +
-                    " samples (refused before allocating)");
+                    " make " + (fits ? std::to_string(ua * ub * uc) : std::string("over 2^64")) +
+                    " samples" + over_limit(fits ? ua * ub * uc : 0, max_samples));
+  }
   return ua * ub * uc;
 }
 

@@ -112,8 +112,14 @@ Dataset read_dicom(const std::vector<fs::path>& paths, const std::string& what,
 
   // Debian's GDCM is built with its assertions on: a truncated or damaged file aborts the
   // process inside it. Everything below is done once in a child process first.
+  std::uint64_t bytes = 0;
+  for (const auto& f : files) {
+    std::error_code ec;
+    const auto size = fs::file_size(f, ec);
+    if (!ec) bytes += size;
+  }
   dry_run_isolated(
-      label, "",
+      label, "", bytes,
       [&](const Progress& progress) {
         for (std::size_t i = 0; i < files.size(); ++i) {
           progress(static_cast<int>(i));

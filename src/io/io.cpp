@@ -180,8 +180,11 @@ std::vector<std::string> writable_extensions() {
   return out;
 }
 
-Dataset read(const fs::path& path, const ReadOptions& options) {
+Dataset read(const fs::path& path, const ReadOptions& given) {
   const std::string file = path.string();
+  // Every reader checks its sizes against max_samples: lower it to the memory limit once.
+  ReadOptions options = given;
+  options.max_samples = sample_limit(given);
   std::error_code ec;
   const fs::file_status st = fs::status(path, ec);
   if (!fs::exists(st)) throw Error(file, "", "no such file");

@@ -24,7 +24,11 @@ extern "C" void __sanitizer_set_death_callback(void (*callback)(void)) __attribu
 
 namespace volsig::io::detail {
 
-void dry_run_isolated(const std::string& file, const std::string& field,
+std::chrono::milliseconds dry_run_time_limit(std::uint64_t bytes) {
+  return std::chrono::milliseconds(5000 + static_cast<long long>(bytes / 10'000));
+}
+
+void dry_run_isolated(const std::string& file, const std::string& field, std::uint64_t bytes,
                       const std::function<void(const Progress&)>& dry_run,
                       const std::function<std::string(int)>& name_of_input) {
   int fds[2];
@@ -54,12 +58,9 @@ void dry_run_isolated(const std::string& file, const std::string& field,
     ::_exit(0);
   }
   ::close(fds[1]);
-  // A reader that loops forever on a damaged file would hang the real read too. The dry
-  // run gets 20 s plus 1 s per 20 MB of input; then it is stopped and the file refused.
-  std::error_code ec;
-  const auto size = std::filesystem::file_size(file, ec);
-  const auto limit = std::chrono::steady_clock::now() +
-                     std::chrono::seconds(20 + (ec ? 0 : static_cast<long long>(size / 20'000'000)));
+  // A reader that loops forever on a damaged file would hang the real read too: the dry
+  // run is stopped at its time limit and the file refused.
+  const auto limit = std::chrono::steady_clock::now() + dry_run_time_limit(bytes);
   int last = -1, value = 0;
   bool timed_out = false;
   while (true) {

@@ -3,10 +3,12 @@
 // including "data file: quarter.%d 1 93 1" lists), raw/gzip (and whatever else the
 // installed Teem decodes), every scalar type, both endians (Teem swaps to host order).
 //
-// Reading is two-phase so that an absurd header never reaches an allocator: the header
-// is parsed with nio->skipData (no data allocation), sizes are checked against
-// options.max_samples, and only then is the file loaded. The native array is freed right
-// after conversion to float (METHODS.md §1), so at most native + float exist at once.
+// Teem parses the header first, with nio->skipData (no data allocation), so that an
+// absurd header never reaches an allocator: the sizes are checked against
+// options.max_samples. Raw and gzip data in one file (what volsig, ITK and 3D Slicer
+// write) are then streamed by volsig into the float array (io/block_reader.hpp); other
+// encodings are loaded by Teem, whose native array is freed right after conversion to
+// float (METHODS.md §1), so at most native + float exist at once.
 // Teem reports errors through biff; the text is captured into the volsig::Error and
 // never printed.
 #include <teem/nrrd.h>
@@ -15,17 +17,28 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
 
-#if defined(__SANITIZE_ADDRESS__) && __has_include(<sanitizer/lsan_interface.h>)
+// GCC says __SANITIZE_ADDRESS__, clang (the fuzz build) __has_feature(address_sanitizer).
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define VOLSIG_ASAN 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__)
+#define VOLSIG_ASAN 1
+#endif
+#if defined(VOLSIG_ASAN) && __has_include(<sanitizer/lsan_interface.h>)
 #include <sanitizer/lsan_interface.h>
 #define VOLSIG_LSAN 1
 #endif
 
+#include "io/block_reader.hpp"
 #include "io/convert.hpp"
 #include "io/formats.hpp"
 #include "volsig/atomic_file.hpp"
@@ -39,10 +52,13 @@ namespace {
 // into it are serialised; the float conversion is cheap next to the file I/O.
 std::mutex g_teem_mutex;
 
-// Teem 1.12's gzip decoder returns from its error paths without closing its zlib state
-// (_nrrdGzOpen's buffers, ~24-56 KB per corrupt stream). That cannot be fixed from here,
-// so under LeakSanitizer the allocations made inside nrrdLoad are not leak-checked;
-// everything volsig allocates still is.
+// Teem 1.12 leaks on some of its error paths: its gzip decoder does not close its zlib
+// state (_nrrdGzOpen's buffers, ~24-56 KB per corrupt stream; one reason volsig reads
+// gzip data itself, own_data below), and its header parser keeps a few hundred bytes
+// (an airArray and a string) when it refuses a field out of order ("centers" before
+// "dimension", found by fuzzing). Neither can be freed from here, so under LeakSanitizer
+// the allocations made inside nrrdLoad are not leak-checked; everything volsig allocates
+// still is.
 int load(Nrrd* n, const std::string& file, NrrdIoState* nio) {
 #ifdef VOLSIG_LSAN
   __lsan_disable();
@@ -219,6 +235,78 @@ void check_magic(const fs::path& path, const std::string& file) {
     throw Error(file, "magic", "not a NRRD file: expected it to start with \"NRRD000\"");
 }
 
+// Where the data of a parsed header lie, when volsig reads them itself: raw or gzip, in
+// the header's own file (after its blank line) or in one detached file, after "line
+// skip" lines and "byte skip" bytes (-1 for raw: the data end the file). Teem's gzip
+// decoder leaks its zlib state on a corrupt stream, and its readers copy the whole
+// native array before volsig converts it; the rest (ASCII, hex, bzip2, file lists,
+// per-file skips) stays Teem's.
+struct DataAt {
+  fs::path file;
+  std::uint64_t offset = 0;
+  BlockEncoding encoding = BlockEncoding::raw;
+};
+
+std::optional<DataAt> own_data(const fs::path& header_path, const NrrdIoState* nio, std::uint64_t bytes) {
+  DataAt at;
+  if (nio->encoding == nrrdEncodingRaw) at.encoding = BlockEncoding::raw;
+  else if (nio->encoding == nrrdEncodingGzip) at.encoding = BlockEncoding::gzip;
+  else return std::nullopt;
+  if (nio->dataFSkip != nullptr || nio->dataFNFormat != nullptr) return std::nullopt;
+  const unsigned files = nio->dataFNArr != nullptr ? nio->dataFNArr->len : 0;
+  if (files > 1) return std::nullopt;
+  if (at.encoding == BlockEncoding::gzip && nio->byteSkip != 0) return std::nullopt;  // skips inflated bytes
+  std::uint64_t start = 0;
+  if (files == 0) {
+    // Attached: the data begin after the line that ends the header (an empty one).
+    at.file = header_path;
+    std::ifstream in(header_path, std::ios::binary);
+    std::string line;
+    bool ended = false;
+    while (std::getline(in, line)) {
+      if (line.empty() || line == "\r") {
+        ended = true;
+        break;
+      }
+    }
+    if (!ended) return std::nullopt;
+    start = static_cast<std::uint64_t>(in.tellg());
+  } else {
+    const std::string name = nio->dataFN[0] != nullptr ? nio->dataFN[0] : "";
+    if (name.empty() || name == "-") return std::nullopt;
+    const fs::path p(name);
+    at.file = p.is_absolute() ? p : header_path.parent_path() / p;
+  }
+  std::error_code ec;
+  const std::uint64_t size = fs::file_size(at.file, ec);
+  if (ec) return std::nullopt;  // Teem reports it
+  // "line skip": whole lines of the data file before the data.
+  if (nio->lineSkip > 0) {
+    std::ifstream in(at.file, std::ios::binary);
+    in.seekg(static_cast<std::streamoff>(start));
+    for (unsigned i = 0; i < nio->lineSkip; ++i)
+      if (!in.ignore(std::numeric_limits<std::streamsize>::max(), '\n'))
+        throw Error(at.file.string(), "line skip", "the file has fewer than " + std::to_string(nio->lineSkip) + " lines to skip");
+    start = in.tellg() < 0 ? size : static_cast<std::uint64_t>(in.tellg());
+  }
+  if (nio->byteSkip == -1) {
+    if (at.encoding != BlockEncoding::raw) return std::nullopt;
+    if (size < bytes)
+      throw Error(at.file.string(), "data",
+                  "the file holds " + std::to_string(size) + " bytes, expected at least " + std::to_string(bytes));
+    at.offset = size - bytes;
+  } else if (nio->byteSkip < 0) {
+    return std::nullopt;  // Teem refuses it
+  } else {
+    at.offset = start + static_cast<std::uint64_t>(nio->byteSkip);
+  }
+  if (at.encoding == BlockEncoding::raw && (at.offset > size || size - at.offset < bytes))
+    throw Error(at.file.string(), "data",
+                "the file holds " + std::to_string(at.offset > size ? 0 : size - at.offset) +
+                    " bytes of data, expected " + std::to_string(bytes));
+  return at;
+}
+
 }  // namespace
 
 Dataset read_nrrd(const fs::path& path, const ReadOptions& options) {
@@ -235,11 +323,24 @@ Dataset read_nrrd(const fs::path& path, const ReadOptions& options) {
     nio->skipData = AIR_TRUE;
     if (load(header.get(), file, nio.get()) != 0)
       throw_biff(file, "cannot read the NRRD header");
-    check_header(header.get(), file, options);
-    header_geometry(header.get(), file);
+    const ScalarType type = check_header(header.get(), file, options);
+    GridGeometry g = header_geometry(header.get(), file);
+    // Raw and gzip data in one file are read here, straight into the float array.
+    if (const auto at = own_data(path, nio.get(), g.node_count() * scalar_type_size(type))) {
+      ScalarField field;
+      field.name = (header->content && *header->content) ? header->content : "scalars";
+      const bool swap = scalar_type_size(type) > 1 && nio->endian != airMyEndian();
+      read_block(at->file, at->offset, at->encoding, type, g.node_count(), swap, field,
+                 at->file == path ? file : at->file.string());
+      Dataset data;
+      data.geometry = g;
+      data.steps.push_back(std::move(field));
+      data.source = file;
+      return data;
+    }
   }
 
-  // Phase 2: the data.
+  // Phase 2: the data, through Teem (ASCII, hex, bzip2, several data files).
   NrrdPtr n(nrrdNew());
   if (load(n.get(), file, nullptr) != 0) throw_biff(file, "cannot read the NRRD data");
   const ScalarType type = check_header(n.get(), file, options);  // same file, re-checked

@@ -1,29 +1,20 @@
 // SPDX-License-Identifier: MIT
 // Headerless raw volumes (`--dims`, `--type`, `--endian`, `--spacing`, header bytes).
 // Nothing in the file confirms the layout, so the one check available is made strictly:
-// the file size must equal header_bytes + nx·ny·nz·sizeof(type). The data is streamed in
-// chunks into the pre-allocated float array (METHODS.md §1: computation in float), so
-// memory stays at the float array plus one chunk, whatever the native type.
+// the file size must equal header_bytes + nx·ny·nz·sizeof(type). The data is streamed
+// into the float array chunk by chunk (io/block_reader.hpp).
 #include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <string>
-#include <vector>
 
+#include "io/block_reader.hpp"
 #include "io/convert.hpp"
 #include "io/formats.hpp"
 #include "volsig/error.hpp"
-#include "volsig/read_cancel.hpp"
 
 namespace volsig::io::detail {
-
-namespace {
-
-constexpr std::size_t kChunkBytes = std::size_t{4} << 20;  // 4 MiB, a multiple of 8
-
-}  // namespace
 
 Dataset read_raw(const fs::path& path, const RawLayout& layout, const ReadOptions& options) {
   const std::string file = path.string();
@@ -53,34 +44,11 @@ Dataset read_raw(const fs::path& path, const RawLayout& layout, const ReadOption
                     " × " + std::to_string(type_size) + "-byte " +
                     std::string(scalar_type_name(layout.type)) + ")");
 
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(file, "", "cannot open for reading");
-  in.seekg(static_cast<std::streamoff>(layout.header_bytes));
-
-  ScalarField field;
-  field.name = "scalars";
-  field.original_type = layout.type;
-  field.values.resize(static_cast<std::size_t>(count));
   const bool host_little = std::endian::native == std::endian::little;
   const bool swap = (layout.endian == Endian::little) != host_little;
-  std::vector<char> buffer(static_cast<std::size_t>(
-      std::min<std::uint64_t>(kChunkBytes, payload)));
-  const std::size_t per_chunk = buffer.size() / type_size;
-  ScalarStats acc;
-  std::size_t done = 0;
-  while (done < count) {
-    check_read_cancelled();
-    const std::size_t n = std::min<std::size_t>(per_chunk, static_cast<std::size_t>(count) - done);
-    in.read(buffer.data(), static_cast<std::streamsize>(n * type_size));
-    if (static_cast<std::size_t>(in.gcount()) != n * type_size)
-      throw Error(file, "data",
-                  "file ended after " + std::to_string(layout.header_bytes + done * type_size +
-                                                       static_cast<std::size_t>(in.gcount())) +
-                      " bytes (it shrank while being read?)");
-    convert_chunk(buffer.data(), layout.type, n, swap, field.values.own().data() + done, acc);
-    done += n;
-  }
-  finish_field(field, acc);
+  ScalarField field;
+  field.name = "scalars";
+  read_block(path, layout.header_bytes, BlockEncoding::raw, layout.type, count, swap, field, file);
 
   GridGeometry g;
   g.dims = layout.dims;

@@ -86,13 +86,34 @@ void check_same_geometry(const Dataset& first, const Dataset& other, const std::
 
 }  // namespace
 
-Dataset read_series(const std::vector<fs::path>& files, const ReadOptions& options) {
+Dataset read_series(const std::vector<fs::path>& files, const ReadOptions& given) {
   if (files.empty()) throw Error("", "files", "expected at least one file for a time series");
+  // One limit for the whole series, fixed before the first read (the available memory
+  // shrinks as the steps arrive).
+  ReadOptions options = given;
+  options.max_samples = sample_limit(given);
   Dataset series = read(files.front(), options);
   const std::string first_file = files.front().string();
+  // Every file holds at least as many samples as the first's geometry: refuse a series
+  // that cannot fit before reading the rest of it.
+  const std::uint64_t per_step = series.sample_count();
+  const std::uint64_t steps_at_least = series.steps.size() + (files.size() - 1);
+  if (per_step != 0 && steps_at_least > options.max_samples / per_step)
+    throw Error(first_file, "steps",
+                "the series of " + std::to_string(files.size()) + " files holds at least " +
+                    std::to_string(steps_at_least) + " steps of " + std::to_string(per_step) +
+                    " samples, more than the limit of " + std::to_string(options.max_samples) +
+                    " samples (--max-memory sets it, by default the available memory): "
+                    "refused before reading the rest");
+  std::uint64_t held = per_step * series.steps.size();
   for (std::size_t i = 1; i < files.size(); ++i) {
     check_read_cancelled();
     Dataset d = read(files[i], options);
+    held += per_step * d.steps.size();
+    if (held > options.max_samples)
+      throw Error(files[i].string(), "steps",
+                  "the series now holds " + std::to_string(held) + " samples, more than the limit of " +
+                      std::to_string(options.max_samples) + " (--max-memory sets it)");
     check_same_geometry(series, d, files[i].string(), first_file);
     for (ScalarField& s : d.steps) series.steps.push_back(std::move(s));
   }
@@ -108,8 +129,10 @@ Dataset read_series(const std::vector<fs::path>& files, const ReadOptions& optio
   return series;
 }
 
-Dataset read_inputs(const std::vector<std::string>& inputs, const ReadOptions& options) {
+Dataset read_inputs(const std::vector<std::string>& inputs, const ReadOptions& given) {
   if (inputs.empty()) throw Error("", "inputs", "expected an input file");
+  ReadOptions options = given;
+  options.max_samples = sample_limit(given);
   if (inputs.size() > 1) {
     std::vector<fs::path> files(inputs.begin(), inputs.end());
     // Several DICOM files are the slices of one volume, not a time series.

@@ -28,6 +28,9 @@ std::vector<RequestOption> build() {
       // What is read.
       {"array", "--array", "Scalar array by name", "the first scalar array"},
       {"q_file", "--q", "PLOT3D solution (.q) file for a PLOT3D grid (.xyz/.bin)", ""},
+      {"max_memory", "--max-memory",
+       "Memory a read may fill (bytes, or 512M, 8G, ...): a file whose sizes need more is refused before allocating",
+       "the available memory"},
       // The histogram's axes.
       {"x", "--x", "x axis: value, gradmag, d2 or cov", quantity_name(h.x)},
       {"y", "--y", "y axis: gradmag, d2, cov, time or none (a 1D histogram)", quantity_name(*h.y)},

@@ -17,6 +17,7 @@
 #include <iostream>
 
 #include "volsig/error.hpp"
+#include "volsig/json_limits.hpp"
 
 namespace volsig::server::detail {
 
@@ -162,6 +163,11 @@ class WsSession : public Socket, public std::enable_shared_from_this<WsSession> 
   }
 
   void handle(const std::string& text) {
+    try {
+      check_json_limits(text, "", "", kMaxMessageBytes);
+    } catch (const Error& e) {
+      return error(nullptr, e.detail(), "");
+    }
     json m = json::parse(text, nullptr, false);
     if (m.is_discarded() || !m.is_object()) return error(nullptr, "the message is not a JSON object", "");
     const json id = message_id(m);

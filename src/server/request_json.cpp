@@ -4,9 +4,11 @@
 
 #include <cmath>
 
+#include "hub.hpp"
 #include "volsig/camera.hpp"
 #include "volsig/derivatives.hpp"
 #include "volsig/error.hpp"
+#include "volsig/json_limits.hpp"
 #include "volsig/neighbours.hpp"
 #include "volsig/request_options.hpp"
 
@@ -39,6 +41,7 @@ const json* array_member(const json& j, const std::string& key) {
 }  // namespace
 
 json parse_object(const std::string& text) {
+  check_json_limits(text, "", "", kMaxBodyBytes);
   json j = json::parse(text, nullptr, false);
   if (j.is_discarded()) throw Error("", "", "the body is not valid JSON");
   if (!j.is_object()) throw Error("", "", "expected a JSON object");

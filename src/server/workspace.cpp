@@ -173,7 +173,9 @@ void Workspace::open_dataset(const std::string& relative) {
     throw Error(relative, "path", "is not a file (or a DICOM or OpenFOAM folder) under the data root");
   SessionOptions so;
   so.memory_budget = options_.memory_budget;
-  std::shared_ptr<Session> session = Session::open({path.string()}, {}, so);
+  io::ReadOptions read;
+  read.max_memory = options_.max_memory;
+  std::shared_ptr<Session> session = Session::open({path.string()}, read, so);
   const fs::path saved = document_path(relative);
   bool restored = false;
   if (fs::exists(saved, ec)) {

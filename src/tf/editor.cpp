@@ -134,6 +134,7 @@ std::vector<Edit> edits_from_json(const detail::Obj& history) {
 Document replay(const json& before, const std::string& patch, const std::string& field) {
   try {
     json edit;
+    check_json_limits(patch, {}, field, detail::kMaxDocumentTextBytes);
     try {
       edit = json::parse(patch);
     } catch (const json::exception& e) {

@@ -7,6 +7,7 @@
 
 #include "document_json.hpp"
 #include "volsig/error.hpp"
+#include "volsig/json_limits.hpp"
 
 namespace volsig::tf::detail {
 
@@ -86,8 +87,13 @@ inline std::string json_message(const std::exception& e) {
   return m;
 }
 
+// TF documents and their edits: a document is text a person edits (tf::load_document
+// refuses files past this too).
+inline constexpr std::size_t kMaxDocumentTextBytes = std::size_t{256} << 20;
+
 inline json parse_json_text(const std::string& text, const std::string& file,
                             const std::string& field) {
+  check_json_limits(text, file, field, kMaxDocumentTextBytes);
   try {
     return json::parse(text);
   } catch (const json::exception& e) {

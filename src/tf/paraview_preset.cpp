@@ -17,6 +17,7 @@
 
 #include "colour_spaces.hpp"
 #include "volsig/error.hpp"
+#include "volsig/json_limits.hpp"
 #include "volsig/tf/bake.hpp"
 #include "volsig/tf/paraview.hpp"
 
@@ -214,6 +215,8 @@ class PresetReader {
 
 Document import_paraview_preset(const std::string& json_text, const std::string& file,
                                 const std::string& name) {
+  // ParaView's own file of every preset it ships is under 1 MiB.
+  check_json_limits(json_text, file, {}, std::size_t{64} << 20);
   json root;
   try {
     root = json::parse(json_text);

@@ -2,6 +2,7 @@
 volsig_add_test(volsig_cli_tests LIBS volsig nlohmann_json::nlohmann_json SOURCES
   test_info.cpp
   test_convert.cpp
+  test_interrupted_writes.cpp
   test_synth_cmd.cpp
   test_broken_inputs.cpp
   test_demo.cpp

@@ -142,6 +142,27 @@ TEST(BrokenInputs, MissingFileAndBadUsage) {
   EXPECT_EQ(r.exit_code, 2);
 }
 
+TEST(BrokenInputs, MaxMemoryRefusesWhatWouldNotFit) {
+  TempDir dir;
+  const std::string nrrd = (dir / "cube.nrrd").string();  // 16³ floats: 16 KiB
+  ASSERT_EQ(run_cli({"synth", "sphere", "--grid", "16", "-o", nrrd, "-q"}).exit_code, 0);
+  auto r = run_cli({"info", nrrd, "--max-memory", "8K"});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  for (const char* word : {"cube.nrrd", "sizes", "--max-memory", "refused before allocating"})
+    EXPECT_NE(r.err.find(word), std::string::npos) << word << ": " << r.err;
+  EXPECT_EQ(run_cli({"info", nrrd, "--max-memory", "16K"}).exit_code, 0);
+  // A raw volume's sizes come from the command line: the same limit holds.
+  const std::string raw = (dir / "cube.raw").string();
+  test::write_text(raw, std::string(16 * 16 * 16, '\x01'));
+  r = run_cli({"info", raw, "--dims", "16x16x16", "--type", "uint8", "--max-memory", "4K"});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("dims"), std::string::npos) << r.err;
+  r = run_cli({"info", nrrd, "--max-memory", "lots"});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("--max-memory"), std::string::npos) << r.err;
+}
+
 TEST(BrokenInputs, TruncatedRealFilesAreRefusedNotCrashed) {
   // Every writer's output, cut in half: a partial download or a full disk.
   TempDir dir;

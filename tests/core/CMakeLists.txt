@@ -5,5 +5,6 @@ volsig_add_test(volsig_core_tests LIBS volsig_core SOURCES
   test_geometry.cpp
   test_dataset.cpp
   test_atomic_file.cpp
+  test_json_limits.cpp
   test_image.cpp
 )

@@ -316,6 +316,49 @@ TEST(VtkXml, BrokenFilesAreErrorsNamingTheFile) {
   expect_error_naming([&] { read_vti(wrong, {}); }, wrong);
 }
 
+// Headers of appended arrays that ask for more than the file holds (found by fuzzing:
+// VTK allocates from them unchecked): each is an Error naming the array, caught by
+// volsig's check before VTK reads (io/vtk/vtk_xml_check.cpp).
+TEST(VtkXml, DamagedDataHeadersAreRefusedBeforeVtkAllocates) {
+  VOLSIG_REQUIRE_PYTHON_VTK();
+  TempDir dir;
+  python_ok(kVtiFixtures, {dir.path().string(), "6", "5", "20", "single"});
+  struct Damage {
+    const char* file;
+    int word;              // which header word of the first array
+    std::uint64_t value;
+    const char* says;
+  };
+  const std::uint64_t huge = std::uint64_t{1} << 40;
+  for (const Damage& d : {Damage{"g_appended_None.vti", 0, huge, "bytes, but only"},
+                          Damage{"g_appended_1.vti", 0, huge, "more than the file has bytes for"},
+                          Damage{"g_appended_1.vti", 1, huge, "more than the compressor can produce"},
+                          Damage{"g_appended_1.vti", 3, huge, "ends past the end of the file"},
+                          Damage{"g_appended_2.vti", 1, huge, "more than the compressor can produce"},
+                          Damage{"g_appended_3.vti", 3, huge, "ends past the end of the file"}}) {
+    SCOPED_TRACE(std::string(d.file) + " word " + std::to_string(d.word));
+    std::string text = read_text(dir / d.file);
+    const bool wide = text.find("header_type=\"UInt64\"") != std::string::npos;
+    const std::size_t w = wide ? 8 : 4;
+    const auto marker = text.find('_', text.find("<AppendedData"));
+    ASSERT_NE(marker, std::string::npos);
+    const std::size_t at = marker + 1 + static_cast<std::size_t>(d.word) * w;  // the first array: offset 0
+    const std::uint64_t value = wide ? d.value : 0xFFFFFFF0u;  // as large as the word holds
+    for (std::size_t b = 0; b < w; ++b)  // little-endian, as the fixtures are written here
+      text[at + b] = static_cast<char>((value >> (8 * b)) & 0xFF);
+    const std::string damaged = (dir / (std::string("damaged_") + d.file)).string();
+    write_text(damaged, text);
+    try {
+      read_vti(damaged, {});
+      ADD_FAILURE() << "accepted";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.field(), "DataArray") << e.what();
+      EXPECT_NE(e.detail().find("\"f64\""), std::string::npos) << e.what();
+      EXPECT_NE(e.detail().find(d.says), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(VtkXml, RealData) {
   VOLSIG_REQUIRE_SHARED_DATA();
   const fs::path data = shared_data();

@@ -110,3 +110,18 @@ def test_a_missing_file_names_the_file(tmp_path):
     with pytest.raises(volsig.Error) as e:
         volsig.read(missing)
     assert str(missing) in e.value.file or str(missing) in str(e.value)
+
+
+def test_max_memory_refuses_a_volume_that_would_not_fit(tmp_path):
+    # 16³ float32 samples need 16 KiB as volsig's floats: 16 KiB reads, one byte less does not.
+    path = tmp_path / "cube.vti"
+    volsig.write(volsig.Dataset.from_numpy(np.zeros((16, 16, 16), np.float32)), path)
+    assert volsig.read(path, max_memory=16 * 1024).shape == (16, 16, 16)
+    assert volsig.read(path, max_memory="16K").shape == (16, 16, 16)
+    with pytest.raises(volsig.Error) as e:
+        volsig.read(path, max_memory=16 * 1024 - 1)
+    assert "--max-memory" in str(e.value) and str(path) in str(e.value)
+    for bad in ("lots", 0, -5):
+        with pytest.raises(volsig.Error) as e:
+            volsig.read(path, max_memory=bad)
+        assert e.value.field == "max_memory", str(e.value)

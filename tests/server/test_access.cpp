@@ -196,6 +196,26 @@ TEST_F(ServerAccess, MalformedJsonIs400WithEmptyField) {
   }
 }
 
+TEST_F(ServerAccess, DeeplyNestedJsonIs400AndTheSocketSaysSo) {
+  // 100,000 nested arrays in 200 KB: within the size limits, refused for its depth.
+  const std::string deep = "{\"op\": " + std::string(100000, '[') + std::string(100000, ']') + "}";
+  for (const char* target : {"/api/document", "/api/render", "/api/histogram"}) {
+    HttpResponse r = with_token("POST", target, {}, deep);
+    expect_status(r, 400, target);
+    EXPECT_NE(r.body.find("nests deeper than 64"), std::string::npos) << target << ": " << r.body;
+  }
+  WsClient ws(port(), token());
+  EXPECT_EQ(ws.read().type(), "hello");
+  ws.send_text("{\"type\": \"edit\", \"id\": 3, \"patch\": " + std::string(50000, '[') +
+               std::string(50000, ']') + "}");
+  const Json e = ws.read_until("error");
+  EXPECT_NE(e.value("error", "").find("nests deeper than 64"), std::string::npos) << e.dump();
+  // Depth at the limit is only JSON: the socket goes on answering.
+  ws.send({{"type", "frobnicate"}, {"id", 4}});
+  ws.read_until("error", 4);
+  expect_alive();
+}
+
 TEST_F(ServerAccess, WrongMemberTypeNamesItsPath) {
   struct Case {
     const char* target;

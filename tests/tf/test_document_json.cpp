@@ -6,7 +6,9 @@
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+#include <functional>
 #include <string>
+#include <vector>
 
 #include "document_fixtures.hpp"
 #include "support/test_support.hpp"
@@ -338,6 +340,22 @@ TEST(DocumentJson, BrokenJsonNamesTheFile) {
     EXPECT_NE(e.detail().find("line"), std::string::npos) << e.what();  // nlohmann's position
   }
   expect_parse_error("[1, 2]", "document", "expected an object");
+}
+
+TEST(DocumentJson, DeepNestingIsRefusedBeforeParsing) {
+  // A document nests 6 levels; 100,000 is an attack, refused before a parser builds it.
+  const std::string deep = "{\"schema\": " + std::string(100000, '[') + std::string(100000, ']') + "}";
+  for (const auto& parse : std::vector<std::function<void()>>{
+           [&] { parse_document(deep, "deep.json"); }, [&] { Editor::load(deep, "deep.json"); },
+           [&] { import_paraview_preset(deep, "deep.json", ""); }}) {
+    try {
+      parse();
+      ADD_FAILURE() << "accepted";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.file(), "deep.json");
+      EXPECT_NE(e.detail().find("nests deeper than 64"), std::string::npos) << e.what();
+    }
+  }
 }
 
 // docs/TF_FORMAT.md's complete example is a valid document with a valid history.

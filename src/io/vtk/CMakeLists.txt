@@ -4,6 +4,7 @@ target_sources(volsig_io PRIVATE
   vtk_convert.cpp
   vtk_legacy.cpp
   vtk_legacy_check.cpp
+  vtk_xml_check.cpp
   vtk_xml.cpp
   vtk_pvd.cpp
   vtk_image_formats.cpp

@@ -77,7 +77,13 @@ Dataset read_ensight(const fs::path& path, const ReadOptions& options) {
   require_nonempty_file(file);
   check_case_file(file);
   // vtkGenericEnSightReader crashes on some damaged case files: read once in a child first.
-  dry_run_isolated(file, "", [&](const Progress&) { read_case(file, nullptr); });
+  // The case file names its geometry and variable files, beside it: the folder's size
+  // bounds what the read goes through.
+  std::uint64_t bytes = 0;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(path.has_parent_path() ? path.parent_path() : fs::path("."), ec))
+    if (e.is_regular_file(ec)) bytes += e.file_size(ec);
+  dry_run_isolated(file, "", bytes, [&](const Progress&) { read_case(file, nullptr); });
   MeshSeries series(file, options);
   read_case(file, &series);
   return series.finish();

@@ -11,8 +11,11 @@
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
+#include <cmath>
 #include <fstream>
 #include <sstream>
+#include <string_view>
 
 #include "io/convert.hpp"
 #include "io/formats.hpp"
@@ -25,6 +28,7 @@ namespace volsig::io::detail {
 namespace {
 
 struct MetaHeader {
+  int ndims = 0;
   std::vector<std::int64_t> dims;
   std::vector<double> transform;  // TransformMatrix (or Rotation / Orientation)
   std::string element_type, data_file;
@@ -94,6 +98,29 @@ void check_meta_data(const fs::path& path, const MetaHeader& h, std::uint64_t sa
   }
 }
 
+// A header value of exactly `want` numbers, each a whole token (MetaIO reads as many as
+// NDims says with no check of what it got: "5 4\"3" would give it two sizes and garbage).
+std::vector<double> meta_numbers(const std::string& value, std::size_t want, const std::string& file,
+                                 const std::string& key) {
+  std::istringstream tokens(value);
+  std::vector<double> out;
+  std::string t;
+  while (tokens >> t) {
+    std::string_view v = t;
+    if (!v.empty() && v.front() == '+') v.remove_prefix(1);
+    double d = 0;
+    const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), d);
+    if (ec != std::errc() || end != v.data() + v.size() || !std::isfinite(d))
+      throw Error(file, key, "\"" + t.substr(0, 40) + "\" is not a number");
+    out.push_back(d);
+  }
+  if (out.size() != want)
+    throw Error(file, key,
+                "expected " + std::to_string(want) + " numbers (NDims decides how many), got " +
+                    std::to_string(out.size()));
+  return out;
+}
+
 // The text header up to ElementDataFile: MetaIO allocates DimSize before reading the
 // data, so the sizes are checked here first.
 MetaHeader read_meta_header(const std::string& file, std::uintmax_t size) {
@@ -125,23 +152,48 @@ MetaHeader read_meta_header(const std::string& file, std::uintmax_t size) {
       throw Error(file, "header",
                   "line \"" + line.substr(0, 40) + "\" is not a MetaImage \"Key = Value\" line");
     if (line.size() > 4000) throw Error(file, key, "a header line longer than 4000 bytes");
-    std::istringstream values(line.substr(eq + 1));
+    const std::string value = line.substr(eq + 1);
+    std::istringstream values(value);
     std::string word;
-    if (key == "ElementType") {
+    // MetaIO sizes its arrays from NDims: the keys that depend on it must come after it
+    // and hold exactly as many numbers.
+    const bool per_axis = key == "DimSize" || key == "ElementSpacing" || key == "ElementSize" ||
+                          key == "Offset" || key == "Position" || key == "Origin" ||
+                          key == "CenterOfRotation";
+    const bool per_axis_squared = key == "TransformMatrix" || key == "Rotation" || key == "Orientation";
+    if ((per_axis || per_axis_squared) && h.ndims == 0)
+      throw Error(file, key, "comes before NDims, which says how many numbers it holds");
+    if (key == "NDims") {
+      const auto n = meta_numbers(value, 1, file, key);
+      if (n[0] != 1 && n[0] != 2 && n[0] != 3)
+        throw Error(file, key, "expected 1, 2 or 3 (a volume), got " + format_number(n[0]));
+      if (h.ndims != 0) throw Error(file, key, "is given twice");
+      h.ndims = static_cast<int>(n[0]);
+    } else if (key == "ElementType") {
       values >> h.element_type;
     } else if (key == "ElementNumberOfChannels") {
-      values >> h.channels;
+      const auto n = meta_numbers(value, 1, file, key);
+      if (n[0] != std::floor(n[0]) || n[0] < 1 || n[0] > 64)
+        throw Error(file, key, "expected a whole number of channels from 1 to 64");
+      h.channels = static_cast<std::int64_t>(n[0]);
     } else if (key == "HeaderSize") {
-      values >> h.header_size;
+      const auto n = meta_numbers(value, 1, file, key);
+      if (n[0] != std::floor(n[0]) || n[0] < -1 || n[0] > 9e15)
+        throw Error(file, key, "expected a whole number of bytes (or -1)");
+      h.header_size = static_cast<std::int64_t>(n[0]);
     } else if (key == "CompressedData") {
       values >> word;
       h.compressed = word == "True" || word == "true" || word == "1";
     } else if (key == "DimSize") {
-      std::int64_t v;
-      while (values >> v) h.dims.push_back(v);
-    } else if (key == "TransformMatrix" || key == "Rotation" || key == "Orientation") {
-      double v;
-      while (values >> v) h.transform.push_back(v);
+      for (double v : meta_numbers(value, static_cast<std::size_t>(h.ndims), file, key)) {
+        if (v != std::floor(v) || v < 1 || v > 9e15)
+          throw Error(file, key, "expected whole sizes ≥ 1, got " + format_number(v));
+        h.dims.push_back(static_cast<std::int64_t>(v));
+      }
+    } else if (per_axis) {
+      meta_numbers(value, static_cast<std::size_t>(h.ndims), file, key);
+    } else if (per_axis_squared) {
+      h.transform = meta_numbers(value, static_cast<std::size_t>(h.ndims * h.ndims), file, key);
     } else if (key == "ElementDataFile") {
       std::getline(values >> std::ws, h.data_file);
       while (!h.data_file.empty() && std::isspace(static_cast<unsigned char>(h.data_file.back())))
@@ -156,8 +208,8 @@ MetaHeader read_meta_header(const std::string& file, std::uintmax_t size) {
   if (!data_file)
     throw Error(file, "ElementDataFile",
                 "not a MetaImage header (no ElementDataFile line in the first 64 KiB)");
-  if (h.dims.empty() || h.dims.size() > 3)
-    throw Error(file, "DimSize", "expected 1 to 3 sizes");
+  if (h.ndims == 0) throw Error(file, "NDims", "missing");
+  if (h.dims.empty()) throw Error(file, "DimSize", "missing");
   return h;
 }
 

@@ -12,9 +12,12 @@
 #include <array>
 #include <cctype>
 #include <charconv>
+#include <cmath>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <sstream>
+#include <string_view>
 #include <vector>
 
 #include "volsig/error.hpp"
@@ -56,6 +59,8 @@ std::uint64_t legacy_binary_size(std::string type) {
 }
 
 namespace {
+
+bool ascii_value_reads(std::string_view t, const std::string& type);
 
 // Whitespace-separated tokens of an ASCII block, read through a buffer of its own (a
 // stream's operator>> costs a string per token); the stream is left right after the
@@ -168,8 +173,15 @@ class Walk {
     if (type == "string" || type == "utf8_string" || type == "variant") return false;
     Tokens tokens(in_);
     std::string_view t;
-    for (std::uint64_t i = 0; i < count; ++i)
+    const std::string l = lower(type);
+    for (std::uint64_t i = 0; i < count; ++i) {
       if (!tokens.next(t)) throw Error(file_, field, "the file ends after " + std::to_string(i) + " of " + std::to_string(count) + " values");
+      // VTK reads each value with operator>> and, when one fails, goes on with the
+      // block half read (a crash in ReadMeshSimple): every token must be one it reads.
+      if (!ascii_value_reads(t, l))
+        throw Error(file_, field,
+                    "value " + std::to_string(i) + ", \"" + std::string(t.substr(0, 40)) + "\", is not a " + type);
+    }
     return true;
   }
 
@@ -233,6 +245,33 @@ class Walk {
 std::string upper(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::toupper(c)); });
   return s;
+}
+
+// Whether operator>> of VTK's ASCII reader takes the whole token `t` as a value of the
+// (lower-case) type: a decimal number (no "nan", "inf" or hex, which it refuses or
+// reads in part) within the type's range.
+bool ascii_value_reads(std::string_view t, const std::string& type) {
+  if (!t.empty() && t.front() == '+') t.remove_prefix(1);
+  const std::string_view digits = !t.empty() && t.front() == '-' ? t.substr(1) : t;
+  if (digits.empty() || !(std::isdigit(static_cast<unsigned char>(digits.front())) || digits.front() == '.'))
+    return false;
+  const char* end = t.data() + t.size();
+  if (type == "float" || type == "double") {
+    double v = 0;
+    const auto [at, ec] = std::from_chars(t.data(), end, v);
+    if (at != end) return false;
+    if (ec == std::errc::result_out_of_range)  // an underflow reads as 0; an overflow fails
+      return t.find("e-") != std::string_view::npos || t.find("E-") != std::string_view::npos;
+    if (ec != std::errc()) return false;
+    return type == "double" || std::abs(v) <= static_cast<double>(std::numeric_limits<float>::max());
+  }
+  std::int64_t v = 0;
+  const auto [at, ec] = std::from_chars(t.data(), end, v);
+  if (ec != std::errc() || at != end) return false;
+  const bool wide = legacy_binary_size(type) == 8 || type == "vtkidtype";
+  const bool is_unsigned = type.rfind("unsigned", 0) == 0 || type == "vtktypeuint64";
+  if (is_unsigned && v < 0) return false;
+  return wide || (v >= std::numeric_limits<std::int32_t>::min() && v <= std::numeric_limits<std::uint32_t>::max());
 }
 
 }  // namespace

@@ -27,6 +27,7 @@
 #include "io/formats.hpp"
 #include "io/vtk/vtk_capture.hpp"
 #include "io/vtk/vtk_convert.hpp"
+#include "io/vtk/vtk_xml_check.hpp"
 #include "volsig/error.hpp"
 #include "volsig/read_cancel.hpp"
 
@@ -59,11 +60,21 @@ vtkDataArray* chosen_point_array(vtkImageData* image, const std::string& name) {
   return nullptr;
 }
 
+// VTK allocates from each binary array's header unchecked (vtk_xml_check.hpp). No
+// array of a dataset of N samples needs more than 192 bytes per sample: a tetrahedral
+// mesh's connectivity, about 6 tets of 4 ids of 8 bytes per point, is the largest.
+void check_data_headers(const fs::path& path, const std::string& file, const ReadOptions& options) {
+  const std::uint64_t per_sample = 192;
+  const std::uint64_t max_bytes = options.max_samples > UINT64_MAX / per_sample ? UINT64_MAX : options.max_samples * per_sample;
+  check_xml_data_headers(path, file, max_bytes);
+}
+
 }  // namespace
 
 Dataset read_vti(const fs::path& path, const ReadOptions& options) {
   const std::string file = path.string();
   require_nonempty_file(file);
+  check_data_headers(path, file, options);
   VtkCapture capture(file, "");
   auto reader = vtkSmartPointer<vtkXMLImageDataReader>::New();
   capture.watch(reader);
@@ -172,6 +183,7 @@ void check_piece_sizes(const std::string& file, const ReadOptions& options) {
 Dataset read_vtu(const fs::path& path, const ReadOptions& options) {
   const std::string file = path.string();
   require_nonempty_file(file);
+  check_data_headers(path, file, options);
   check_piece_sizes(file, options);
   VtkCapture capture(file, "");
   auto reader = vtkSmartPointer<vtkXMLUnstructuredGridReader>::New();
@@ -189,6 +201,7 @@ Dataset read_vtu(const fs::path& path, const ReadOptions& options) {
 Dataset read_vts(const fs::path& path, const ReadOptions& options) {
   const std::string file = path.string();
   require_nonempty_file(file);
+  check_data_headers(path, file, options);
   VtkCapture capture(file, "");
   auto reader = vtkSmartPointer<vtkXMLStructuredGridReader>::New();
   capture.watch(reader);

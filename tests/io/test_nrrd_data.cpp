@@ -1,0 +1,142 @@
+// SPDX-License-Identifier: MIT
+// The NRRD data volsig reads itself (raw and gzip, attached or in one detached file,
+// with line and byte skips): every layout gives Teem's own values (nrrdLoad, then
+// nrrdConvert to float), and a damaged gzip stream is one Error naming the data.
+#include <teem/nrrd.h>
+#include <zlib.h>
+
+#include <bit>
+#include <cstring>
+#include <memory>
+#include <tuple>
+
+#include "support/test_support.hpp"
+#include "volsig/error.hpp"
+#include "volsig/io.hpp"
+
+namespace volsig::test {
+namespace {
+
+// Teem's reading of a file, as floats.
+std::vector<float> teem_floats(const fs::path& p) {
+  Nrrd* in = nrrdNew();
+  Nrrd* out = nrrdNew();
+  std::vector<float> v;
+  if (nrrdLoad(in, p.string().c_str(), nullptr) == 0 && nrrdConvert(out, in, nrrdTypeFloat) == 0) {
+    const auto* f = static_cast<const float*>(out->data);
+    v.assign(f, f + nrrdElementNumber(out));
+  } else {
+    char* err = biffGetDone(NRRD);
+    ADD_FAILURE() << "Teem cannot read " << p << ": " << (err ? err : "");
+    std::free(err);
+  }
+  nrrdNuke(in);
+  nrrdNuke(out);
+  return v;
+}
+
+template <typename T>
+std::string bytes_of(const std::vector<T>& v, bool big_endian) {
+  std::string s(v.size() * sizeof(T), '\0');
+  std::memcpy(s.data(), v.data(), s.size());
+  if (big_endian != (std::endian::native == std::endian::big))
+    for (std::size_t i = 0; i < v.size(); ++i)
+      std::reverse(s.begin() + static_cast<std::ptrdiff_t>(i * sizeof(T)),
+                   s.begin() + static_cast<std::ptrdiff_t>((i + 1) * sizeof(T)));
+  return s;
+}
+
+std::string gzip(const std::string& raw) {
+  z_stream z{};
+  deflateInit2(&z, 6, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY);  // 15 + 16: a gzip wrapper
+  std::string out(deflateBound(&z, raw.size()), '\0');
+  z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(raw.data()));
+  z.avail_in = static_cast<uInt>(raw.size());
+  z.next_out = reinterpret_cast<Bytef*>(out.data());
+  z.avail_out = static_cast<uInt>(out.size());
+  deflate(&z, Z_FINISH);
+  out.resize(z.total_out);
+  deflateEnd(&z);
+  return out;
+}
+
+struct Layout {
+  std::string name, header;  // the header's text, up to (not including) its blank line
+  std::string data_file;      // empty: attached
+  std::string data;           // the data file's bytes (or what follows the blank line)
+};
+
+TEST(NrrdData, EveryLayoutReadsAsTeemReadsIt) {
+  TempDir dir;
+  std::vector<float> f(4 * 3 * 2);
+  for (std::size_t i = 0; i < f.size(); ++i) f[i] = 0.25f * static_cast<float>(i) - 2.0f;
+  std::vector<std::int16_t> s(f.size());
+  for (std::size_t i = 0; i < s.size(); ++i) s[i] = static_cast<std::int16_t>(1000 - 97 * static_cast<int>(i));
+  std::vector<double> d(f.begin(), f.end());
+  const std::string head = "NRRD0004\ndimension: 3\nsizes: 4 3 2\n";
+  const std::vector<Layout> layouts{
+      {"raw_le_float.nrrd", head + "type: float\nencoding: raw\nendian: little\n", "", bytes_of(f, false)},
+      {"raw_be_short.nrrd", head + "type: short\nencoding: raw\nendian: big\n", "", bytes_of(s, true)},
+      {"gzip_float.nrrd", head + "type: float\nencoding: gzip\nendian: little\n", "", gzip(bytes_of(f, false))},
+      {"gzip_be_double.nrrd", head + "type: double\nencoding: gz\nendian: big\n", "", gzip(bytes_of(d, true))},
+      {"crlf.nrrd", "NRRD0004\r\ndimension: 3\r\nsizes: 4 3 2\r\ntype: short\r\nencoding: raw\r\nendian: little\r\n",
+       "", bytes_of(s, false)},
+      {"detached.nhdr", head + "type: float\nencoding: raw\nendian: little\ndata file: detached.raw\n",
+       "detached.raw", bytes_of(f, false)},
+      {"skips.nhdr", head + "type: short\nencoding: raw\nendian: big\nline skip: 2\nbyte skip: 5\ndata file: skips.raw\n",
+       "skips.raw", "first line\nsecond\n12345" + bytes_of(s, true)},
+      {"tail.nhdr", head + "type: float\nencoding: raw\nendian: little\nbyte skip: -1\ndata file: tail.raw\n",
+       "tail.raw", std::string(37, '#') + bytes_of(f, false)},
+      {"detached_gz.nhdr", head + "type: short\nencoding: gzip\nendian: little\ndata file: sub/detached_gz.raw.gz\n",
+       "sub/detached_gz.raw.gz", gzip(bytes_of(s, false))},
+      {"gzip_line_skip.nhdr", head + "type: float\nencoding: gzip\nendian: little\nline skip: 1\ndata file: gls.gz\n",
+       "gls.gz", "a text line\n" + gzip(bytes_of(f, false))},
+  };
+  for (const Layout& l : layouts) {
+    SCOPED_TRACE(l.name);
+    const fs::path header = dir / l.name;
+    const bool crlf = l.header.find('\r') != std::string::npos;
+    if (l.data_file.empty()) {
+      write_text(header, l.header + (crlf ? "\r\n" : "\n") + l.data);
+    } else {
+      write_text(header, l.header + "\n");
+      fs::create_directories((dir / l.data_file).parent_path());
+      write_text(dir / l.data_file, l.data);
+    }
+    const std::vector<float> expected = teem_floats(header);
+    ASSERT_EQ(expected.size(), f.size());
+    const Dataset got = io::read(header);
+    ASSERT_EQ(got.steps.front().values.size(), expected.size());
+    for (std::size_t i = 0; i < expected.size(); ++i)
+      EXPECT_EQ(got.steps.front().values[i], expected[i]) << "sample " << i;
+  }
+}
+
+TEST(NrrdData, DamagedGzipIsOneErrorNamingTheData) {
+  TempDir dir;
+  std::vector<float> f(1000);
+  for (std::size_t i = 0; i < f.size(); ++i) f[i] = static_cast<float>(i % 17);
+  const std::string good = gzip(bytes_of(f, false));
+  const std::string head = "NRRD0004\ndimension: 3\nsizes: 10 10 10\ntype: float\nencoding: gzip\nendian: little\n\n";
+  std::string flipped = good;
+  flipped[flipped.size() / 2] = static_cast<char>(flipped[flipped.size() / 2] ^ 0x55);
+  // (volsig's own messages: Teem's would say other things.)
+  for (const auto& [name, data, says] : std::vector<std::tuple<std::string, std::string, std::string>>{
+           {"cut.nrrd", good.substr(0, good.size() / 2), "expected 4000"},
+           {"flipped.nrrd", flipped, "gzip"},
+           {"plain.nrrd", bytes_of(f, false), "not gzip-compressed"}}) {
+    SCOPED_TRACE(name);
+    write_text(dir / name, head + data);
+    try {
+      io::read(dir / name);
+      ADD_FAILURE() << "accepted";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.field(), "data") << e.what();
+      EXPECT_EQ(e.file(), (dir / name).string()) << e.what();
+      EXPECT_NE(e.detail().find(says), std::string::npos) << e.what();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace volsig::test
