@@ -46,36 +46,40 @@ void BM_ReadVtiZlib(benchmark::State& state) {
 }
 BENCHMARK(BM_ReadVtiZlib)->Arg(128)->Arg(256)->Unit(benchmark::kMillisecond);
 
-// A Delaunay sphere mesh of n points as a BINARY legacy .vtk (VTK's own writer, through
-// /usr/bin/python3, once): what the cell-list walk costs beside the whole read.
-std::filesystem::path legacy_mesh(int n) {
+// A Delaunay sphere mesh of n points as a legacy .vtk, BINARY or ASCII (VTK's own writer,
+// through /usr/bin/python3, once): what the cell-list walk costs beside the whole read.
+std::filesystem::path legacy_mesh(int n, bool ascii) {
   const auto dir = bench_dir();
   std::filesystem::create_directories(dir);
   const auto vtu = dir / ("mesh" + std::to_string(n) + ".vtu");
-  const auto vtk = dir / ("mesh" + std::to_string(n) + ".vtk");
+  const auto vtk = dir / ("mesh" + std::to_string(n) + (ascii ? "_ascii.vtk" : ".vtk"));
   if (!std::filesystem::exists(vtk)) {
-    volsig::io::write(volsig::synth::sphere_mesh({}, volsig::synth::PointDistribution::random, n, 1), vtu);
+    if (!std::filesystem::exists(vtu))
+      volsig::io::write(volsig::synth::sphere_mesh({}, volsig::synth::PointDistribution::random, n, 1), vtu);
     const std::string cmd = "/usr/bin/python3 -c \"import vtk; r = vtk.vtkXMLUnstructuredGridReader(); "
                             "r.SetFileName('" + vtu.string() + "'); w = vtk.vtkUnstructuredGridWriter(); "
-                            "w.SetInputConnection(r.GetOutputPort()); w.SetFileTypeToBinary(); "
-                            "w.SetFileName('" + vtk.string() + "'); w.Write()\"";
+                            "w.SetInputConnection(r.GetOutputPort()); w.SetFileTypeTo" +
+                            (ascii ? "ASCII" : "Binary") + "(); w.SetFileName('" + vtk.string() + "'); w.Write()\"";
     if (std::system(cmd.c_str()) != 0) throw std::runtime_error("cannot write " + vtk.string());
   }
   return vtk;
 }
 
+// Args: points, ASCII (1) or BINARY (0). The ASCII walk parses every value of the points
+// and cells, as VTK's reader will.
 void BM_LegacyCellCheck(benchmark::State& state) {
-  const auto f = legacy_mesh(static_cast<int>(state.range(0)));
-  for (auto _ : state) benchmark::DoNotOptimize(volsig::io::detail::check_legacy_cells(f, f.string(), true));
-  state.SetBytesProcessed(state.iterations() * std::filesystem::file_size(f));
+  const bool ascii = state.range(1) != 0;
+  const auto f = legacy_mesh(static_cast<int>(state.range(0)), ascii);
+  for (auto _ : state) benchmark::DoNotOptimize(volsig::io::detail::check_legacy_cells(f, f.string(), !ascii));
+  state.SetBytesProcessed(state.iterations() * static_cast<std::int64_t>(std::filesystem::file_size(f)));
 }
-BENCHMARK(BM_LegacyCellCheck)->Arg(200000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_LegacyCellCheck)->Args({200000, 0})->Args({200000, 1})->Unit(benchmark::kMillisecond);
 
 void BM_ReadVtkLegacyMesh(benchmark::State& state) {  // the check included
-  const auto f = legacy_mesh(static_cast<int>(state.range(0)));
+  const auto f = legacy_mesh(static_cast<int>(state.range(0)), state.range(1) != 0);
   for (auto _ : state) benchmark::DoNotOptimize(volsig::io::read(f));
 }
-BENCHMARK(BM_ReadVtkLegacyMesh)->Arg(200000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ReadVtkLegacyMesh)->Args({200000, 0})->Args({200000, 1})->Unit(benchmark::kMillisecond);
 
 void BM_FaceAdjacency(benchmark::State& state) {
   volsig::GridGeometry g;
