@@ -185,6 +185,7 @@ MetaHeader read_meta_header(const std::string& file, std::uintmax_t size) {
       values >> word;
       h.compressed = word == "True" || word == "true" || word == "1";
     } else if (key == "DimSize") {
+      if (!h.dims.empty()) throw Error(file, key, "is given twice");
       for (double v : meta_numbers(value, static_cast<std::size_t>(h.ndims), file, key)) {
         if (v != std::floor(v) || v < 1 || v > 9e15)
           throw Error(file, key, "expected whole sizes ≥ 1, got " + format_number(v));
@@ -209,7 +210,7 @@ MetaHeader read_meta_header(const std::string& file, std::uintmax_t size) {
     throw Error(file, "ElementDataFile",
                 "not a MetaImage header (no ElementDataFile line in the first 64 KiB)");
   if (h.ndims == 0) throw Error(file, "NDims", "missing");
-  if (h.dims.empty()) throw Error(file, "DimSize", "missing");
+  if (h.dims.empty() || h.dims.size() > 3) throw Error(file, "DimSize", "expected 1 to 3 sizes");
   return h;
 }
 

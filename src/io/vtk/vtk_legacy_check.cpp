@@ -327,9 +327,16 @@ LegacyCellSummary check_legacy_cells(const fs::path& path, const std::string& fi
           return out;
       }
     } else if (key == "POINTS") {
+      std::string count, type;
       std::int64_t n = -1;
-      std::string type;
-      if (!(rest >> n >> type) || n < 0) throw Error(file, "POINTS", "expected a count and a type");
+      if (!(rest >> count >> type)) throw Error(file, "POINTS", "expected a count and a type");
+      const auto [end, ec] = std::from_chars(count.data(), count.data() + count.size(), n);
+      if (ec != std::errc() || end != count.data() + count.size() || n < 0)
+        throw Error(file, "POINTS", "expected a count and a type, got \"" + count.substr(0, 40) + "\"");
+      // Points are numbers; VTK would read any array type here (a string type made it
+      // allocate from garbage: fuzzing).
+      if (legacy_binary_size(type) == 0)
+        throw Error(file, "POINTS", "the points must be numbers (float, double, ...), not \"" + type.substr(0, 40) + "\"");
       if (static_cast<std::uint64_t>(n) > (std::uint64_t{1} << 56)) throw Error(file, "POINTS", "an absurd count");
       if (!w.skip(3 * static_cast<std::uint64_t>(n), type, "POINTS")) return out;
       out.points = static_cast<std::uint64_t>(n);
