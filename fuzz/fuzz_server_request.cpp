@@ -9,6 +9,7 @@
 //   5 POST /api/open: Workspace::open
 // Each must answer or throw volsig::Error (a 400 with its field); anything else is a
 // finding. The workspace is a real one, over a small grid written at start-up.
+// "auto-boundary" only has its emphasis parsed: the rest of it is computation.
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -19,6 +20,7 @@
 #include "volsig/error.hpp"
 #include "volsig/io.hpp"
 #include "volsig/json_limits.hpp"
+#include "volsig/tf.hpp"
 
 namespace {
 
@@ -67,7 +69,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const json body = volsig::server::detail::parse_object(text);  // the size and depth limits too
     const auto session = w.session();
     switch (data[0] % 6) {
-      case 0: w.operate(body); break;
+      case 0:
+        // An automatic boundary TF computes a 256×256×64 histogram volume (0.85 s in
+        // release): its parameters are parsed here, the computation is left out.
+        if (volsig::server::detail::string_member(body, "", "op", "") == "auto-boundary")
+          volsig::tf::parse_emphasis(volsig::server::detail::string_member(body, "", "emphasis", "tent:1"), "emphasis");
+        else
+          w.operate(body);
+        break;
       case 1: w.set_estimator(body); break;
       case 2: volsig::server::detail::histogram_from_json(body, session->estimator(), session->dataset()); break;
       case 3: volsig::server::detail::render_from_json(body, session->dataset()); break;

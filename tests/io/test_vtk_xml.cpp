@@ -335,7 +335,9 @@ TEST(VtkXml, DamagedDataHeadersAreRefusedBeforeVtkAllocates) {
                           Damage{"g_appended_1.vti", 1, huge, "more than the compressor can produce"},
                           Damage{"g_appended_1.vti", 3, huge, "ends past the end of the file"},
                           Damage{"g_appended_2.vti", 1, huge, "more than the compressor can produce"},
-                          Damage{"g_appended_3.vti", 3, huge, "ends past the end of the file"}}) {
+                          Damage{"g_appended_3.vti", 3, huge, "ends past the end of the file"},
+                          // No blocks, but a partial last block: VTK's total size wraps.
+                          Damage{"g_appended_1.vti", 0, 0, "states no blocks"}}) {
     SCOPED_TRACE(std::string(d.file) + " word " + std::to_string(d.word));
     std::string text = read_text(dir / d.file);
     const bool wide = text.find("header_type=\"UInt64\"") != std::string::npos;
@@ -343,7 +345,7 @@ TEST(VtkXml, DamagedDataHeadersAreRefusedBeforeVtkAllocates) {
     const auto marker = text.find('_', text.find("<AppendedData"));
     ASSERT_NE(marker, std::string::npos);
     const std::size_t at = marker + 1 + static_cast<std::size_t>(d.word) * w;  // the first array: offset 0
-    const std::uint64_t value = wide ? d.value : 0xFFFFFFF0u;  // as large as the word holds
+    const std::uint64_t value = wide || d.value == 0 ? d.value : 0xFFFFFFF0u;  // as large as the word holds
     for (std::size_t b = 0; b < w; ++b)  // little-endian, as the fixtures are written here
       text[at + b] = static_cast<char>((value >> (8 * b)) & 0xFF);
     const std::string damaged = (dir / (std::string("damaged_") + d.file)).string();

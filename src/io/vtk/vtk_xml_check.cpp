@@ -227,6 +227,10 @@ std::uint64_t check_array(Stream s, const Layout& l, const std::string& file, co
     throw fail("its compression header states " + std::to_string(blocks) +
                " blocks, more than the file has bytes for");
   if (blocks > 0 && *block == 0) throw fail("its compression header states blocks of 0 bytes");
+  // No blocks but block sizes: VTK computes the total as 0·size − size + last, which wraps
+  // around, and reads a block that is not there.
+  if (blocks == 0 && (*block != 0 || *last != 0))
+    throw fail("its compression header states no blocks, but blocks of " + std::to_string(*block) + " bytes");
   if (*last > *block) throw fail("its last block is larger than its blocks");
   std::uint64_t compressed = 0, total = 0;
   for (std::uint64_t i = 0; i < blocks; ++i) {
@@ -280,7 +284,9 @@ XmlDataSummary check_xml_data_headers(const fs::path& path, const std::string& f
     } else if (t.name == "DataArray" && seen_root) {
       const std::string format = attribute(t, "format");
       const std::string name = attribute(t, "Name");
-      if (format == "appended") {
+      // VTK takes an array with an "offset" as appended whatever its "format" says (a
+      // damaged "format" made it read a header this check had passed over: fuzzing).
+      if (t.attributes.count("offset") != 0) {
         const std::string o = attribute(t, "offset");
         char* end = nullptr;
         const unsigned long long v = std::strtoull(o.c_str(), &end, 10);
