@@ -15,6 +15,7 @@
 #include <fstream>
 #include <map>
 #include <optional>
+#include <sstream>
 #include <vector>
 
 #include "volsig/error.hpp"
@@ -287,11 +288,13 @@ XmlDataSummary check_xml_data_headers(const fs::path& path, const std::string& f
       // VTK takes an array with an "offset" as appended whatever its "format" says (a
       // damaged "format" made it read a header this check had passed over: fuzzing).
       if (t.attributes.count("offset") != 0) {
-        const std::string o = attribute(t, "offset");
-        char* end = nullptr;
-        const unsigned long long v = std::strtoull(o.c_str(), &end, 10);
-        if (o.empty() || end == nullptr || *end != '\0') continue;  // VTK refuses it
-        appended.push_back({name, v});
+        // Read as VTK reads it (operator>>: "3w44" is 3), so that the header checked is
+        // the one VTK will read.
+        std::istringstream o(attribute(t, "offset"));
+        long long v = -1;
+        if (!(o >> v) || v < 0)
+          throw Error(file, "DataArray", "\"" + name.substr(0, 64) + "\": its offset is not a number");
+        appended.push_back({name, static_cast<std::uint64_t>(v)});
       } else if (format == "binary") {
         // Inline: base64 text from the first non-space character after the tag.
         std::uint64_t q = t.end;
