@@ -208,22 +208,22 @@ std::optional<std::uint64_t> word(Stream& s, const Layout& l) {
 }
 
 // One array's header at its stream; throws naming the array.
-std::uint64_t check_array(Stream s, const Layout& l, const std::string& file, const std::string& name,
+void check_array(Stream s, const Layout& l, const std::string& file, const std::string& name,
                           std::uint64_t max_bytes) {
   const auto fail = [&](const std::string& what) {
     return Error(file, "DataArray", "\"" + name.substr(0, 64) + "\": " + what);
   };
   const auto first = word(s, l);
-  if (!first) return 0;  // VTK stops at a header it cannot read
+  if (!first) return;  // VTK stops at a header it cannot read
   if (l.ratio == 0) {
     if (*first > s.left())
       throw fail("its header states " + std::to_string(*first) + " bytes, but only " +
                  std::to_string(s.left()) + " follow");
-    return *first;
+    return;
   }
   const std::uint64_t blocks = *first;
   const auto block = word(s, l), last = word(s, l);
-  if (!block || !last) return 0;
+  if (!block || !last) return;
   if (blocks > s.left() / static_cast<std::uint64_t>(l.word))
     throw fail("its compression header states " + std::to_string(blocks) +
                " blocks, more than the file has bytes for");
@@ -236,7 +236,7 @@ std::uint64_t check_array(Stream s, const Layout& l, const std::string& file, co
   std::uint64_t compressed = 0, total = 0;
   for (std::uint64_t i = 0; i < blocks; ++i) {
     const auto c = word(s, l);
-    if (!c) return 0;
+    if (!c) return;
     const std::uint64_t size = (i + 1 == blocks && *last != 0) ? *last : *block;
     if (*c > s.left() || compressed + *c > s.left())
       throw fail("block " + std::to_string(i) + " of " + std::to_string(blocks) + " ends past the end of the file");
@@ -249,14 +249,12 @@ std::uint64_t check_array(Stream s, const Layout& l, const std::string& file, co
       throw fail("its blocks state more than " + std::to_string(max_bytes) +
                  " bytes (refused before allocating)");
   }
-  return total;
 }
 
 }  // namespace
 
-XmlDataSummary check_xml_data_headers(const fs::path& path, const std::string& file, std::uint64_t max_bytes) {
+void check_xml_data_headers(const fs::path& path, const std::string& file, std::uint64_t max_bytes) {
   Bytes b(path, file);
-  XmlDataSummary out;
   Layout layout;
   struct Pending {
     std::string name;
@@ -276,7 +274,7 @@ XmlDataSummary check_xml_data_headers(const fs::path& path, const std::string& f
       const std::string header = attribute(t, "header_type");
       layout.word = header == "UInt64" ? 8 : 4;
       if (!header.empty() && header != "UInt32" && header != "UInt64")
-        return out;  // VTK refuses the file itself
+        return;  // VTK refuses the file itself
       layout.big_endian = attribute(t, "byte_order") == "BigEndian";
       const std::string c = attribute(t, "compressor");
       // The largest inflation each can produce: deflate 1032:1, LZ4 255:1; LZMA has no
@@ -299,8 +297,7 @@ XmlDataSummary check_xml_data_headers(const fs::path& path, const std::string& f
         // Inline: base64 text from the first non-space character after the tag.
         std::uint64_t q = t.end;
         while (space(b.at(q))) ++q;
-        out.largest = std::max(out.largest, check_array(Stream(b, q, true), layout, file, name, max_bytes));
-        ++out.arrays;
+        check_array(Stream(b, q, true), layout, file, name, max_bytes);
       }
     } else if (t.name == "AppendedData") {
       const bool base64 = attribute(t, "encoding") != "raw";
@@ -313,13 +310,11 @@ XmlDataSummary check_xml_data_headers(const fs::path& path, const std::string& f
           throw Error(file, "DataArray",
                       "\"" + a.name.substr(0, 64) + "\": its offset " + std::to_string(a.offset) +
                           " is past the end of the file");
-        out.largest = std::max(out.largest, check_array(Stream(b, start + a.offset, base64), layout, file, a.name, max_bytes));
-        ++out.arrays;
+        check_array(Stream(b, start + a.offset, base64), layout, file, a.name, max_bytes);
       }
-      return out;
+      return;
     }
   }
-  return out;
 }
 
 }  // namespace volsig::io::detail

@@ -13,15 +13,10 @@
 
 namespace volsig::io::detail {
 
-struct XmlDataSummary {
-  std::uint64_t arrays = 0;        // binary arrays whose header was checked
-  std::uint64_t largest = 0;       // the largest uncompressed size one of them states
-};
-
 // Throws Error(file, "DataArray", ...) naming the array at the first header VTK would
 // trust to allocate more than the file can hold; `max_bytes` bounds any one array's
 // uncompressed size.
-XmlDataSummary check_xml_data_headers(const std::filesystem::path& path, const std::string& file,
-                                      std::uint64_t max_bytes);
+void check_xml_data_headers(const std::filesystem::path& path, const std::string& file,
+                            std::uint64_t max_bytes);
 
 }  // namespace volsig::io::detail
