@@ -70,7 +70,7 @@ std::filesystem::path legacy_mesh(int n, bool ascii) {
 void BM_LegacyCellCheck(benchmark::State& state) {
   const bool ascii = state.range(1) != 0;
   const auto f = legacy_mesh(static_cast<int>(state.range(0)), ascii);
-  for (auto _ : state) benchmark::DoNotOptimize(volsig::io::detail::check_legacy_cells(f, f.string(), !ascii));
+  for (auto _ : state) benchmark::DoNotOptimize(volsig::io::detail::check_legacy_dataset(f, f.string(), !ascii, volsig::io::detail::LegacyKind::unstructured_grid, UINT64_MAX));
   state.SetBytesProcessed(state.iterations() * static_cast<std::int64_t>(std::filesystem::file_size(f)));
 }
 BENCHMARK(BM_LegacyCellCheck)->Args({200000, 0})->Args({200000, 1})->Unit(benchmark::kMillisecond);

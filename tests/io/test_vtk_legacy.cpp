@@ -252,5 +252,65 @@ w.Write()
     }
 }
 
+// Grids VTK writes with a dataset-level FIELD block (and, in 4.2, a blank title line),
+// ASCII and BINARY: the walk passes them, and the damaged ones are errors. A FIELD block
+// that does not read made vtkStructuredPointsReader and vtkStructuredGridReader call
+// Delete() on the null field data they got back (a crash, found by fuzzing).
+TEST(VtkLegacy, GridFieldBlocksReadAndDamagedOnesAreErrorsNotCrashes) {
+  VOLSIG_REQUIRE_PYTHON_VTK();
+  TempDir dir;
+  python_ok(R"PY(
+import sys, vtk
+out = sys.argv[1]
+im = vtk.vtkStructuredPoints(); im.SetDimensions(4, 3, 2)
+a = vtk.vtkFloatArray(); a.SetName("f"); a.SetNumberOfTuples(24)
+for n in range(24): a.SetValue(n, n * 0.25)
+im.GetPointData().SetScalars(a)
+sg = vtk.vtkStructuredGrid(); sg.SetDimensions(4, 3, 2); sp = vtk.vtkPoints()
+for k in range(2):
+  for j in range(3):
+    for i in range(4): sp.InsertNextPoint(i, j + 0.1 * i, k)
+sg.SetPoints(sp); sg.GetPointData().SetScalars(a)
+for obj in (im, sg):
+  fd = vtk.vtkIntArray(); fd.SetName("Properties"); fd.SetNumberOfComponents(2)
+  fd.InsertNextTuple2(7, 8); fd.InsertNextTuple2(9, 10); obj.GetFieldData().AddArray(fd)
+  t = vtk.vtkDoubleArray(); t.SetName("TIME"); t.InsertNextValue(1.5); obj.GetFieldData().AddArray(t)
+for obj, name, cls in ((im, "sp", vtk.vtkStructuredPointsWriter), (sg, "sg", vtk.vtkStructuredGridWriter)):
+  for version in (51, 42):
+    for binary in (0, 1):
+      w = cls(); w.SetInputData(obj); w.SetFileVersion(version); w.SetHeader("")
+      w.SetFileName("%s/%s_%d_%d.vtk" % (out, name, version, binary))
+      (w.SetFileTypeToBinary if binary else w.SetFileTypeToASCII)()
+      w.Write()
+)PY", {dir.path().string()});
+  for (const char* base : {"sp_51_0", "sp_51_1", "sp_42_0", "sp_42_1", "sg_51_0", "sg_51_1", "sg_42_0", "sg_42_1"}) {
+    SCOPED_TRACE(base);
+    const std::string text = read_text(dir / (std::string(base) + ".vtk"));
+    const std::string good = (dir / (std::string(base) + ".vtk")).string();
+    const Dataset d = read_vtk_legacy(good, {});
+    EXPECT_EQ(d.sample_count(), 24u);
+    const auto field = text.find("FIELD FieldData 2");
+    ASSERT_NE(field, std::string::npos);
+    const auto array = text.find("Properties 2 2 int", field);
+    ASSERT_NE(array, std::string::npos);
+    auto damaged = [&](const std::string& tag, std::string bytes, const std::string& expect) {
+      const std::string f = (dir / (std::string(base) + "_" + tag + ".vtk")).string();
+      write_text(f, bytes);
+      expect_error_naming([&] { read_vtk_legacy(f, {}); }, f, expect);
+    };
+    // A type VTK's ReadArray does not know: it returns no array, and the field data is null.
+    damaged("type", std::string(text).replace(array, 18, "Properties 2 2 ijk"), "FIELD");
+    // One array more than the block holds: the next keyword is read as an array.
+    damaged("count", std::string(text).replace(field, 17, "FIELD FieldData 3"), "FIELD");
+    // A keyword the grid's reader does not know.
+    damaged("keyword", std::string(text).replace(field, 5, "FIELX"), "FIELX");
+    // Sizes behind the FIELD block are checked too.
+    const auto dims = text.find("DIMENSIONS 4 3 2");
+    ASSERT_NE(dims, std::string::npos);
+    ASSERT_GT(dims, field);
+    damaged("dims", std::string(text).replace(dims, 16, "DIMENSIONS 4000 3000 2000"), "DIMENSIONS");
+  }
+}
+
 }  // namespace
 }  // namespace volsig::test

@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: MIT
 // VTK legacy .vtk: STRUCTURED_POINTS (grid), UNSTRUCTURED_GRID (→ tets) and
 // STRUCTURED_GRID (curvilinear → tets), ASCII and BINARY. VTK's legacy parser trusts the
-// sizes in the header and allocates them before looking at the data, so the header is
-// checked here first: the sizes against ReadOptions::max_samples and, for binary files,
-// against what the file can hold at all. An unstructured grid's cell list is walked in
-// full before VTK sees it (vtk_legacy_check.cpp): a damaged one crashes VTK's reader.
+// sizes in the header and allocates them before looking at the data, and its readers
+// crash on some damaged blocks, so the geometry is walked first (vtk_legacy_check.cpp):
+// the sizes against ReadOptions::max_samples and what the file can hold, FIELD blocks,
+// and an unstructured grid's cell list in full.
 #include <vtkDataReader.h>
 #include <vtkSmartPointer.h>
 #include <vtkStructuredGrid.h>
@@ -30,11 +30,8 @@ namespace volsig::io::detail {
 
 namespace {
 
-enum class LegacyKind { structured_points, structured_grid, unstructured_grid };
-
-// Reads the text header: the four fixed lines and the geometry keywords that follow them
-// before any binary block. Returns the dataset kind.
-LegacyKind check_header(const fs::path& path, const ReadOptions& options, bool& binary_out) {
+// Reads the text header's four fixed lines. Returns the dataset kind.
+LegacyKind check_header(const fs::path& path, bool& binary_out) {
   const std::string file = path.string();
   std::error_code ec;
   const auto size = fs::file_size(path, ec);
@@ -83,39 +80,6 @@ LegacyKind check_header(const fs::path& path, const ReadOptions& options, bool& 
                 "dataset type " + type +
                     " is not supported: expected STRUCTURED_POINTS, STRUCTURED_GRID or "
                     "UNSTRUCTURED_GRID");
-  // Geometry keywords up to the first block of data. (Files with a leading FIELD block,
-  // like post.vtk, stop the scan there; VTK then checks the rest.)
-  while (next_word_line(line)) {
-    std::istringstream ls(line);
-    ls >> key;
-    if (key == "DIMENSIONS") {
-      std::int64_t nx = 0, ny = 0, nz = 0;
-      if (!(ls >> nx >> ny >> nz)) throw Error(file, "DIMENSIONS", "expected three integers");
-      const auto n = checked_product(nx, ny, nz, options.max_samples, file, "DIMENSIONS");
-      // Every value takes at least one byte in binary and two characters in ASCII.
-      if (n > size) throw Error(file, "DIMENSIONS",
-                                std::to_string(n) + " samples cannot fit in a file of " +
-                                    std::to_string(size) + " bytes");
-    } else if (key == "POINTS") {
-      std::int64_t n = -1;
-      std::string ptype;
-      if (!(ls >> n >> ptype) || n < 0)
-        throw Error(file, "POINTS", "expected a count and a type, got \"" + line + "\"");
-      check_sample_count(static_cast<std::uint64_t>(n), options.max_samples, file, "POINTS");
-      const std::uint64_t bytes = binary ? static_cast<std::uint64_t>(n) * 3 *
-                                               std::max<std::uint64_t>(legacy_binary_size(ptype), 1)
-                                         : static_cast<std::uint64_t>(n) * 6;
-      if (bytes > size)
-        throw Error(file, "POINTS",
-                    std::to_string(n) + " points cannot fit in a file of " +
-                        std::to_string(size) + " bytes");
-      break;  // binary point data follows
-    } else if (key == "SPACING" || key == "ASPECT_RATIO" || key == "ORIGIN") {
-      continue;
-    } else {
-      break;
-    }
-  }
   return kind;
 }
 
@@ -137,8 +101,8 @@ vtkSmartPointer<Reader> run_reader(const fs::path& path, VtkCapture& capture) {
 Dataset read_vtk_legacy(const fs::path& path, const ReadOptions& options) {
   const std::string file = path.string();
   bool binary = false;
-  const LegacyKind kind = check_header(path, options, binary);
-  if (kind == LegacyKind::unstructured_grid) check_legacy_cells(path, file, binary);
+  const LegacyKind kind = check_header(path, binary);
+  check_legacy_dataset(path, file, binary, kind, options.max_samples);
   VtkCapture capture(file, "");
   switch (kind) {
     case LegacyKind::structured_points: {

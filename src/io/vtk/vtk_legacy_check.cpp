@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// The legacy UNSTRUCTURED_GRID walk of vtk_legacy_check.hpp. It follows vtkDataReader's
+// The legacy dataset walk of vtk_legacy_check.hpp. It follows vtkDataReader's
 // own reading order: a keyword line, then its data, in BINARY directly after the line's
 // newline (big-endian), in ASCII as whitespace-separated tokens. Blocks it only needs to
 // pass (FIELD arrays, POINTS) are skipped by their byte size in binary files; the cell
@@ -20,6 +20,7 @@
 #include <string_view>
 #include <vector>
 
+#include "io/convert.hpp"
 #include "volsig/error.hpp"
 
 namespace volsig::io::detail {
@@ -151,6 +152,7 @@ class Walk {
     return false;
   }
 
+  std::uint64_t size() const { return size_; }
   std::uint64_t left() {
     const auto pos = in_.tellg();
     return pos < 0 ? 0 : size_ - static_cast<std::uint64_t>(pos);
@@ -276,15 +278,18 @@ bool ascii_value_reads(std::string_view t, const std::string& type) {
 
 }  // namespace
 
-LegacyCellSummary check_legacy_cells(const fs::path& path, const std::string& file, bool binary) {
+LegacySummary check_legacy_dataset(const fs::path& path, const std::string& file, bool binary, LegacyKind kind,
+                                   std::uint64_t max_samples) {
   Walk w(path, file, binary);
-  LegacyCellSummary out;
+  LegacySummary out;
+  const bool structured = kind != LegacyKind::unstructured_grid;
+  std::uint64_t grid_points = 0;  // DIMENSIONS or EXTENT, once read
   std::string line;
-  if (!w.line(line)) return out;
+  if (!w.raw_line(line)) return out;
   // "# vtk DataFile Version 5.1" writes its cells as OFFSETS and CONNECTIVITY arrays.
   const bool offsets_layout = line.find("Version 5") != std::string::npos;
-  for (int i = 0; i < 3; ++i)  // title, encoding, DATASET
-    if (!w.line(line)) return out;
+  // The title is the whole second line, blank or not; then the encoding and DATASET.
+  if (!w.raw_line(line) || !w.line(line) || !w.line(line)) return out;
   std::uint64_t cells = 0;
   bool have_points = false, have_cells = false;
   std::string key;
@@ -326,7 +331,33 @@ LegacyCellSummary check_legacy_cells(const fs::path& path, const std::string& fi
         if (!w.skip(static_cast<std::uint64_t>(comps) * static_cast<std::uint64_t>(tuples), type, "FIELD"))
           return out;
       }
-    } else if (key == "POINTS") {
+    } else if (structured && (key == "DIMENSIONS" || key == "EXTENT")) {
+      // Sizes VTK multiplies in int and allocates from: each must be a whole positive
+      // number, and the grid must fit the file (a value takes at least a byte) and the limit.
+      std::array<std::int64_t, 6> v{};
+      const int n = key == "DIMENSIONS" ? 3 : 6;
+      for (int i = 0; i < n; ++i)
+        if (!(rest >> v[static_cast<std::size_t>(i)]) || std::abs(v[static_cast<std::size_t>(i)]) > std::numeric_limits<std::int32_t>::max())
+          throw Error(file, key, n == 3 ? "expected three integers" : "expected six integers");
+      const std::array<std::int64_t, 3> dims =
+          n == 3 ? std::array<std::int64_t, 3>{v[0], v[1], v[2]}
+                 : std::array<std::int64_t, 3>{v[1] - v[0] + 1, v[3] - v[2] + 1, v[5] - v[4] + 1};
+      grid_points = checked_product(dims[0], dims[1], dims[2], max_samples, file, key);
+      if (grid_points > w.size())
+        throw Error(file, key,
+                    std::to_string(grid_points) + " samples cannot fit in a file of " + std::to_string(w.size()) +
+                        " bytes");
+    } else if (kind == LegacyKind::structured_points && (key == "SPACING" || key == "ASPECT_RATIO" || key == "ORIGIN")) {
+      double a = 0, b = 0, c = 0;
+      if (!(rest >> a >> b >> c)) throw Error(file, key, "expected three numbers");
+    } else if (kind == LegacyKind::structured_grid && key == "BLANKING") {
+      // Version < 4 files: one value per grid point.
+      std::int64_t n = -1;
+      std::string type;
+      if (!(rest >> n >> type) || n < 0) throw Error(file, "BLANKING", "expected a count and a type");
+      if (grid_points == 0) throw Error(file, "BLANKING", "the blanking comes before the DIMENSIONS");
+      if (!w.skip(grid_points, type, "BLANKING")) return out;
+    } else if (kind != LegacyKind::structured_points && key == "POINTS") {
       std::string count, type;
       std::int64_t n = -1;
       if (!(rest >> count >> type)) throw Error(file, "POINTS", "expected a count and a type");
@@ -337,11 +368,11 @@ LegacyCellSummary check_legacy_cells(const fs::path& path, const std::string& fi
       // allocate from garbage: fuzzing).
       if (legacy_binary_size(type) == 0)
         throw Error(file, "POINTS", "the points must be numbers (float, double, ...), not \"" + type.substr(0, 40) + "\"");
-      if (static_cast<std::uint64_t>(n) > (std::uint64_t{1} << 56)) throw Error(file, "POINTS", "an absurd count");
+      check_sample_count(static_cast<std::uint64_t>(n), max_samples, file, "POINTS");
       if (!w.skip(3 * static_cast<std::uint64_t>(n), type, "POINTS")) return out;
       out.points = static_cast<std::uint64_t>(n);
       have_points = true;
-    } else if (key == "CELLS") {
+    } else if (!structured && key == "CELLS") {
       std::int64_t a = -1, b = -1;
       if (!(rest >> a >> b) || a < 0 || b < 0) throw Error(file, "CELLS", "expected two counts");
       if (!have_points) throw Error(file, "CELLS", "the cells come before the POINTS");
@@ -401,7 +432,7 @@ LegacyCellSummary check_legacy_cells(const fs::path& path, const std::string& fi
         cells = counted;
       }
       have_cells = true;
-    } else if (key == "CELL_TYPES") {
+    } else if (!structured && key == "CELL_TYPES") {
       std::int64_t n = -1;
       if (!(rest >> n) || n < 0) throw Error(file, "CELL_TYPES", "expected a count");
       if (!have_cells || static_cast<std::uint64_t>(n) != cells)
@@ -424,7 +455,9 @@ LegacyCellSummary check_legacy_cells(const fs::path& path, const std::string& fi
       return out;  // attributes before any cells: VTK reads no cells after them
     } else {
       // VTK's reader stops at a keyword it does not know, but not always cleanly.
-      throw Error(file, "DATASET", "the unknown keyword \"" + key.substr(0, 40) + "\" in an unstructured grid");
+      static const char* kNames[] = {"structured points", "structured grid", "unstructured grid"};
+      throw Error(file, "DATASET",
+                  "the unknown keyword \"" + key.substr(0, 40) + "\" in a " + kNames[static_cast<int>(kind)]);
     }
   }
   return out;
