@@ -7,10 +7,12 @@ add_library(volsig_test_support STATIC support/test_support.cpp)
 target_include_directories(volsig_test_support PUBLIC ${PROJECT_SOURCE_DIR}/tests
   ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(volsig_test_support PUBLIC volsig_core GTest::gtest PRIVATE volsig_warnings)
-target_compile_definitions(volsig_test_support PUBLIC
+# The clone's paths go to test_support.cpp alone (source_dir(), cli_path()): on every
+# test object they would make ccache miss them all in each fresh clone.
+target_compile_definitions(volsig_test_support PRIVATE
   VOLSIG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  VOLSIG_CLI_PATH="$<TARGET_FILE:volsig_cli>"
-  $<$<BOOL:${VOLSIG_SANITIZE}>:VOLSIG_SANITIZED>)
+  VOLSIG_CLI_PATH="$<TARGET_FILE:volsig_cli>")
+target_compile_definitions(volsig_test_support PUBLIC $<$<BOOL:${VOLSIG_SANITIZE}>:VOLSIG_SANITIZED>)
 
 # volsig_add_test(NAME LIBS <libraries> SOURCES <files>)
 function(volsig_add_test name)

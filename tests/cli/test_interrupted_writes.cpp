@@ -27,7 +27,7 @@ namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
 pid_t spawn_cli(const std::vector<std::string>& args) {
-  std::vector<std::string> argv{VOLSIG_CLI_PATH};
+  std::vector<std::string> argv{test::cli_path()};
   argv.insert(argv.end(), args.begin(), args.end());
   std::vector<char*> c;
   for (auto& a : argv) c.push_back(a.data());

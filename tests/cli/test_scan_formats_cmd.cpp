@@ -42,7 +42,7 @@ std::vector<Input> inputs(const TempDir& dir) {
   out.push_back({"ensight", (data / "openfoam_flange" / "EnSight" / "flange.case").string(), true});
   if (pydicom_available()) {
     const fs::path ct = dir / "ct";
-    const auto r = run({"/usr/bin/python3", (fs::path(VOLSIG_SOURCE_DIR) / "scripts" / "volume-to-dicom").string(),
+    const auto r = run({"/usr/bin/python3", (volsig::test::source_dir() / "scripts" / "volume-to-dicom").string(),
                         (data / "headmr" / "HeadMRVolume.mhd").string(), ct.string(), "--shuffle", "3"});
     EXPECT_EQ(r.exit_code, 0) << r.err;
     out.push_back({"dicom", ct.string(), false});

@@ -10,7 +10,7 @@ namespace volsig {
 namespace {
 
 TEST(MethodsPage, DocsPageIsTheRegistrysMarkdown) {
-  const test::fs::path page = test::fs::path(VOLSIG_SOURCE_DIR) / "docs" / "METHODS_REGISTRY.md";
+  const test::fs::path page = test::source_dir() / "docs" / "METHODS_REGISTRY.md";
   const std::string regenerate =
       "; regenerate it from the repository root with\n"
       "  build/apps/volsig/volsig methods --markdown > docs/METHODS_REGISTRY.md";

@@ -448,7 +448,7 @@ TEST_F(ServerApi, OffersAndOpensDicomFoldersAndOpenFoamCases) {
   if (run({"/usr/bin/python3", "-c", "import pydicom"}).exit_code != 0)
     GTEST_SKIP() << "python3-pydicom is absent";
   io::write(synth::sphere_grid({}, 12), root() / "small.vti");
-  const RunResult w = run({"/usr/bin/python3", (fs::path(VOLSIG_SOURCE_DIR) / "scripts" / "volume-to-dicom").string(),
+  const RunResult w = run({"/usr/bin/python3", (volsig::test::source_dir() / "scripts" / "volume-to-dicom").string(),
                            (root() / "small.vti").string(), (root() / "ct").string(), "--shuffle", "5"});
   ASSERT_EQ(w.exit_code, 0) << w.err;
   fs::create_directories(root() / "flange");

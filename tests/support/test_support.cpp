@@ -16,8 +16,17 @@ extern char** environ;
 
 namespace volsig::test {
 
+// The two paths are compiled into this file alone: as definitions on every test object
+// they made each clone's objects differ, so ccache missed all of them in a fresh clone.
+fs::path source_dir() { return VOLSIG_SOURCE_DIR; }
+
+const std::string& cli_path() {
+  static const std::string path = VOLSIG_CLI_PATH;
+  return path;
+}
+
 fs::path shared_data() {
-  const fs::path p = fs::path(VOLSIG_SOURCE_DIR) / ".." / "shared" / "data";
+  const fs::path p = source_dir() / ".." / "shared" / "data";
   std::error_code ec;
   if (fs::is_regular_file(p / "MANIFEST.md", ec)) return fs::weakly_canonical(p);
   return {};
@@ -71,7 +80,7 @@ RunResult run(const std::vector<std::string>& argv, const std::string& stdin_tex
 }
 
 RunResult run_cli(const std::vector<std::string>& args) {
-  std::vector<std::string> argv{VOLSIG_CLI_PATH};
+  std::vector<std::string> argv{cli_path()};
   argv.insert(argv.end(), args.begin(), args.end());
   return run(argv);
 }

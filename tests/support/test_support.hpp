@@ -12,6 +12,10 @@ namespace volsig::test {
 
 namespace fs = std::filesystem;
 
+// The repository root of the tree this test was built from.
+fs::path source_dir();
+// The volsig CLI built with this test.
+const std::string& cli_path();
 // ../shared/data relative to the repository root; empty when absent (a user's clone).
 fs::path shared_data();
 // GTEST_SKIP()s the calling test with a clear message when ../shared/data is absent.

@@ -361,7 +361,7 @@ TEST(DocumentJson, DeepNestingIsRefusedBeforeParsing) {
 // docs/TF_FORMAT.md's complete example is a valid document with a valid history.
 TEST(DocumentJson, TheDocumentedExampleLoads) {
   const std::string md =
-      volsig::test::read_text(std::string(VOLSIG_SOURCE_DIR) + "/docs/TF_FORMAT.md");
+      volsig::test::read_text(volsig::test::source_dir() / "docs" / "TF_FORMAT.md");
   const std::size_t section = md.find("## Complete example");
   ASSERT_NE(section, std::string::npos);
   const std::size_t begin = md.find("```json\n", section);
