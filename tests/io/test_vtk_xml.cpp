@@ -359,6 +359,25 @@ TEST(VtkXml, DamagedDataHeadersAreRefusedBeforeVtkAllocates) {
       EXPECT_NE(e.detail().find(d.says), std::string::npos) << e.what();
     }
   }
+  // vtkXMLDataParser starts the appended data one byte after the first non-space past
+  // the tag, whatever it is: a character before the '_' shifts every header VTK reads
+  // (fuzzing: a '$' made it allocate 47 GB). VTK wrote the whitespace there itself.
+  for (const char* file : {"g_appended_1.vti", "g_appended_None.vti"}) {
+    SCOPED_TRACE(file);
+    std::string text = read_text(dir / file);
+    const auto marker = text.find('_', text.find("<AppendedData"));
+    ASSERT_NE(marker, std::string::npos);
+    ASSERT_EQ(text[marker - 1], ' ');
+    text[marker - 1] = '$';
+    const std::string damaged = (dir / (std::string("shifted_") + file)).string();
+    write_text(damaged, text);
+    try {
+      read_vti(damaged, {});
+      ADD_FAILURE() << "accepted";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.field(), "AppendedData") << e.what();
+    }
+  }
 }
 
 TEST(VtkXml, RealData) {

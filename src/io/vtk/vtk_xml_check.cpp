@@ -74,6 +74,8 @@ class Bytes {
 };
 
 bool space(int c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
+// vtkXMLParser::IsSpace (isspace: XML's four and \v, \f), which finds where data begins.
+bool vtk_space(int c) { return space(c) || c == '\v' || c == '\f'; }
 
 // The tag starting at `pos` (a '<'). Comments, declarations and closing tags come back
 // with no name.
@@ -296,14 +298,18 @@ void check_xml_data_headers(const fs::path& path, const std::string& file, std::
       } else if (format == "binary") {
         // Inline: base64 text from the first non-space character after the tag.
         std::uint64_t q = t.end;
-        while (space(b.at(q))) ++q;
+        while (vtk_space(b.at(q))) ++q;
         check_array(Stream(b, q, true), layout, file, name, max_bytes);
       }
     } else if (t.name == "AppendedData") {
       const bool base64 = attribute(t, "encoding") != "raw";
+      // vtkXMLDataParser takes the data to start one byte after the first non-space
+      // character past the tag, whatever that character is: anything but the '_' marker
+      // there (fuzzing: a '$' before it) makes VTK read every header from the wrong bytes.
       std::uint64_t q = t.end;
-      while (b.at(q) != -1 && b.at(q) != '_') ++q;
-      if (b.at(q) == -1) throw Error(file, "AppendedData", "no '_' marks the start of the data");
+      while (vtk_space(b.at(q))) ++q;
+      if (b.at(q) != '_')
+        throw Error(file, "AppendedData", "expected the '_' that marks the start of the data after the tag");
       const std::uint64_t start = q + 1;
       for (const Pending& a : appended) {
         if (a.offset >= b.size() - start)
