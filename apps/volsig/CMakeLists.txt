@@ -8,6 +8,7 @@ add_executable(volsig_cli
   cmd_synth.cpp
   cmd_demo.cpp
   cmd_hist.cpp
+  cmd_arcs.cpp
   cmd_derive.cpp
   cmd_study.cpp
   cmd_tf.cpp

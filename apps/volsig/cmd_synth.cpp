@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// volsig synth sphere|marschner-lobb|pulse: the synthetic data of METHODS.md §9.
+// volsig synth sphere|shells|marschner-lobb|pulse: the synthetic data of METHODS.md §9 and
+// docs/ARCS.md.
 #include <iostream>
 
 #include "cli_common.hpp"
@@ -19,6 +20,8 @@ struct SynthState {
   std::uint64_t seed = 1;
   bool with_analytic = false;
   std::int64_t steps = 16;
+  std::string profile = "blurred_step";
+  std::vector<double> radii, values, widths;
 };
 
 synth::PointDistribution parse_distribution(const std::string& name) {
@@ -66,6 +69,35 @@ void run_sphere(const SynthState& s, bool quiet) {
   write_output(data, s.output, extra, quiet);
 }
 
+void run_shells(const SynthState& s, bool quiet) {
+  synth::NestedShells shells;
+  bool known = false;
+  for (auto p : {synth::ShellProfile::blurred_step, synth::ShellProfile::ramp, synth::ShellProfile::one_sided})
+    if (s.profile == synth::shell_profile_name(p)) {
+      shells.profile = p;
+      known = true;
+    }
+  if (!known) throw Error("", "--profile", "expected blurred_step, ramp or one_sided, got '" + s.profile + "'");
+  if (!s.radii.empty()) shells.radii = s.radii;
+  if (!s.values.empty()) shells.values = s.values;
+  if (!s.widths.empty()) shells.widths = s.widths;
+  synth::check_shells(shells);
+  if ((s.grid > 0) == (s.points > 0))
+    throw Error("", "--grid/--points", "give exactly one of --grid N or --points N");
+  Dataset data;
+  {
+    Progress progress("generating the shells", quiet);
+    if (s.grid > 0) {
+      if (s.grid < 2 || s.grid > 1024) throw Error("", "--grid", "expected 2 ≤ N ≤ 1024");
+      data = synth::shells_grid(shells, s.grid);
+    } else {
+      if (s.points < 4 || s.points > 20'000'000) throw Error("", "--points", "expected 4 ≤ N ≤ 20000000");
+      data = synth::shells_mesh(shells, s.points, s.seed);
+    }
+  }
+  write_output(data, s.output, {}, quiet);
+}
+
 }  // namespace
 
 void register_synth(CLI::App& app, const GlobalOptions& global) {
@@ -84,6 +116,18 @@ void register_synth(CLI::App& app, const GlobalOptions& global) {
                    "Also write the analytic f, gradient, |gradient| and f'' arrays (.vti/.vtu)");
   sphere->add_option("-o,--output", st->output, "Output file")->required();
   sphere->callback([st, &global] { run_sphere(*st, global.quiet); });
+
+  CLI::App* shells = cmd->add_subcommand("shells", "Nested shells: boundaries of chosen values, widths and profile");
+  shells->add_option("--grid", st->grid, "Grid of N³ nodes over [0,1]³");
+  shells->add_option("--points", st->points, "About N points, 80 % near the shells, tetrahedralised (Delaunay)");
+  shells->add_option("--profile", st->profile, "blurred_step, ramp or one_sided")->capture_default_str();
+  shells->add_option("--radii", st->radii, "Radii of the boundaries, rising (default 0.14 0.26 0.38)")->delimiter(',');
+  shells->add_option("--values", st->values, "Values inside, between and outside (default 0 0.35 0.6 1)")->delimiter(',');
+  shells->add_option("--widths", st->widths, "Width of each boundary: σ, ramp width or decay length (default 0.016 0.02 0.024)")
+      ->delimiter(',');
+  shells->add_option("--seed", st->seed, "Random seed")->capture_default_str();
+  shells->add_option("-o,--output", st->output, "Output file")->required();
+  shells->callback([st, &global] { run_shells(*st, global.quiet); });
 
   CLI::App* ml = cmd->add_subcommand("marschner-lobb", "The Marschner–Lobb test signal on [-1,1]³");
   ml->add_option("--grid", st->grid, "Grid of N³ nodes")->required();

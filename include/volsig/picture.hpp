@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "volsig/histogram.hpp"
@@ -27,6 +28,14 @@ struct HistogramPictureOptions {
   std::string title;       // printed above the plot
   int scale = 1;           // histogram bins → pixels (2D), for small bin counts; raised
                            // where needed so the plot's longer side is ≥ 128 pixels
+  // 2D only: polylines in the axes' units drawn over the plot (clipped to it), each with
+  // its label at its highest point (e.g. detected arcs, numbered).
+  struct Curve {
+    std::vector<std::pair<double, double>> points;
+    Rgb8 colour{255, 255, 255};
+    std::string label;
+  };
+  std::vector<Curve> curves;
 };
 // 2D histograms: one pixel (× scale) per bin, x to the right, y upwards, on white margins
 // with axis names and ranges and a colour bar. Empty bins are black; bins with counts go

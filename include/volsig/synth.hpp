@@ -62,4 +62,32 @@ struct Pulse {
 double pulse_value(const Vec3& p, double t, std::int64_t steps);
 Dataset pulse_series(const Pulse& pulse);
 
+// Nested shells (docs/ARCS.md): concentric boundaries about `centre`, the value
+// values[0] inside radii[0], values[i] between radii[i−1] and radii[i], values.back()
+// outside; boundary i has the profile's width widths[i] (world units). With x = r − radii[i]
+// and P the profile's step from 0 to 1, f = values[0] + Σᵢ (values[i+1] − values[i]) P(x):
+// - blurred_step: P = (1 + erf(x/(w√2)))/2 (σ = w);
+// - ramp: P = clamp(x/w + ½, 0, 1) (a linear transition of width w);
+// - one_sided: P = 1 − e^{−x/w} for x ≥ 0, else 0 (sharp at the radius, then relaxing).
+enum class ShellProfile { blurred_step, ramp, one_sided };
+const char* shell_profile_name(ShellProfile p);
+struct NestedShells {
+  Vec3 centre{0.5, 0.5, 0.5};
+  std::vector<double> radii{0.14, 0.26, 0.38};
+  std::vector<double> values{0.0, 0.35, 0.6, 1.0};
+  std::vector<double> widths{0.016, 0.020, 0.024};
+  ShellProfile profile = ShellProfile::blurred_step;
+
+  double value(const Vec3& p) const;
+  double gradient_magnitude(const Vec3& p) const;  // analytic |∇f| (radial)
+};
+// Throws volsig::Error naming the field unless the sizes agree (n radii, n widths, n + 1
+// values), the radii rise and are positive and the widths are positive.
+void check_shells(const NestedShells& s);
+Dataset shells_grid(const NestedShells& shells, std::int64_t n);
+// A Delaunay mesh of `count` points, 80 % of them within 3 widths of a shell's radius (as
+// many for each boundary, uniform in its shell) and 20 % uniform in the box, plus its 8
+// corners.
+Dataset shells_mesh(const NestedShells& shells, std::size_t count, std::uint64_t seed);
+
 }  // namespace volsig::synth

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "volsig/error.hpp"
 #include "volsig/picture.hpp"
@@ -127,6 +128,45 @@ Rgb8Image draw_frame(const Layout& L, const Labels& l) {
   return img;
 }
 
+// Curves over a 2D plot: one pixel wide (the bins beside them stay visible), each point
+// clipped to the plot rectangle, with the label on a white box above the curve's highest
+// point inside the plot.
+void draw_curves(Rgb8Image& img, const Layout& L, const hist::Axis& ax, const hist::Axis& ay,
+                 const std::vector<HistogramPictureOptions::Curve>& curves) {
+  const auto px = [&](double v) { return L.left + (v - ax.min) / (ax.max - ax.min) * L.w; };
+  const auto py = [&](double g) { return L.top + L.h - (g - ay.min) / (ay.max - ay.min) * L.h; };
+  for (const auto& c : curves) {
+    std::vector<bool> drawn(static_cast<std::size_t>(L.w) * L.h, false);
+    int top_x = -1, top_y = L.h;
+    for (std::size_t i = 0; i + 1 < c.points.size(); ++i) {
+      const double x0 = px(c.points[i].first) - L.left, y0 = py(c.points[i].second) - L.top;
+      const double x1 = px(c.points[i + 1].first) - L.left, y1 = py(c.points[i + 1].second) - L.top;
+      const int steps = std::max(1, static_cast<int>(std::ceil(std::max(std::abs(x1 - x0), std::abs(y1 - y0)))));
+      for (int s = 0; s <= steps; ++s) {
+        const double t = double(s) / steps;
+        const int x = static_cast<int>(std::floor(x0 + t * (x1 - x0))), y = static_cast<int>(std::floor(y0 + t * (y1 - y0)));
+        if (x < 0 || y < 0 || x >= L.w || y >= L.h) continue;
+        drawn[static_cast<std::size_t>(x) + static_cast<std::size_t>(L.w) * y] = true;
+        if (y < top_y) {
+          top_y = y;
+          top_x = x;
+        }
+      }
+    }
+    for (int y = 0; y < L.h; ++y)
+      for (int x = 0; x < L.w; ++x)
+        if (drawn[static_cast<std::size_t>(x) + static_cast<std::size_t>(L.w) * y]) img.set(L.left + x, L.top + y, c.colour);
+    if (!c.label.empty() && top_x >= 0) {
+      const int tw = text_width(c.label, L.ts), th = L.th;
+      const int bx = std::clamp(L.left + top_x - tw / 2 - 2, L.left, L.left + L.w - tw - 4);
+      const int by = std::clamp(L.top + top_y - th - 6, L.top, L.top + L.h - th - 4);
+      fill_rect(img, bx, by, tw + 4, th + 4, kBackground);
+      frame_rect(img, bx, by, tw + 4, th + 4, c.colour);
+      draw_text(img, bx + 2, by + 2, c.label, kInk, L.ts);
+    }
+  }
+}
+
 std::string count_label(bool log_counts) { return log_counts ? "count (log)" : "count"; }
 
 Rgb8Image render_2d(const hist::Histogram& h, const HistogramPictureOptions& o) {
@@ -174,6 +214,8 @@ Rgb8Image render_2d(const hist::Histogram& h, const HistogramPictureOptions& o) 
       const Rgb8 col = c == 0 ? kEmptyBin : viridis(fraction(c, max, o.log_counts));
       fill_rect(img, L.left + bx * sx, L.top + (ny - 1 - by) * sy, sx, sy, col);  // y upwards
     }
+
+  draw_curves(img, L, ax, ay, o.curves);
 
   const int bar_x = L.left + L.w + 3 * g;
   for (int r = 0; r < L.h; ++r)

@@ -6,5 +6,6 @@ add_library(volsig_synth STATIC
   delaunay.cpp
   marschner_lobb.cpp
   pulse.cpp
+  nested_shells.cpp
 )
-target_link_libraries(volsig_synth PUBLIC volsig_core PRIVATE CGAL::CGAL volsig_warnings)
+target_link_libraries(volsig_synth PUBLIC volsig_core PRIVATE CGAL::CGAL TBB::tbb volsig_warnings)

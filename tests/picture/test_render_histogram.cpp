@@ -70,6 +70,36 @@ TEST(RenderHistogram, TwoDBinsFollowLogCounts) {
   EXPECT_GT(seen.back().second, seen.front().second + 0.3);  // more counts: clearly brighter
 }
 
+// A curve in the axes' units lands on the pixels of the bins it passes through, in its
+// colour, one pixel wide; bins off the curve keep their colours; the label is drawn.
+TEST(RenderHistogram, CurvesAreDrawnInAxisUnits) {
+  const int nx = 40, ny = 32, s = 4;  // 160 × 128 px: 4 px per bin each way
+  const hist::Histogram h = make2d(nx, ny);
+  const Rgb8Image plain = render_histogram(h, {.scale = s});
+  HistogramPictureOptions o{.scale = s};
+  const Rgb8 red{255, 0, 0};
+  // The horizontal line g = 1.5 (y axis [−2, 5]: (1.5 + 2)/7 of the height) from value
+  // 0.25 to 0.75, and a label.
+  o.curves.push_back({{{0.25, 1.5}, {0.75, 1.5}}, red, "7"});
+  const Rgb8Image img = render_histogram(h, o);
+  ASSERT_EQ(img.width, plain.width);
+  const auto [ox, oy] = plot_origin(plain);
+  const int row = oy + static_cast<int>(std::floor(ny * s * (1 - 3.5 / 7)));
+  int on = 0, changed_elsewhere = 0;
+  for (int x = 0; x < nx * s; ++x) {
+    const bool inside = x >= nx * s / 4 + 1 && x < 3 * nx * s / 4 - 1;
+    if (inside) on += same(img.get(ox + x, row), red);
+    // Rows two pixels below the line are the plain picture's (the label sits above it).
+    changed_elsewhere += !same(img.get(ox + x, row + 2), plain.get(ox + x, row + 2));
+  }
+  EXPECT_EQ(on, nx * s / 2 - 2);
+  EXPECT_EQ(changed_elsewhere, 0);
+  int label_ink = 0;  // the label's box: white with black text, somewhere above the line
+  for (int y = oy; y < row; ++y)
+    for (int x = ox; x < ox + nx * s; ++x) label_ink += same(img.get(x, y), Rgb8{255, 255, 255});
+  EXPECT_GT(label_ink, 10);
+}
+
 TEST(RenderHistogram, TextIsDrawnWhereItGoes) {
   Rgb8Image img(80, 20, Rgb8{255, 255, 255});
   draw_text(img, 3, 4, "Hi 0.5", Rgb8{0, 0, 0}, 2);
