@@ -58,6 +58,44 @@ for name, comp in (("a.mhd", 0), ("b.mha", 1)):
   expect_error_naming([&] { read_metaimage(big, {}); }, big, "refused before allocating");
 }
 
+// "ElementDataFile = slice%03d.raw 1 3 1": one file per slice, read by MetaIO, and the
+// patterns it would divide by zero, loop for ever or misread on (fuzzing found the zero
+// step), refused first.
+TEST(VtkImageFormats, MetaImageFilePatterns) {
+  VOLSIG_REQUIRE_PYTHON_VTK();
+  TempDir dir;
+  python_ok(R"PY(
+import sys, vtk
+im = vtk.vtkImageData(); im.SetDimensions(5, 4, 3)
+a = vtk.vtkShortArray(); a.SetName("s"); a.SetNumberOfTuples(60)
+for n in range(60): a.SetValue(n, n * n - 900)
+im.GetPointData().SetScalars(a)
+w = vtk.vtkMetaImageWriter(); w.SetInputData(im); w.SetFileName(sys.argv[1] + "/a.mhd"); w.SetCompression(0); w.Write()
+)PY", {dir.path().string()});
+  const std::string text = read_text(dir / "a.mhd"), raw = read_text(dir / "a.raw");
+  ASSERT_EQ(raw.size(), 120u);
+  for (int k = 0; k < 3; ++k) write_text(dir / ("slice00" + std::to_string(k + 1) + ".raw"), raw.substr(40 * k, 40));
+  const auto at = text.find("ElementDataFile = a.raw");
+  ASSERT_NE(at, std::string::npos);
+  auto header = [&](const std::string& value) {
+    const std::string f = (dir / "p.mhd").string();
+    write_text(f, text.substr(0, at) + "ElementDataFile = " + value + "\n");
+    return f;
+  };
+  const Dataset d = read_metaimage(header("slice%03d.raw 1 3 1"), {});
+  EXPECT_EQ(d.grid().dims, (Index3{5, 4, 3}));
+  for (std::size_t n = 0; n < 60; ++n) ASSERT_FLOAT_EQ(d.steps[0].values[n], static_cast<float>(n * n) - 900.0f);
+  for (const char* bad : {"slice%03d.raw 1 3 0", "slice%03d.raw 1 3", "slice%03d.raw", "slice%s.raw 1 3 1",
+                          "slice%03d%d.raw 1 3 1", "slice%03d.raw 1 4 1", "slice%03d.raw 3 1 1", "slice%03d.raw 1 x 1"}) {
+    SCOPED_TRACE(bad);
+    const std::string f = header(bad);
+    expect_error_naming([&] { read_metaimage(f, {}); }, f, "ElementDataFile");
+  }
+  std::filesystem::remove(dir / "slice002.raw");
+  const std::string f = header("slice%03d.raw 1 3 1");
+  expect_error_naming([&] { read_metaimage(f, {}); }, f, "slice002.raw");
+}
+
 TEST(VtkImageFormats, MetaImageRealData) {
   VOLSIG_REQUIRE_SHARED_DATA();
   const Dataset head = read_metaimage(shared_data() / "headmr/HeadMRVolume.mhd", {});

@@ -13,6 +13,7 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <string_view>
@@ -72,10 +73,71 @@ std::uint64_t inflated_size(std::ifstream& in, const std::string& file) {
   return total;
 }
 
+// A file pattern, "ElementDataFile = slice%03d.raw MIN MAX STEP": one file per slice of the
+// last axis, named by MetaIO with sprintf(pattern, i) for i = MIN, MIN + STEP, ... MAX. MetaIO
+// trusts all of it: a zero step divides by zero or loops for ever (fuzzing: "LO%CQ... = 0"
+// ended the process), a pattern with another conversion than one integer is a format
+// string, and with MIN and MAX alone it divides (MAX − MIN) by the slices, which gives a
+// zero step for the usual "1 100" over 100 slices. So the pattern must hold exactly one
+// %d (flags and width allowed), all three numbers must be given, and they must name as
+// many files as there are slices, each holding a slice.
+void check_meta_pattern(const fs::path& path, const MetaHeader& h, std::uint64_t slice_bytes) {
+  const std::string file = path.string();
+  std::istringstream words(h.data_file);
+  std::vector<std::string> w;
+  for (std::string t; words >> t;) w.push_back(t);
+  const std::string& pattern = w.front();
+  const auto percent = pattern.find('%');
+  std::size_t q = percent + 1;
+  while (q < pattern.size() && (pattern[q] == '0' || pattern[q] == '-' || pattern[q] == '+' || pattern[q] == ' ')) ++q;
+  const std::size_t width_start = q;
+  while (q < pattern.size() && std::isdigit(static_cast<unsigned char>(pattern[q]))) ++q;
+  if (q >= pattern.size() || (pattern[q] != 'd' && pattern[q] != 'i') || q - width_start > 3 ||
+      pattern.find('%', q) != std::string::npos)
+    throw Error(file, "ElementDataFile",
+                "a file pattern must hold exactly one integer conversion such as %03d, got \"" +
+                    pattern.substr(0, 64) + "\"");
+  if (w.size() != 4)
+    throw Error(file, "ElementDataFile",
+                "a file pattern needs its first index, last index and step (\"" + pattern.substr(0, 64) +
+                    " 1 100 1\"); got " + std::to_string(w.size() - 1) + " numbers");
+  std::int64_t v[3];
+  for (int i = 0; i < 3; ++i) {
+    const std::string& t = w[static_cast<std::size_t>(i + 1)];
+    const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v[i]);
+    if (ec != std::errc() || end != t.data() + t.size() || std::abs(v[i]) > 1'000'000'000)
+      throw Error(file, "ElementDataFile", "\"" + t.substr(0, 40) + "\" is not a file index");
+  }
+  if (v[2] < 1 || v[1] < v[0])
+    throw Error(file, "ElementDataFile", "a file pattern's step must be ≥ 1 and its last index ≥ its first");
+  const std::int64_t files = (v[1] - v[0]) / v[2] + 1;
+  if (files != h.dims.back())
+    throw Error(file, "ElementDataFile",
+                "the pattern names " + std::to_string(files) + " files, but the last DimSize is " +
+                    std::to_string(h.dims.back()) + " (one file per slice)");
+  for (std::int64_t i = v[0]; i <= v[1]; i += v[2]) {
+    char name[300];
+    std::snprintf(name, sizeof name, pattern.c_str(), static_cast<int>(i));  // one %d, checked above
+    const fs::path data = path.parent_path() / name;
+    std::error_code ec;
+    const auto size = fs::file_size(data, ec);
+    if (ec) throw Error(file, "ElementDataFile", "cannot open " + data.string());
+    if (!h.compressed && size < slice_bytes)
+      throw Error(file, "ElementDataFile",
+                  data.string() + " holds " + std::to_string(size) + " bytes, expected a slice of " +
+                      std::to_string(slice_bytes));
+  }
+}
+
 // Raw data must be in the file whole; compressed data must inflate to the full size.
 void check_meta_data(const fs::path& path, const MetaHeader& h, std::uint64_t samples) {
   const std::uint64_t esize = element_size(h.element_type);
-  if (esize == 0 || h.data_file == "LIST" || h.data_file.find('%') != std::string::npos) return;
+  if (esize != 0 && h.data_file.find('%') != std::string::npos) {
+    const std::uint64_t per_sample = esize * static_cast<std::uint64_t>(std::max<std::int64_t>(h.channels, 1));
+    check_meta_pattern(path, h, samples / static_cast<std::uint64_t>(h.dims.back()) * per_sample);
+    return;
+  }
+  if (esize == 0 || h.data_file == "LIST") return;
   const std::uint64_t want = samples * esize * static_cast<std::uint64_t>(std::max<std::int64_t>(h.channels, 1));
   const bool local = h.data_file == "LOCAL";
   const fs::path data = local ? path : path.parent_path() / h.data_file;
