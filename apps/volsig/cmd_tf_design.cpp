@@ -10,8 +10,10 @@
 #include <sstream>
 
 #include "tf_cli.hpp"
+#include "volsig/arcs.hpp"
 #include "volsig/error.hpp"
 #include "volsig/registry.hpp"
+#include "volsig/tf/arcs_tf.hpp"
 #include "volsig/tf/auto_boundary.hpp"
 #include "volsig/tf/compose.hpp"
 #include "volsig/tf/document.hpp"
@@ -91,11 +93,46 @@ struct AutoState {
   // Never black: a black colour would hide what the TF makes opaque (grey starts at black).
   std::string colour = "cool-warm";
   double min_gradient = tf::kDefaultMinGradient;
+  bool from_arcs = false;
+  double min_confidence = arcs::ArcOptions{}.min_confidence;
   std::string output;
   bool json = false;
 };
 
+// tf auto --from-arcs: one widget per boundary `volsig arcs` finds (docs/ARCS.md).
+void run_auto_from_arcs(const AutoState& st, bool quiet) {
+  const std::vector<int> bins = parse_sizes(st.bins, "--bins");
+  if (bins.size() < 2) throw Error("", "--bins", "expected value x gradmag bins, e.g. 256x256");
+  stats::HistogramRequest r = base_request(st.data);
+  r.x = Quantity::value;
+  r.y = Quantity::gradmag;
+  r.z.reset();
+  r.bins_x = bins[0];
+  r.bins_y = bins[1];
+  const auto session = open_session(st.inputs, st.data, quiet);
+  hist::Histogram h;
+  {
+    Progress p("computing the histogram", quiet);
+    h = session->histogram(r).histogram;
+  }
+  arcs::ArcOptions options;
+  options.min_confidence = st.min_confidence;
+  std::vector<arcs::Arc> found;
+  {
+    Progress p("finding the arcs", quiet);
+    found = arcs::detect_arcs(h, options);
+  }
+  const tf::Document doc = tf::tf_from_arcs(h, found);
+  tf::save_document_file(doc, st.output);
+  if (st.json) {
+    nlohmann::json j{{"arcs", found.size()}, {"output", doc.output}, {"samples", h.samples}};
+    std::cout << j.dump(2) << "\n";
+  }
+  report_written(st.output, describe(doc), quiet);
+}
+
 void run_auto(const AutoState& st, bool quiet) {
+  if (st.from_arcs) return run_auto_from_arcs(st, quiet);
   const tf::Emphasis emphasis = tf::parse_emphasis(st.emphasis, "--emphasis");
   if (st.space != "value" && st.space != "value-gradmag")
     throw Error("", "--space", "expected value (1D) or value-gradmag (2D), got '" + st.space + "'");
@@ -295,8 +332,13 @@ void register_tf_design(CLI::App* tf, const GlobalOptions& global) {
                     "Fraction of the largest mean |grad f| below which values count as flat, "
                     "not boundaries (raise for noisy data)")
         ->capture_default_str();
+    cmd->add_flag("--from-arcs", st->from_arcs,
+                  "One triangle widget per boundary volsig arcs finds, in an ensemble (docs/ARCS.md); "
+                  "--bins gives value x gradmag");
+    cmd->add_option("--min-confidence", st->min_confidence, "With --from-arcs: the smallest arc confidence used")
+        ->capture_default_str();
     cmd->add_option("-o,--output", st->output, "TF document (.json)")->required();
-    cmd->add_flag("--json", st->json, "Print sigma, g_max and |h|_max as JSON");
+    cmd->add_flag("--json", st->json, "Print sigma, g_max and |h|_max as JSON (with --from-arcs: the arcs used)");
     cmd->callback([st, &global] { run_auto(*st, global.quiet); });
   }
   {

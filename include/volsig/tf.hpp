@@ -18,6 +18,7 @@
 //   tf/auto_boundary.hpp  the semi-automatic boundary TF (Kindlmann–Durkin)
 //   tf/histogram.hpp      histograms of a dataset over TF spaces
 //   tf/picture.hpp        TFs and timelines as pictures; tables as NRRD and PNG files
+#include "volsig/tf/arcs_tf.hpp"
 #include "volsig/tf/auto_boundary.hpp"
 #include "volsig/tf/bake.hpp"
 #include "volsig/tf/compose.hpp"

@@ -27,6 +27,7 @@ add_library(volsig_tf STATIC
   # automatic boundary TF, pictures, table files
   emphasis.cpp
   auto_boundary.cpp
+  arcs_tf.cpp
   plot_tf.cpp
   plot_timeline.cpp
   table_nrrd.cpp
@@ -38,5 +39,5 @@ add_library(volsig_tf STATIC
   new_document.cpp
 )
 target_include_directories(volsig_tf PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(volsig_tf PUBLIC volsig_stats volsig_picture volsig_hist volsig_core
+target_link_libraries(volsig_tf PUBLIC volsig_stats volsig_arcs volsig_picture volsig_hist volsig_core
   PRIVATE nlohmann_json::nlohmann_json volsig_teem TBB::tbb volsig_warnings)

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // `volsig synth shells` against the profile computed by numpy from the file VTK reads back,
-// and `volsig arcs` on it: its JSON in the data's units, the overlay picture, bad input.
+// and `volsig arcs` on it: its JSON in the data's units, the overlay picture, the TF
+// document of `tf auto --from-arcs`, bad input.
 #include <nlohmann/json.hpp>
 
 #include <cmath>
@@ -68,12 +69,22 @@ TEST(ArcsCmd, ShellsAreTheProfileAndTheirArcsAreFoundInDataUnits) {
   const std::string bytes = test::read_text(png);
   ASSERT_GT(bytes.size(), 1000u);
   EXPECT_EQ(bytes.substr(1, 3), "PNG");
+  // The same boundaries as a TF document: one TF per arc, an ensemble of them, valid.
+  const std::string doc = (dir / "arcs_tf.json").string();
+  const auto t = run_cli({"tf", "auto", f, "--from-arcs", "-o", doc, "-q"});
+  ASSERT_EQ(t.exit_code, 0) << t.err;
+  EXPECT_EQ(run_cli({"tf", "check", doc, "-q"}).exit_code, 0);
+  const json d = json::parse(test::read_text(doc));
+  EXPECT_EQ(d["tfs"].size(), 2u);
+  EXPECT_EQ(d["output"], "arcs");
 }
 
 TEST(ArcsCmd, BadInputIsOneLineAndExitTwo) {
   TempDir dir;
   const std::string f = (dir / "s.vti").string();
   ASSERT_EQ(run_cli({"synth", "shells", "--grid", "24", "-o", f, "-q"}).exit_code, 0);
+  const std::string flat = (dir / "flat.vti").string();  // one value everywhere: no boundary
+  ASSERT_EQ(run_cli({"synth", "shells", "--grid", "16", "--values", "5,5,5,5", "-o", flat, "-q"}).exit_code, 0);
   struct Case {
     std::vector<std::string> args;
     const char* names;
@@ -86,13 +97,15 @@ TEST(ArcsCmd, BadInputIsOneLineAndExitTwo) {
                         Case{{"synth", "shells", "--grid", "24", "--radii", "0.3,0.2", "--widths", "0.02,0.02", "--values", "0,1,2", "-o", f},
                              "radii"},
                         Case{{"synth", "shells", "--grid", "24", "--values", "0,1", "-o", f}, "values"},
-                        Case{{"synth", "shells", "--grid", "24", "--profile", "square", "-o", f}, "--profile"}}) {
+                        Case{{"synth", "shells", "--grid", "24", "--profile", "square", "-o", f}, "--profile"},
+                        Case{{"tf", "auto", flat, "--from-arcs", "-o", (dir / "t.json").string()}, "arcs"}}) {
     const auto r = run_cli(c.args);
     EXPECT_EQ(r.exit_code, 2) << c.names << ": " << r.err;
     EXPECT_NE(r.err.find(c.names), std::string::npos) << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   }
   EXPECT_FALSE(std::filesystem::exists(jpg));
+  EXPECT_FALSE(std::filesystem::exists(dir / "t.json"));
 }
 
 }  // namespace

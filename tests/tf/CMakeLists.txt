@@ -23,6 +23,7 @@ volsig_add_test(test_tf_interchange LIBS volsig_tf SOURCES
 )
 volsig_add_test(test_tf_auto LIBS volsig_tf volsig_stats volsig_synth SOURCES
   test_auto_boundary.cpp
+  test_arcs_tf.cpp
   test_tf_histogram.cpp
   test_tf_picture.cpp
   test_table_files.cpp
