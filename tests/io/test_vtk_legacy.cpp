@@ -309,6 +309,9 @@ for obj, name, cls in ((im, "sp", vtk.vtkStructuredPointsWriter), (sg, "sg", vtk
     ASSERT_NE(dims, std::string::npos);
     ASSERT_GT(dims, field);
     damaged("dims", std::string(text).replace(dims, 16, "DIMENSIONS 4000 3000 2000"), "DIMENSIONS");
+    // Text after a keyword's values, which VTK reads as the next keyword (fuzzing: a FIELD
+    // block begun inside the DIMENSIONS line).
+    damaged("glued", std::string(text).replace(dims, 16, "DIMENSIONS 4 3 2FieldData 1 1"), "DIMENSIONS");
   }
 }
 

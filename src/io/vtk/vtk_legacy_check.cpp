@@ -276,6 +276,16 @@ bool ascii_value_reads(std::string_view t, const std::string& type) {
   return wide || (v >= std::numeric_limits<std::int32_t>::min() && v <= std::numeric_limits<std::uint32_t>::max());
 }
 
+// VTK reads a keyword's values token by token, then the next token as the next keyword:
+// text left on the line after the values (fuzzing: "DIMENSIONS 5 4 3FieldData 1 1", whose
+// "3" ends a number and whose "FieldData" starts a FIELD block) would be read as more of
+// the file than the walk saw. VTK's writers end the line there.
+void nothing_after(std::istream& values, const std::string& file, const std::string& key) {
+  std::string extra;
+  if (values >> extra)
+    throw Error(file, key, "unexpected \"" + extra.substr(0, 40) + "\" after its values on the line");
+}
+
 }  // namespace
 
 LegacySummary check_legacy_dataset(const fs::path& path, const std::string& file, bool binary, LegacyKind kind,
@@ -315,6 +325,7 @@ LegacySummary check_legacy_dataset(const fs::path& path, const std::string& file
       std::int64_t arrays = -1;
       if (!(rest >> name >> arrays) || arrays < 0)
         throw Error(file, "FIELD", "expected a name and an array count");
+      nothing_after(rest, file, "FIELD");
       for (std::int64_t a = 0; a < arrays; ++a) {
         if (!w.line(line)) throw Error(file, "FIELD", "the file ends before array " + std::to_string(a));
         std::istringstream al(line);
@@ -325,6 +336,7 @@ LegacySummary check_legacy_dataset(const fs::path& path, const std::string& file
         if (!(al >> comps >> tuples >> type) || comps < 0 || tuples < 0)
           throw Error(file, "FIELD",
                       "array \"" + aname.substr(0, 40) + "\": expected components, tuples and a type");
+        nothing_after(al, file, "FIELD");
         if (comps > 0 &&
             static_cast<std::uint64_t>(tuples) > (std::uint64_t{1} << 56) / static_cast<std::uint64_t>(comps))
           throw Error(file, "FIELD", "array \"" + aname.substr(0, 40) + "\" claims an absurd size");
@@ -339,6 +351,7 @@ LegacySummary check_legacy_dataset(const fs::path& path, const std::string& file
       for (int i = 0; i < n; ++i)
         if (!(rest >> v[static_cast<std::size_t>(i)]) || std::abs(v[static_cast<std::size_t>(i)]) > std::numeric_limits<std::int32_t>::max())
           throw Error(file, key, n == 3 ? "expected three integers" : "expected six integers");
+      nothing_after(rest, file, key);
       const std::array<std::int64_t, 3> dims =
           n == 3 ? std::array<std::int64_t, 3>{v[0], v[1], v[2]}
                  : std::array<std::int64_t, 3>{v[1] - v[0] + 1, v[3] - v[2] + 1, v[5] - v[4] + 1};
@@ -350,17 +363,20 @@ LegacySummary check_legacy_dataset(const fs::path& path, const std::string& file
     } else if (kind == LegacyKind::structured_points && (key == "SPACING" || key == "ASPECT_RATIO" || key == "ORIGIN")) {
       double a = 0, b = 0, c = 0;
       if (!(rest >> a >> b >> c)) throw Error(file, key, "expected three numbers");
+      nothing_after(rest, file, key);
     } else if (kind == LegacyKind::structured_grid && key == "BLANKING") {
       // Version < 4 files: one value per grid point.
       std::int64_t n = -1;
       std::string type;
       if (!(rest >> n >> type) || n < 0) throw Error(file, "BLANKING", "expected a count and a type");
+      nothing_after(rest, file, "BLANKING");
       if (grid_points == 0) throw Error(file, "BLANKING", "the blanking comes before the DIMENSIONS");
       if (!w.skip(grid_points, type, "BLANKING")) return out;
     } else if (kind != LegacyKind::structured_points && key == "POINTS") {
       std::string count, type;
       std::int64_t n = -1;
       if (!(rest >> count >> type)) throw Error(file, "POINTS", "expected a count and a type");
+      nothing_after(rest, file, "POINTS");
       const auto [end, ec] = std::from_chars(count.data(), count.data() + count.size(), n);
       if (ec != std::errc() || end != count.data() + count.size() || n < 0)
         throw Error(file, "POINTS", "expected a count and a type, got \"" + count.substr(0, 40) + "\"");
@@ -375,6 +391,7 @@ LegacySummary check_legacy_dataset(const fs::path& path, const std::string& file
     } else if (!structured && key == "CELLS") {
       std::int64_t a = -1, b = -1;
       if (!(rest >> a >> b) || a < 0 || b < 0) throw Error(file, "CELLS", "expected two counts");
+      nothing_after(rest, file, "CELLS");
       if (!have_points) throw Error(file, "CELLS", "the cells come before the POINTS");
       const auto np = static_cast<std::int64_t>(out.points);
       auto point_in_range = [&](std::int64_t v, std::uint64_t cell) {
@@ -386,8 +403,11 @@ LegacySummary check_legacy_dataset(const fs::path& path, const std::string& file
       if (offsets_layout) {
         // a offsets (a − 1 cells), then b connectivity entries.
         std::string sub, type;
-        if (!w.line(line) || !(std::istringstream(line) >> sub >> type) || upper(sub) != "OFFSETS")
+        std::istringstream offsets_line;
+        if (w.line(line)) offsets_line.str(line);
+        if (!(offsets_line >> sub >> type) || upper(sub) != "OFFSETS")
           throw Error(file, "CELLS", "expected an OFFSETS line after CELLS (a version 5 file)");
+        nothing_after(offsets_line, file, "OFFSETS");
         std::int64_t previous = -1;
         std::uint64_t i = 0;
         w.integers(static_cast<std::uint64_t>(a), type, "OFFSETS", [&](std::int64_t v) {
@@ -400,8 +420,11 @@ LegacySummary check_legacy_dataset(const fs::path& path, const std::string& file
         });
         if (a > 0 && previous != b)
           throw Error(file, "OFFSETS", "the last offset is " + std::to_string(previous) + ", expected " + std::to_string(b));
-        if (!w.line(line) || !(std::istringstream(line) >> sub >> type) || upper(sub) != "CONNECTIVITY")
+        std::istringstream connectivity_line;
+        if (w.line(line)) connectivity_line.str(line);
+        if (!(connectivity_line >> sub >> type) || upper(sub) != "CONNECTIVITY")
           throw Error(file, "CELLS", "expected a CONNECTIVITY line after the offsets");
+        nothing_after(connectivity_line, file, "CONNECTIVITY");
         w.integers(static_cast<std::uint64_t>(b), type, "CONNECTIVITY",
                    [&](std::int64_t v) { point_in_range(v, 0); });
         cells = a > 0 ? static_cast<std::uint64_t>(a - 1) : 0;
@@ -435,6 +458,7 @@ LegacySummary check_legacy_dataset(const fs::path& path, const std::string& file
     } else if (!structured && key == "CELL_TYPES") {
       std::int64_t n = -1;
       if (!(rest >> n) || n < 0) throw Error(file, "CELL_TYPES", "expected a count");
+      nothing_after(rest, file, "CELL_TYPES");
       if (!have_cells || static_cast<std::uint64_t>(n) != cells)
         throw Error(file, "CELL_TYPES", std::to_string(n) + " types for " + std::to_string(cells) + " cells");
       std::uint64_t i = 0;
