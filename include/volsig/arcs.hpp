@@ -28,9 +28,10 @@ std::string_view model_name(BoundaryModel m);
 // - ramp: f linear over a width w, so g = height = (v₂ − v₁)/w;
 // - one_sided: f = v₁ + (v₂ − v₁)(1 − e^{−x/λ}) for x ≥ 0, sharp at v₁, so
 //   g = height · (1 − u), height = (v₂ − v₁)/λ; sharp_high mirrors it (g = height · u).
-// A ramp or one-sided edge may be blurred: its profile convolved with a Gaussian of
-// standard deviation `blur` (world units), as a derivative estimator rounds its corners
-// (docs/ARCS.md); a blurred step's σ takes in any blur.
+// A ramp or one-sided edge may be blurred as a derivative estimator sees it: its |∇f|
+// convolved with a Gaussian of standard deviation `blur` (world units) while the values
+// stay the samples' own, which rounds its corners (docs/ARCS.md); a blurred step's σ takes
+// in any blur.
 struct BoundaryCurve {
   BoundaryModel model = BoundaryModel::blurred_step;
   double v1 = 0, v2 = 1;
@@ -51,11 +52,12 @@ struct Arc {
   BoundaryCurve curve;
   // Of the histogram columns the curve crosses (and those just past an end where it ends
   // high), the fraction that support it: samples along the curve, over twice as dense as
-  // one band-width above (docs/ARCS.md, "Confidence").
+  // one band-width above (docs/ARCS.md, "Detection", step 4).
   double confidence = 0;
   std::uint64_t samples = 0;  // samples in the bins along the curve
-  // Weighted RMS of the ridge about each model's best fit, relative to the ridge's top,
-  // indexed by BoundaryModel; the arc's model is the smallest.
+  // Weighted RMS of each model's ridge about its best fit, relative to the ridge's top,
+  // indexed by BoundaryModel (NaN where the fit ran off or was not made). The arc's model
+  // is the one whose curve the histogram supports best, then the smaller residual.
   double residual[3] = {0, 0, 0};
 };
 
