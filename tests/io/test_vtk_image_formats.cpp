@@ -58,9 +58,10 @@ for name, comp in (("a.mhd", 0), ("b.mha", 1)):
   expect_error_naming([&] { read_metaimage(big, {}); }, big, "refused before allocating");
 }
 
-// "ElementDataFile = slice%03d.raw 1 3 1": one file per slice, read by MetaIO, and the
-// patterns it would divide by zero, loop for ever or misread on (fuzzing found the zero
-// step), refused first.
+// "ElementDataFile = slice%03d.raw 1 3 1" and "ElementDataFile = LIST" with a name a line:
+// one file per slice, read by MetaIO, and the patterns and lists it would divide by zero,
+// loop for ever, crash or misread on (fuzzing found a zero step and empty list lines),
+// refused first.
 TEST(VtkImageFormats, MetaImageFilePatterns) {
   VOLSIG_REQUIRE_PYTHON_VTK();
   TempDir dir;
@@ -87,6 +88,23 @@ w = vtk.vtkMetaImageWriter(); w.SetInputData(im); w.SetFileName(sys.argv[1] + "/
   for (std::size_t n = 0; n < 60; ++n) ASSERT_FLOAT_EQ(d.steps[0].values[n], static_cast<float>(n * n) - 900.0f);
   for (const char* bad : {"slice%03d.raw 1 3 0", "slice%03d.raw 1 3", "slice%03d.raw", "slice%s.raw 1 3 1",
                           "slice%03d%d.raw 1 3 1", "slice%03d.raw 1 4 1", "slice%03d.raw 3 1 1", "slice%03d.raw 1 x 1"}) {
+    SCOPED_TRACE(bad);
+    const std::string f = header(bad);
+    expect_error_naming([&] { read_metaimage(f, {}); }, f, "ElementDataFile");
+  }
+  // An element type MetaIO does not know is of size 0 to it, which it divides by.
+  {
+    std::string t = text;
+    t.replace(t.find("MET_SHORT"), 9, "METBinaryDataByte_ULONG");
+    const std::string f = (dir / "q.mhd").string();
+    write_text(f, t.substr(0, t.find("ElementDataFile")) + "ElementDataFile = slice%03d.raw 1 3 1\n");
+    expect_error_naming([&] { read_metaimage(f, {}); }, f, "ElementType");
+  }
+  // A list: one name a line. MetaIO takes empty lines for names too (fuzzing: a crash).
+  const Dataset l = read_metaimage(header("LIST\nslice001.raw\nslice002.raw\nslice003.raw"), {});
+  for (std::size_t n = 0; n < 60; ++n) ASSERT_FLOAT_EQ(l.steps[0].values[n], static_cast<float>(n * n) - 900.0f);
+  for (const char* bad : {"LIST\nslice001.raw\n\nslice003.raw", "LIST\nslice001.raw\nslice002.raw", "LIST 1\nslice001.raw",
+                          "LISTED\nslice001.raw", "LIST\nslice001.raw\nslice002.raw\nmissing.raw"}) {
     SCOPED_TRACE(bad);
     const std::string f = header(bad);
     expect_error_naming([&] { read_metaimage(f, {}); }, f, "ElementDataFile");

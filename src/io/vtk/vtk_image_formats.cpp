@@ -129,15 +129,58 @@ void check_meta_pattern(const fs::path& path, const MetaHeader& h, std::uint64_t
   }
 }
 
+// "ElementDataFile = LIST", then one file name a line, a file per slice of the last axis.
+// MetaIO takes each of the next lines for a name, whatever it holds (fuzzing: empty lines
+// after LIST crashed MetaImage::ReadStream), and any name starting "LIST" for a list. So
+// the value must be LIST alone (a sub-dimension other than the slices' is not read), and
+// as many lines as slices must follow, each naming a file that holds a slice.
+void check_meta_list(const fs::path& path, const MetaHeader& h, std::uint64_t slice_bytes) {
+  const std::string file = path.string();
+  if (h.data_file != "LIST" && h.data_file != "LIST " + std::to_string(h.dims.size() - 1))
+    throw Error(file, "ElementDataFile",
+                "expected LIST (one file per slice), got \"" + h.data_file.substr(0, 64) + "\"");
+  std::ifstream in(path, std::ios::binary);
+  in.seekg(static_cast<std::streamoff>(h.data_offset));
+  for (std::int64_t k = 0; k < h.dims.back(); ++k) {
+    std::string name;
+    if (!std::getline(in, name))
+      throw Error(file, "ElementDataFile",
+                  "the list ends after " + std::to_string(k) + " of " + std::to_string(h.dims.back()) + " files");
+    while (!name.empty() && std::isspace(static_cast<unsigned char>(name.back()))) name.pop_back();
+    const auto first = name.find_first_not_of(" \t");
+    name = first == std::string::npos ? std::string() : name.substr(first);
+    if (name.empty() || name.size() > 255)
+      throw Error(file, "ElementDataFile", "line " + std::to_string(k + 1) + " of the list names no file");
+    const fs::path data = path.parent_path() / name;
+    std::error_code ec;
+    const auto size = fs::file_size(data, ec);
+    if (ec) throw Error(file, "ElementDataFile", "cannot open " + data.string());
+    if (!h.compressed && size < slice_bytes)
+      throw Error(file, "ElementDataFile",
+                  data.string() + " holds " + std::to_string(size) + " bytes, expected a slice of " +
+                      std::to_string(slice_bytes));
+  }
+}
+
 // Raw data must be in the file whole; compressed data must inflate to the full size.
 void check_meta_data(const fs::path& path, const MetaHeader& h, std::uint64_t samples) {
   const std::uint64_t esize = element_size(h.element_type);
-  if (esize != 0 && h.data_file.find('%') != std::string::npos) {
+  // MetaIO takes an unknown type for MET_NONE, of size 0, and divides by it (fuzzing:
+  // "METBinaryDataByte_ULONG" with a file pattern).
+  if (esize == 0)
+    throw Error(path.string(), "ElementType",
+                h.element_type.empty() ? std::string("missing")
+                                       : "\"" + h.element_type.substr(0, 40) + "\" is not a scalar type (MET_UCHAR ... MET_DOUBLE)");
+  if (h.data_file.find('%') != std::string::npos) {
     const std::uint64_t per_sample = esize * static_cast<std::uint64_t>(std::max<std::int64_t>(h.channels, 1));
     check_meta_pattern(path, h, samples / static_cast<std::uint64_t>(h.dims.back()) * per_sample);
     return;
   }
-  if (esize == 0 || h.data_file == "LIST") return;
+  if (h.data_file.rfind("LIST", 0) == 0) {
+    check_meta_list(path, h, samples / static_cast<std::uint64_t>(h.dims.back()) * esize *
+                                 static_cast<std::uint64_t>(std::max<std::int64_t>(h.channels, 1)));
+    return;
+  }
   const std::uint64_t want = samples * esize * static_cast<std::uint64_t>(std::max<std::int64_t>(h.channels, 1));
   const bool local = h.data_file == "LOCAL";
   const fs::path data = local ? path : path.parent_path() / h.data_file;
