@@ -73,6 +73,17 @@ std::uint64_t inflated_size(std::ifstream& in, const std::string& file) {
   return total;
 }
 
+// One slice's file of a pattern or a list: it must be there and, uncompressed, hold a slice.
+void check_slice_file(const fs::path& header, const fs::path& data, bool compressed, std::uint64_t slice_bytes) {
+  std::error_code ec;
+  const auto size = fs::file_size(data, ec);
+  if (ec) throw Error(header.string(), "ElementDataFile", "cannot open " + data.string());
+  if (!compressed && size < slice_bytes)
+    throw Error(header.string(), "ElementDataFile",
+                data.string() + " holds " + std::to_string(size) + " bytes, expected a slice of " +
+                    std::to_string(slice_bytes));
+}
+
 // A file pattern, "ElementDataFile = slice%03d.raw MIN MAX STEP": one file per slice of the
 // last axis, named by MetaIO with sprintf(pattern, i) for i = MIN, MIN + STEP, ... MAX. MetaIO
 // trusts all of it: a zero step divides by zero or loops for ever (fuzzing: "LO%CQ... = 0"
@@ -118,14 +129,7 @@ void check_meta_pattern(const fs::path& path, const MetaHeader& h, std::uint64_t
   for (std::int64_t i = v[0]; i <= v[1]; i += v[2]) {
     char name[300];
     std::snprintf(name, sizeof name, pattern.c_str(), static_cast<int>(i));  // one %d, checked above
-    const fs::path data = path.parent_path() / name;
-    std::error_code ec;
-    const auto size = fs::file_size(data, ec);
-    if (ec) throw Error(file, "ElementDataFile", "cannot open " + data.string());
-    if (!h.compressed && size < slice_bytes)
-      throw Error(file, "ElementDataFile",
-                  data.string() + " holds " + std::to_string(size) + " bytes, expected a slice of " +
-                      std::to_string(slice_bytes));
+    check_slice_file(path, path.parent_path() / name, h.compressed, slice_bytes);
   }
 }
 
@@ -151,14 +155,7 @@ void check_meta_list(const fs::path& path, const MetaHeader& h, std::uint64_t sl
     name = first == std::string::npos ? std::string() : name.substr(first);
     if (name.empty() || name.size() > 255)
       throw Error(file, "ElementDataFile", "line " + std::to_string(k + 1) + " of the list names no file");
-    const fs::path data = path.parent_path() / name;
-    std::error_code ec;
-    const auto size = fs::file_size(data, ec);
-    if (ec) throw Error(file, "ElementDataFile", "cannot open " + data.string());
-    if (!h.compressed && size < slice_bytes)
-      throw Error(file, "ElementDataFile",
-                  data.string() + " holds " + std::to_string(size) + " bytes, expected a slice of " +
-                      std::to_string(slice_bytes));
+    check_slice_file(path, path.parent_path() / name, h.compressed, slice_bytes);
   }
 }
 
