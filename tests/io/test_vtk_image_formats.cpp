@@ -47,10 +47,32 @@ for name, comp in (("a.mhd", 0), ("b.mha", 1)):
   expect_error_naming([&] { read_metaimage(cutmha, {}); }, cutmha);
   const std::string junk = (dir / "j.mha").string();
   write_text(junk, "hello world\n");
+  expect_error_naming([&] { read_metaimage(junk, {}); }, junk, "Key = Value");
+  write_text(junk, "ObjectType = Image\nNDims = 3\n");
   expect_error_naming([&] { read_metaimage(junk, {}); }, junk, "ElementDataFile");
   // Binary bytes in the header: MetaIO would copy them into its fixed buffers.
   write_text(junk, "ObjectType = Image\nNDims = 3\nComp\xff\xff\xffressedData = True\nElementDataFile = LOCAL\n");
   expect_error_naming([&] { read_metaimage(junk, {}); }, junk, "not text");
+  // Lines MetaIO reads otherwise than they look: a type of two words (its first word
+  // alone is a type) and a line without '=' (fuzzing: together they made MetaIO allocate
+  // 2^63 bytes).
+  const auto type_at = text.find("ElementType = MET_SHORT");
+  ASSERT_NE(type_at, std::string::npos);
+  for (const auto& [replacement, field] : {std::pair<std::string, std::string>{"ElementType =MET_SHORT MET_FL", "ElementType"},
+                                           {"ElementType = MET_SHORT\nOAT", "OAT"}}) {
+    SCOPED_TRACE(replacement);
+    std::string t = text;
+    t.replace(type_at, 23, replacement);
+    write_text(junk, t);
+    expect_error_naming([&] { read_metaimage(junk, {}); }, junk, field);
+  }
+  // A string value longer than MetaIO's 255-byte members (fuzzing: strcpy overran one).
+  {
+    std::string t = text;
+    t.replace(t.find("ObjectType = Image"), 18, "ObjectType = Image" + std::string(300, 'x'));
+    write_text(junk, t);
+    expect_error_naming([&] { read_metaimage(junk, {}); }, junk, "ObjectType");
+  }
   const std::string big = (dir / "big.mhd").string();
   std::string huge = text;
   huge.replace(huge.find("DimSize = 5 4 3"), 15, "DimSize = 50000 40000 3000");

@@ -242,7 +242,14 @@ MetaHeader read_meta_header(const std::string& file, std::uintmax_t size) {
         }))
       throw Error(file, "header", "a header line holds bytes that are not text (a damaged file)");
     const auto eq = line.find('=');
-    if (eq == std::string::npos) continue;
+    // MetaIO skips a line without '=' but reads an array value on across lines, and a key
+    // ended by ':' looks for its '=' on the next one: what it would read is not what is
+    // checked here. A header is "Key = Value" lines (and blank ones).
+    if (eq == std::string::npos) {
+      if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+      throw Error(file, "header",
+                  "line \"" + line.substr(0, 40) + "\" is not a MetaImage \"Key = Value\" line");
+    }
     std::string key = line.substr(0, eq);
     key.erase(key.find_last_not_of(" \t") + 1);
     key.erase(0, key.find_first_not_of(" \t"));
@@ -263,6 +270,11 @@ MetaHeader read_meta_header(const std::string& file, std::uintmax_t size) {
                           key == "Offset" || key == "Position" || key == "Origin" ||
                           key == "CenterOfRotation";
     const bool per_axis_squared = key == "TransformMatrix" || key == "Rotation" || key == "Orientation";
+    // MetaIO copies a string value (ObjectType, Name, Comment, ...) into a 255-byte member
+    // with strcpy (fuzzing: a 300-byte ObjectType overran it); only the number lists it
+    // reads number by number may be longer.
+    if (!per_axis && !per_axis_squared && value.size() > 254)
+      throw Error(file, key, "a value longer than 254 characters");
     if ((per_axis || per_axis_squared) && h.ndims == 0)
       throw Error(file, key, "comes before NDims, which says how many numbers it holds");
     if (key == "NDims") {
@@ -272,7 +284,14 @@ MetaHeader read_meta_header(const std::string& file, std::uintmax_t size) {
       if (h.ndims != 0) throw Error(file, key, "is given twice");
       h.ndims = static_cast<int>(n[0]);
     } else if (key == "ElementType") {
-      values >> h.element_type;
+      // MetaIO takes the whole rest of the line for the type (fuzzing: "=MET_USHORT MET_FL"
+      // made it allocate 2^63 bytes, while its first word alone is a type).
+      std::string type = value;
+      type.erase(0, type.find_first_not_of(" \t="));
+      type.erase(type.find_last_not_of(" \t\r") + 1);
+      if (type.find_first_of(" \t") != std::string::npos)
+        throw Error(file, key, "\"" + type.substr(0, 40) + "\" is not one type name (MET_UCHAR ... MET_DOUBLE)");
+      h.element_type = type;
     } else if (key == "ElementNumberOfChannels") {
       const auto n = meta_numbers(value, 1, file, key);
       if (n[0] != std::floor(n[0]) || n[0] < 1 || n[0] > 64)
