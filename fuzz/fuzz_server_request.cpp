@@ -7,6 +7,8 @@
 //   3 POST /api/render and WebSocket "render": render_from_json
 //   4 POST /api/presets: Workspace::save_preset
 //   5 POST /api/open: Workspace::open
+//   6 a WebSocket message, whole: read_ws_message (limits, JSON, "type" and "id"), then
+//     its handler as above (a cancel has nothing more to parse)
 // Each must answer or throw volsig::Error (a 400 with its field); anything else is a
 // finding. The workspace is a real one, over a small grid written at start-up.
 // "auto-boundary" only has its emphasis parsed: the rest of it is computation.
@@ -15,6 +17,7 @@
 #include <string>
 
 #include "fuzz_support.hpp"
+#include "server/hub.hpp"
 #include "server/request_json.hpp"
 #include "server/workspace.hpp"
 #include "volsig/error.hpp"
@@ -66,9 +69,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   auto& w = workspace();
   const std::string text(reinterpret_cast<const char*>(data) + 1, size - 1);
   try {
-    const json body = volsig::server::detail::parse_object(text);  // the size and depth limits too
     const auto session = w.session();
-    switch (data[0] % 6) {
+    if (data[0] % 7 == 6) {
+      const auto m = volsig::server::detail::read_ws_message(text, volsig::server::detail::kMaxMessageBytes);
+      if (m.type == "render") volsig::server::detail::render_from_json(m.body, session->dataset());
+      if (m.type == "histogram")
+        volsig::server::detail::histogram_from_json(m.body, session->estimator(), session->dataset());
+      if (m.type == "edit" && volsig::server::detail::string_member(m.body, "", "op", "") != "auto-boundary")
+        w.operate(m.body);
+      return 0;
+    }
+    const json body = volsig::server::detail::parse_object(text);  // the size and depth limits too
+    switch (data[0] % 7) {
       case 0:
         // An automatic boundary TF computes a 256×256×64 histogram volume (0.85 s in
         // release): its parameters are parsed here, the computation is left out.

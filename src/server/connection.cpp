@@ -78,11 +78,6 @@ http::response<http::string_body> to_http(const Response& r, unsigned version, b
   return res;
 }
 
-json message_id(const json& j) {
-  const auto it = j.find("id");
-  return it == j.end() ? json(nullptr) : *it;
-}
-
 // ------------------------------------------------------------------------------ WebSocket
 
 class WsSession : public Socket, public std::enable_shared_from_this<WsSession> {
@@ -163,25 +158,15 @@ class WsSession : public Socket, public std::enable_shared_from_this<WsSession> 
   }
 
   void handle(const std::string& text) {
+    WsMessage m = read_ws_message(text, kMaxMessageBytes);
+    if (!m.error.empty()) return error(m.id, m.error, m.field);
     try {
-      check_json_limits(text, "", "", kMaxMessageBytes);
-    } catch (const Error& e) {
-      return error(nullptr, e.detail(), "");
-    }
-    json m = json::parse(text, nullptr, false);
-    if (m.is_discarded() || !m.is_object()) return error(nullptr, "the message is not a JSON object", "");
-    const json id = message_id(m);
-    const auto type_it = m.find("type");
-    if (type_it == m.end() || !type_it->is_string()) return error(id, "the message needs a string 'type'", "type");
-    const std::string type = type_it->get<std::string>();
-    try {
-      if (type == "render") return render(id, m);
-      if (type == "histogram") return histogram(id, m);
-      if (type == "cancel") return cancel(id);
-      if (type == "edit") return edit(id, std::move(m));
-      return error(id, "unknown message type '" + type + "': expected render, histogram, cancel or edit", "type");
+      if (m.type == "render") return render(m.id, m.body);
+      if (m.type == "histogram") return histogram(m.id, m.body);
+      if (m.type == "cancel") return cancel(m.id);
+      return edit(m.id, std::move(m.body));
     } catch (...) {
-      report(id, std::current_exception());
+      report(m.id, std::current_exception());
     }
   }
 

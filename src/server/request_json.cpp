@@ -48,6 +48,35 @@ json parse_object(const std::string& text) {
   return j;
 }
 
+WsMessage read_ws_message(const std::string& text, std::size_t max_bytes) {
+  WsMessage m;
+  try {
+    check_json_limits(text, "", "", max_bytes);
+  } catch (const Error& e) {
+    m.error = e.detail();
+    return m;
+  }
+  m.body = json::parse(text, nullptr, false);
+  if (m.body.is_discarded() || !m.body.is_object()) {
+    m.body = nullptr;
+    m.error = "the message is not a JSON object";
+    return m;
+  }
+  if (const auto it = m.body.find("id"); it != m.body.end()) m.id = *it;
+  const auto type = m.body.find("type");
+  if (type == m.body.end() || !type->is_string()) {
+    m.error = "the message needs a string 'type'", m.field = "type";
+    return m;
+  }
+  const std::string t = type->get<std::string>();
+  if (t != "render" && t != "histogram" && t != "cancel" && t != "edit") {
+    m.error = "unknown message type '" + t + "': expected render, histogram, cancel or edit", m.field = "type";
+    return m;
+  }
+  m.type = t;
+  return m;
+}
+
 std::string join_path(const std::string& path, const std::string& key) {
   return path.empty() ? key : path + "." + key;
 }

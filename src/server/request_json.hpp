@@ -43,4 +43,14 @@ struct RenderSpec {
 };
 RenderSpec render_from_json(const json& j, const Dataset& data);
 
+// A WebSocket message as the socket dispatches it (docs/SERVER.md "WebSocket"): a JSON
+// object within the limits (at most max_bytes) with a string "type" of render, histogram,
+// cancel or edit. For one the socket refuses, `error` and `field` say why and `type` is
+// empty; `id` is the message's "id" wherever it has one (null otherwise).
+struct WsMessage {
+  json body, id;
+  std::string type, error, field;
+};
+WsMessage read_ws_message(const std::string& text, std::size_t max_bytes);
+
 }  // namespace volsig::server::detail

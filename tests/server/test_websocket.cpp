@@ -96,6 +96,37 @@ TEST_F(ServerWebSocket, HelloNamesRevisionAndDataset) {
   EXPECT_EQ(header.read().type(), "hello");
 }
 
+// Messages the socket cannot dispatch are answered with an error naming the field, and
+// the message's id wherever it has one; the socket stays open for the next.
+TEST_F(ServerWebSocket, BadMessagesAreErrorsWithTheirIds) {
+  WsClient ws(port(), token());
+  ASSERT_EQ(ws.read().type(), "hello");
+  struct Case {
+    std::string text;
+    Json id;
+    std::string field;
+  };
+  const std::vector<Case> cases = {
+      {"not json", nullptr, ""},
+      {"[1, 2]", nullptr, ""},
+      {R"({"id": 7})", 7, "type"},
+      {R"({"id": "x", "type": 3})", "x", "type"},
+      {R"({"id": 8, "type": "fly"})", 8, "type"},
+      {std::string(300, '[') + std::string(300, ']'), nullptr, ""},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.text.substr(0, 40));
+    const WsMessage m = ws.send_and_read(c.text);
+    ASSERT_EQ(m.type(), "error") << m.data;
+    const Json j = m.json();
+    EXPECT_EQ(j.value("id", Json()), c.id) << m.data;
+    EXPECT_EQ(j.value("field", std::string("?")), c.field) << m.data;
+  }
+  // Still open: a good message is answered.
+  const WsMessage ok = ws.send_and_read(R"({"id": 9, "type": "cancel"})");
+  EXPECT_EQ(ok.type(), "cancelled") << ok.data;
+}
+
 TEST_F(ServerWebSocket, EditIsPushedToTheOtherTab) {
   WsClient a(port(), token()), b(port(), token());
   ASSERT_EQ(a.read().type(), "hello");
