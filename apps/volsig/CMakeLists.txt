@@ -9,6 +9,7 @@ add_executable(volsig_cli
   cmd_demo.cpp
   cmd_hist.cpp
   cmd_arcs.cpp
+  cmd_simplify.cpp
   cmd_derive.cpp
   cmd_study.cpp
   cmd_tf.cpp

@@ -62,6 +62,7 @@ void register_synth(CLI::App& app, const GlobalOptions& global);
 void register_demo(CLI::App& app, const GlobalOptions& global);
 void register_hist(CLI::App& app, const GlobalOptions& global);
 void register_arcs(CLI::App& app, const GlobalOptions& global);
+void register_simplify(CLI::App& app, const GlobalOptions& global);
 void register_derive(CLI::App& app, const GlobalOptions& global);
 void register_smooth(CLI::App& app, const GlobalOptions& global);
 void register_study(CLI::App& app, const GlobalOptions& global);

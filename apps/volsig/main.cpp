@@ -48,6 +48,7 @@ int main(int argc, char** argv) {
   volsig::cli::register_synth(app, global);
   volsig::cli::register_hist(app, global);
   volsig::cli::register_arcs(app, global);
+  volsig::cli::register_simplify(app, global);
   volsig::cli::register_derive(app, global);
   volsig::cli::register_smooth(app, global);
   volsig::cli::register_demo(app, global);

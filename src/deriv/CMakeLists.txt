@@ -9,6 +9,7 @@ add_library(volsig_deriv STATIC
   mesh_gradient.cpp
   mesh_second.cpp
   mesh_smoothing.cpp
+  sample_gradient.cpp
 )
 target_include_directories(volsig_deriv PRIVATE ${PROJECT_SOURCE_DIR}/src
   ${NANOFLANN_INCLUDE_DIR})

@@ -75,16 +75,16 @@ struct Neighbourhood {
   std::size_t size() const { return y.size(); }
 };
 
-inline void gather(const FitInput& in, std::span<const float> values, std::size_t i,
-                   Neighbourhood& nb) {
+inline void gather(std::span<const Vec3> points, std::span<const std::uint32_t> rows,
+                   std::span<const float> values, std::size_t i, Neighbourhood& nb) {
   nb.ux.clear(), nb.uy.clear(), nb.uz.clear(), nb.y.clear(), nb.d.clear();
   nb.scale = 1.0, nb.dc = 1.0;
-  const Vec3& p0 = in.points[i];
+  const Vec3& p0 = points[i];
   const double f0 = values[i];
   double sum = 0.0, closest = 0.0;
-  for (std::uint32_t j : in.rows_of(i)) {
-    const double x = in.points[j][0] - p0[0], y = in.points[j][1] - p0[1],
-                 z = in.points[j][2] - p0[2];
+  for (std::uint32_t j : rows) {
+    const double x = points[j][0] - p0[0], y = points[j][1] - p0[1],
+                 z = points[j][2] - p0[2];
     const double dist = std::sqrt(x * x + y * y + z * z);
     if (dist == 0.0) continue;  // a duplicate point: skipped (see the weights above)
     nb.ux.push_back(x), nb.uy.push_back(y), nb.uz.push_back(z);
@@ -101,6 +101,16 @@ inline void gather(const FitInput& in, std::span<const float> values, std::size_
   }
   nb.dc = closest * inv;
 }
+
+inline void gather(const FitInput& in, std::span<const float> values, std::size_t i,
+                   Neighbourhood& nb) {
+  gather(in.points, in.rows_of(i), values, i, nb);
+}
+
+// The plane fit of one gathered neighbourhood, in its scaled units (divide by nb.scale for
+// world units); `ratio` receives the normal matrix's eigenvalue ratio. False where the fit
+// was degenerate (fewer than 3 usable neighbours, or solved by pseudo-inverse).
+bool plane_fit(Gradient gradient, const Neighbourhood& nb, Vec3& g, double& ratio);
 
 // Per-sample linear LS / WLS gradient of `values` (METHODS.md §2) written to gx, gy, gz
 // (sized by the caller); flags[i] |= 1 where sample i was solved by pseudo-inverse.

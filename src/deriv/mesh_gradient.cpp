@@ -46,6 +46,22 @@ bool solve3(const Eigen::Matrix3d& a, const Eigen::Vector3d& b, Eigen::Vector3d&
   return false;
 }
 
+template <class Weight>
+bool plane_fit_with(const Neighbourhood& nb, Eigen::Vector3d& g, double& ratio) {
+  Eigen::Matrix3d a = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d b = Eigen::Vector3d::Zero();
+  for (std::size_t j = 0; j < nb.size(); ++j) {
+    const double w = Weight::weight(nb.d[j], nb.dc);
+    const Eigen::Vector3d u(nb.ux[j], nb.uy[j], nb.uz[j]);
+    a.noalias() += (w * u) * u.transpose();
+    b += (w * nb.y[j]) * u;
+  }
+  // Fewer than 3 usable neighbours cannot fix a 3D gradient: always degenerate.
+  g.setZero();
+  ratio = 0.0;
+  return nb.size() > 0 && solve3(a, b, g, ratio) && nb.size() >= 3;
+}
+
 // The fit for one weight choice, resolved once per call.
 template <class Weight>
 void linear_fit_with(const FitInput& in, std::span<const float> values, std::span<float> gx,
@@ -57,18 +73,9 @@ void linear_fit_with(const FitInput& in, std::span<const float> values, std::spa
     for (std::size_t s = r.begin(); s != r.end(); ++s) {
       const std::size_t i = only.empty() ? s : only[s];
       gather(in, values, i, nb);
-      Eigen::Matrix3d a = Eigen::Matrix3d::Zero();
-      Eigen::Vector3d b = Eigen::Vector3d::Zero();
-      for (std::size_t j = 0; j < nb.size(); ++j) {
-        const double w = Weight::weight(nb.d[j], nb.dc);
-        const Eigen::Vector3d u(nb.ux[j], nb.uy[j], nb.uz[j]);
-        a.noalias() += (w * u) * u.transpose();
-        b += (w * nb.y[j]) * u;
-      }
-      // Fewer than 3 usable neighbours cannot fix a 3D gradient: always degenerate.
-      Eigen::Vector3d g = Eigen::Vector3d::Zero();
+      Eigen::Vector3d g;
       double ratio = 0.0;
-      const bool ok = nb.size() > 0 && solve3(a, b, g, ratio) && nb.size() >= 3;
+      const bool ok = plane_fit_with<Weight>(nb, g, ratio);
       if (!ok) flags[i] |= 1;
       if (!conditioning.empty()) conditioning[i] = static_cast<float>(nb.size() >= 3 ? ratio : 0.0);
       // Back from scaled offsets u = x/s: ∂f/∂x = (∂f/∂u)/s.
@@ -156,6 +163,19 @@ std::string grid_only_message() {
 }
 
 }  // namespace
+
+bool plane_fit(Gradient gradient, const Neighbourhood& nb, Vec3& g, double& ratio) {
+  Eigen::Vector3d x;
+  bool ok = false;
+  switch (gradient) {
+    case Gradient::knn_ls: ok = plane_fit_with<UnitWeight>(nb, x, ratio); break;
+    case Gradient::knn_wls: ok = plane_fit_with<InverseDistanceWeight>(nb, x, ratio); break;
+    case Gradient::knn_wls_dc: ok = plane_fit_with<ClosestOverDistanceWeight>(nb, x, ratio); break;
+    default: throw Error(grid_only_message());
+  }
+  g = {x(0), x(1), x(2)};
+  return ok;
+}
 
 void linear_fit(Gradient gradient, const FitInput& in, std::span<const float> values,
                 std::span<float> gx, std::span<float> gy, std::span<float> gz,

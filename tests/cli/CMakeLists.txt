@@ -9,6 +9,7 @@ volsig_add_test(volsig_cli_tests LIBS volsig nlohmann_json::nlohmann_json SOURCE
   test_memory.cpp
   test_hist_cmd.cpp
   test_arcs_cmd.cpp
+  test_simplify_cmd.cpp
   test_derive_cmd.cpp
   test_hist_shared_data.cpp
   test_scan_formats_cmd.cpp
