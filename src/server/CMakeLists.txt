@@ -24,10 +24,11 @@ add_library(volsig_server STATIC
   connection.cpp
   hub.cpp
   workspace.cpp
+  workspace_simplify.cpp
   request_json.cpp
   frame_encoding.cpp
   ${VOLSIG_PAGE_CPP}
 )
 target_include_directories(volsig_server PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(volsig_server PUBLIC volsig_session volsig_registry volsig_synth volsig_io
+target_link_libraries(volsig_server PUBLIC volsig_session volsig_registry volsig_synth volsig_io volsig_simplify
   PRIVATE volsig_beast nlohmann_json::nlohmann_json PkgConfig::TURBOJPEG volsig_picture Threads::Threads volsig_warnings)

@@ -160,7 +160,7 @@ Response Hub::api(const Request& r) {
   const auto route = [&](const char* method, const char* path) { return r.path == path && r.method == method; };
   const auto known = {"/api/methods", "/api/state", "/api/datasets", "/api/open", "/api/info", "/api/document",
                       "/api/document/file", "/api/estimator", "/api/histogram", "/api/render",
-                      "/api/export/paraview", "/api/presets", "/api/presets/thumbnail", "/api/ws"};
+                      "/api/export/paraview", "/api/presets", "/api/presets/thumbnail", "/api/simplify", "/api/ws"};
   const auto body = [&] { return parse_object(r.body); };
   const auto query = [&](const char* key) {
     const auto it = r.query.find(key);
@@ -212,6 +212,7 @@ Response Hub::api(const Request& r) {
     const std::string node = query("node");
     return download(w.export_paraview(node), "application/json", (node.empty() ? std::string("volsig") : node) + ".paraview.json");
   }
+  if (route("POST", "/api/simplify")) return json_response(w.simplify(body()));
   if (route("GET", "/api/presets")) return json_response(w.presets());
   if (route("POST", "/api/presets")) return json_response(w.save_preset(body()));
   if (route("GET", "/api/presets/thumbnail")) {

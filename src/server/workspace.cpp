@@ -424,9 +424,14 @@ std::uint64_t Workspace::operate(const json& op) {
     const std::string id = tf::merge(next, found);
     next.output = id;
     replace_document(*s, next, "automatic boundary TF");
+  } else if (kind == "auto-arcs") {
+    tf::Document next = *s->document();
+    const std::string id = tf::merge(next, arcs_document(*s));
+    next.output = id;
+    replace_document(*s, next, "TF from the arcs");
   } else {
     throw Error("", "op", "unknown operation '" + kind +
-                              "': expected patch, undo, redo, replace, preset, output or auto-boundary");
+                              "': expected patch, undo, redo, replace, preset, output, auto-boundary or auto-arcs");
   }
   return s->revision();
 }

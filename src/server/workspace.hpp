@@ -48,6 +48,12 @@ class Workspace {
   std::vector<std::uint8_t> preset_thumbnail(const std::string& name) const;
   json save_preset(const json& body);
 
+  // POST /api/simplify (docs/SERVER.md "Simplify"): the open mesh simplified towards
+  // `target` of its tets with the detected arcs held (docs/SIMPLIFY.md), written to `path`
+  // (.vtu) under the data root; returns what it changed. volsig::Error for a grid, a bad
+  // target or path.
+  json simplify(const json& body);
+
   // A path under the data root: relative, no "..", and (symlinks resolved) still inside.
   std::filesystem::path resolve(const std::string& relative, const std::string& field) const;
 
@@ -61,6 +67,9 @@ class Workspace {
   std::filesystem::path presets_dir() const;
   tf::Document saved_preset(const std::string& name) const;  // volsig::Error (field "name")
   void replace_document(Session& session, const tf::Document& next, const std::string& label);
+  // The TF of the boundaries `volsig arcs` finds (op "auto-arcs"); volsig::Error (field
+  // "arcs") when there are none.
+  tf::Document arcs_document(Session& session) const;
 
   Options options_;
   std::filesystem::path root_;

@@ -427,6 +427,46 @@ try {
     check(before.colours > 16, `the mesh's render has ${before.colours} colours: not drawn`);
     await drawRectangle(before);
   });
+
+  await step('simplified', async () => {
+    // The mesh simplified to a third of its tets, written beside it and offered.
+    await page.fill('#simplify-target', '0.3');
+    await page.fill('#simplify-path', 'simplified.vtu');
+    await page.click('#simplify');
+    await page.waitForFunction(() => /→/.test(document.getElementById('simplify-result').textContent)
+      || document.getElementById('simplify-msg').textContent.trim() !== '', null, { timeout: 120000 });
+    const text = await page.locator('#simplify-result').textContent();
+    const m = /(\d+) → (\d+) tets/.exec(text);
+    check(m, `no simplification result: "${text}" ${await page.locator('#simplify-msg').textContent()}`);
+    check(Number(m[2]) <= 0.3 * Number(m[1]) + 1, `simplified to ${m[2]} of ${m[1]} tets, not 30 %`);
+    const options = await page.$$eval('#dataset option', (os) => os.map((o) => o.value));
+    check(options.includes('simplified.vtu'), `#dataset does not offer the simplified mesh: ${options.join(', ')}`);
+    console.log(`designer: ${text}`);
+  });
+
+  await step('arcs-found', async () => {
+    // Back on the grid: "Find arcs" adds the arcs' ensemble as the output, and the
+    // rendering changes with it.
+    const options = await page.$$eval('#dataset option', (os) => os.map((o) => o.value));
+    const samples = await page.locator('#histogram-canvas').getAttribute('data-samples');
+    await page.selectOption('#dataset', options.find((v) => v.endsWith('.nrrd')));
+    await page.waitForFunction((s) => {
+      const c = document.getElementById('histogram-canvas');
+      return window.volsigDesigner.ready && c.dataset.samples && c.dataset.samples !== s;
+    }, samples, { timeout: WAIT_MS });
+    const revision = await settledFrame();
+    const before = await pixels('#render-canvas');
+    await page.click('#auto-arcs');
+    await page.waitForFunction(() => window.volsigDesigner.document && window.volsigDesigner.document.output === 'arcs'
+      || document.getElementById('arcs-msg').textContent.trim() !== '', null, { timeout: WAIT_MS });
+    const state = await serverDocument();
+    check(state.document.output === 'arcs',
+      `the output is ${state.document.output} after "Find arcs": ${await page.locator('#arcs-msg').textContent()}`);
+    await settledFrame(revision + 1);
+    const after = await pixels('#render-canvas');
+    check(differingPixels(before, after) > 0, 'the rendering did not change with the arcs\' TF');
+    await screenshot('arcs');
+  });
 } catch (err) {
   failed = err;
   if (page) {

@@ -7,6 +7,7 @@ volsig_add_test(test_server LIBS volsig_server volsig_synth volsig_io volsig_sta
   png_decode.cpp
   test_access.cpp
   test_api.cpp
+  test_arcs_simplify_api.cpp
   test_websocket.cpp
   test_autosave.cpp
 )

@@ -224,6 +224,32 @@ export class Panels {
       button.disabled = true;
       this.app.edits.submit(op, 'ab-msg', 'auto boundary').catch(() => {}).finally(() => { button.disabled = false; });
     });
+    byId('auto-arcs').addEventListener('click', () => {
+      const button = byId('auto-arcs');
+      button.disabled = true;
+      this.app.edits.submit({ op: 'auto-arcs' }, 'arcs-msg', 'find arcs').catch(() => {}).finally(() => { button.disabled = false; });
+    });
+    byId('simplify').addEventListener('click', async () => {
+      const button = byId('simplify');
+      const path = byId('simplify-path').value.trim();
+      const result = byId('simplify-result');
+      button.disabled = true;
+      result.textContent = 'simplifying…';
+      try {
+        const r = await postJSON('/api/simplify', { target: Number(byId('simplify-target').value), path });
+        clearError('simplify-msg');
+        result.textContent = `${r.path}: ${r.tets_before} → ${r.tets_after} tets in ${r.seconds.toFixed(1)} s; ` +
+          `histogram L1 ${r.l1.toFixed(3)}, EMD ${r.emd.toFixed(4)}; arc samples ${r.feature_samples_before} → ` +
+          `${r.feature_samples_after}; f error rms ${r.f_error_rms.toPrecision(3)}`;
+        this.app.datasets = await getJSON('/api/datasets');
+        this.fillDatasets(this.app.datasets, this.app.datasetPath);
+      } catch (err) {
+        result.textContent = '';
+        showError('simplify-msg', 'simplify', err);
+      } finally {
+        button.disabled = false;
+      }
+    });
   }
 
   documentChanged(doc) {
