@@ -4,6 +4,7 @@
 #include "simplify/collapse_mesh.hpp"
 
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -78,11 +79,15 @@ CollapseMesh::CollapseMesh(const TetMesh& mesh, std::span<const float> values, c
   alive_tets_ = tets_.size();
   // The boundary: faces in one tet only.
   boundary_.assign(n, 0);
+  rings_.resize(n);
+  tbb::enumerable_thread_specific<Scratch> scratch;
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1024), [&](const auto& r) {
     std::vector<Face> faces;
+    Scratch& s = scratch.local();
     for (std::size_t v = r.begin(); v != r.end(); ++v) {
       boundary_faces(static_cast<std::uint32_t>(v), faces);
       boundary_[v] = faces.empty() ? 0 : 1;
+      ring(static_cast<std::uint32_t>(v), rings_[v], s);
     }
   });
   g0_ = ring_gradient_magnitude(mesh, values, o_.gradient);
@@ -191,9 +196,9 @@ double CollapseMesh::evaluate(std::uint32_t a, std::uint32_t b, Scratch& s) cons
 
 // What every collapse of a needs: its ring and its star's worst tet.
 void CollapseMesh::prepare(std::uint32_t a, Scratch& s) const {
-  ring(a, s.ring_a, s);
+  s.ring_a = rings_[a];
   s.rings.resize(s.ring_a.size());
-  for (std::size_t i = 0; i < s.ring_a.size(); ++i) ring(s.ring_a[i], s.rings[i], s);
+  for (std::size_t i = 0; i < s.ring_a.size(); ++i) s.rings[i] = &rings_[s.ring_a[i]];
   s.worst_before = 1;
   for (std::uint32_t t : star_[a]) s.worst_before = std::min(s.worst_before, tet_quality(tets_[t]));
 }
@@ -204,7 +209,7 @@ double CollapseMesh::evaluate_prepared(std::uint32_t a, std::uint32_t b, Scratch
   if (boundary_[a] && !boundary_[b]) return kInvalid;
   const auto at = std::lower_bound(s.ring_a.begin(), s.ring_a.end(), b);
   if (at == s.ring_a.end() || *at != b) return kInvalid;
-  const std::vector<std::uint32_t>& ring_b = s.rings[static_cast<std::size_t>(at - s.ring_a.begin())];
+  const std::vector<std::uint32_t>& ring_b = *s.rings[static_cast<std::size_t>(at - s.ring_a.begin())];
   // Link condition (vertices): the common neighbours of a and b are exactly those of the
   // tets on the edge ab; otherwise the collapse pinches the mesh.
   s.link.clear();
@@ -327,7 +332,7 @@ double CollapseMesh::evaluate_prepared(std::uint32_t a, std::uint32_t b, Scratch
       s.ring_v.erase(std::remove_if(s.ring_v.begin(), s.ring_v.end(), [&](std::uint32_t w) { return w == a || w == b; }),
                      s.ring_v.end());
     } else {
-      for (std::uint32_t w : s.rings[i])
+      for (std::uint32_t w : *s.rings[i])
         if (w != a) s.ring_v.push_back(w);
       s.ring_v.insert(std::lower_bound(s.ring_v.begin(), s.ring_v.end(), b), b);
       s.ring_v.erase(std::unique(s.ring_v.begin(), s.ring_v.end()), s.ring_v.end());
@@ -401,12 +406,14 @@ void CollapseMesh::apply(std::uint32_t a, std::uint32_t b, std::vector<std::uint
   for (std::uint32_t x : points) inside_[kept[locate(p_[x], moved, p_).first]].push_back(x);
   --counts_[bin_[a]];
   --samples_;
+  // The stars changed for b and a's neighbours (all of them b's now): their rings anew.
   ring(b, touched, scratch_);
   touched.push_back(b);
-  std::vector<std::uint32_t> r;
+  rings_[a].clear();
+  rings_[a].shrink_to_fit();
   for (std::uint32_t v : touched) {
-    ring(v, r, scratch_);
-    gcur_[v] = static_cast<float>(fit_magnitude(v, r));
+    ring(v, rings_[v], scratch_);
+    gcur_[v] = static_cast<float>(fit_magnitude(v, rings_[v]));
     const std::uint32_t to = bin_of(v, gcur_[v]);
     --counts_[bin_[v]], ++counts_[to];
     bin_[v] = to;

@@ -27,7 +27,7 @@ struct Scratch {
   std::vector<std::uint32_t> ring_a, link, common, ring_v, bring_a, bring_b;
   std::vector<std::array<std::uint32_t, 4>> moved;  // a's tets with a replaced by b
   std::vector<std::array<std::uint32_t, 3>> faces_a, faces_b, fan;
-  std::vector<std::vector<std::uint32_t>> rings;  // the 1-rings of ring_a's vertices
+  std::vector<const std::vector<std::uint32_t>*> rings;  // the 1-rings of ring_a's vertices
   double worst_before = 1;                        // the mean ratio of a's worst tet
   std::vector<std::uint32_t> mark;                // per point: the stamp of the last ring()
   std::uint32_t stamp = 0;
@@ -72,6 +72,7 @@ class CollapseMesh {
   std::vector<std::int8_t> orient_;  // the original tet's orientation (+1, −1; 0 if flat)
   std::vector<std::uint8_t> tet_alive_;
   std::vector<std::vector<std::uint32_t>> star_;   // alive tets per vertex
+  std::vector<std::vector<std::uint32_t>> rings_;  // each vertex's 1-ring (sorted), kept up to date
   std::vector<std::vector<std::uint32_t>> inside_;  // removed vertices each tet holds
   struct FaceHash {
     std::size_t operator()(const std::array<std::uint32_t, 3>& f) const {
