@@ -1,10 +1,7 @@
 // SPDX-License-Identifier: MIT
-// The designer's buttons for the arcs and the simplification (docs/SERVER.md, "Arcs" and
-// "Simplify"): the boundaries `volsig arcs` finds as a TF of the document, and the open
-// mesh simplified into a file under the data root.
-#include <chrono>
-#include <cmath>
-
+// The designer's buttons for the arcs and the simplification (docs/SERVER.md: the
+// `auto-arcs` operation and POST /api/simplify): the boundaries `volsig arcs` finds as a
+// TF of the document, and the open mesh simplified into a file under the data root.
 #include "volsig/arcs.hpp"
 #include "volsig/error.hpp"
 #include "volsig/simplify.hpp"
