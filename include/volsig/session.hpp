@@ -129,6 +129,15 @@ struct RenderRequest {
   static constexpr std::uint64_t kOwnLane = ~std::uint64_t{0};
 };
 
+// A render's place in its lane, taken when the request arrives (Session::claim_lane): the
+// next claim or render of the lane cancels the renders made with it. A server receives
+// requests on one thread and renders them on others; claiming on the receiving thread
+// makes the order of arrival, not the order the renders happen to start in, decide which
+// is the newest.
+struct RenderClaim {
+  std::shared_ptr<std::atomic<bool>> cancelled;
+};
+
 // preview: every n-th pixel traced in x and y (RenderRequest::preview_subsample), the rest
 // filled bilinearly; full: every pixel.
 enum class Quality { preview, full };
@@ -219,6 +228,11 @@ class Session {
   // Renders at the given quality. A later render() or render_job() call of the same lane
   // cancels this one (it then throws volsig::Cancelled) within one tile.
   Frame render(const RenderRequest& request, Quality quality = Quality::full);
+  // The lane's next place: cancels the lane's current render now. request.lane is then
+  // ignored by render(request, quality, claim); a claim may serve several renders (a
+  // preview and its full frame).
+  RenderClaim claim_lane(std::uint64_t lane);
+  Frame render(const RenderRequest& request, Quality quality, const RenderClaim& claim);
   // The preview frame, then the full one, each passed to on_frame as it is ready; the
   // job's result is the full frame.
   std::shared_ptr<Job<Frame>> render_job(const RenderRequest& request,

@@ -15,6 +15,7 @@
 #include <deque>
 #include <exception>
 #include <iostream>
+#include <mutex>
 
 #include "volsig/error.hpp"
 #include "volsig/json_limits.hpp"
@@ -200,8 +201,18 @@ class WsSession : public Socket, public std::enable_shared_from_this<WsSession> 
   void render(const json& id, const json& m) {
     const auto session = hub_.workspace().session();
     RenderSpec spec = render_from_json(m, session->dataset());
-    spec.request.lane = lane_;
-    const std::uint64_t seq = ++render_seq_;
+    // The lane is claimed here, on the thread that received the request, not by the
+    // worker: two workers may start in either order, and the one that started last would
+    // otherwise cancel the newer request and have its own frame dropped as the older.
+    // Renders come from two strands (edits and reads): the number and the claim are taken
+    // together so that the newest number always holds the lane.
+    std::uint64_t seq = 0;
+    RenderClaim claim;
+    {
+      std::lock_guard lock(claim_mutex_);
+      seq = ++render_seq_;
+      claim = session->claim_lane(lane_);
+    }
     const auto t0 = std::chrono::steady_clock::now();
     auto self = shared_from_this();
     const auto deliver = [self, id, seq, t0, format = spec.format](const Frame& f) {
@@ -215,14 +226,14 @@ class WsSession : public Socket, public std::enable_shared_from_this<WsSession> 
     // newer request of this socket's lane cancels whichever of them is running.
     const bool progressive = spec.quality == "progressive";
     const Quality q = spec.quality == "preview" ? Quality::preview : Quality::full;
-    net::post(workers_, [self, id, session, request = spec.request, q, progressive, deliver, seq] {
+    net::post(workers_, [self, id, session, request = spec.request, q, progressive, deliver, seq, claim] {
       try {
         if (progressive) {
           if (seq != self->render_seq_.load()) return;  // superseded before it started
-          deliver(session->render(request, Quality::preview));
+          deliver(session->render(request, Quality::preview, claim));
         }
         if (seq != self->render_seq_.load()) return;
-        deliver(session->render(request, q));
+        deliver(session->render(request, q, claim));
       } catch (...) {
         self->report(id, std::current_exception());
       }
@@ -316,6 +327,7 @@ class WsSession : public Socket, public std::enable_shared_from_this<WsSession> 
   net::thread_pool& workers_;
   net::strand<net::thread_pool::executor_type> edits_;
   std::uint64_t lane_;
+  std::mutex claim_mutex_;
   std::atomic<std::uint64_t> render_seq_{0};
   std::deque<Out> queue_;  // on the strand; front() is being written
   std::mutex jobs_mutex_;

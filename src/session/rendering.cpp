@@ -130,6 +130,13 @@ Frame Session::render(const RenderRequest& request, Quality quality) {
   return impl_->render(request, quality, impl_->supersede(request.lane), nullptr);
 }
 
+RenderClaim Session::claim_lane(std::uint64_t lane) { return {impl_->supersede(lane)}; }
+
+Frame Session::render(const RenderRequest& request, Quality quality, const RenderClaim& claim) {
+  if (!claim.cancelled) throw Error("", "render/claim", "expected a claim from claim_lane()");
+  return impl_->render(request, quality, claim.cancelled, nullptr);
+}
+
 std::shared_ptr<Job<Frame>> Session::render_job(const RenderRequest& request,
                                                 std::function<void(const Frame&)> on_frame) {
   Impl* impl = impl_.get();

@@ -81,6 +81,27 @@ TEST(SessionRender, RendersOfOtherLanesAreNotCancelled) {
   EXPECT_NO_THROW(second->get());
 }
 
+TEST(SessionRender, TheOrderOfClaimsNotOfRendersDecidesWhichIsNewest) {
+  // A server claims the lane when a request arrives and renders it later on a worker;
+  // the older request's render may start after the newer one's and must not cancel it.
+  auto session = Session::open(test::small_sphere_grid(24));
+  session->set_document(test::step_document(0.5, 0.3f));
+  const RenderClaim older = session->claim_lane(3);
+  const RenderClaim newer = session->claim_lane(3);
+  const Frame frame = session->render(small_view(16), Quality::full, newer);
+  EXPECT_THROW(session->render(small_view(16), Quality::full, older), Cancelled);
+  // The older one's render took no place in the lane: the newer claim still holds it,
+  // for its full frame after its preview too.
+  EXPECT_EQ(session->render(small_view(16), Quality::full, newer).image.pixels, frame.image.pixels);
+  session->claim_lane(4);  // another lane's claim leaves lane 3 alone
+  EXPECT_NO_THROW(session->render(small_view(16), Quality::preview, newer));
+  session->render(small_view(8));  // so does a plain render of lane 0
+  EXPECT_NO_THROW(session->render(small_view(16), Quality::full, newer));
+  session->claim_lane(3);
+  EXPECT_THROW(session->render(small_view(16), Quality::full, newer), Cancelled);
+  EXPECT_THROW(session->render(small_view(16), Quality::full, RenderClaim{}), Error);
+}
+
 TEST(SessionRender, ACancelledJobStopsAndAnEarlierOneIsNotWaitedFor) {
   auto session = Session::open(test::small_sphere_grid(32));
   session->set_document(test::step_document(0.3, 0.05f));
