@@ -52,7 +52,7 @@ struct Arc {
   BoundaryCurve curve;
   // Of the histogram columns the curve crosses (and those just past an end where it ends
   // high), the fraction that support it: samples along the curve, over twice as dense as
-  // one band-width above (docs/ARCS.md, "Detection", step 4).
+  // one band-width above (docs/ARCS.md, "Detection", step 5).
   double confidence = 0;
   std::uint64_t samples = 0;  // samples in the bins along the curve
   // Weighted RMS of each model's ridge about its best fit, relative to the ridge's top,

@@ -320,6 +320,56 @@ bool same_boundary(const BoundaryCurve& a, const BoundaryCurve& b) {
   return diff < 0.25 * top;
 }
 
+// The histogram with s × s bins summed into one, its axes extended to whole cells.
+hist::Histogram merged_bins(const hist::Histogram& h, int s) {
+  hist::Histogram m;
+  m.axes = h.axes;
+  for (hist::Axis& a : m.axes) {
+    const double width = (a.max - a.min) / a.bins;
+    a.bins = (a.bins + s - 1) / s;
+    a.max = a.min + width * s * a.bins;
+  }
+  const int nx = h.axes[0].bins, ny = h.axes[1].bins, mx = m.axes[0].bins;
+  m.counts.assign(static_cast<std::size_t>(mx) * static_cast<std::size_t>(m.axes[1].bins), 0);
+  for (int y = 0; y < ny; ++y)
+    for (int x = 0; x < nx; ++x)
+      m.counts[static_cast<std::size_t>(x / s) + static_cast<std::size_t>(mx) * static_cast<std::size_t>(y / s)] +=
+          h.counts[static_cast<std::size_t>(x) + static_cast<std::size_t>(nx) * static_cast<std::size_t>(y)];
+  return m;
+}
+
+// How many bins (1, 2 or 4 per axis, while 32 per axis remain) are merged into one before
+// the ridges are followed: the fewest at which at least 80 % of the columns that hold
+// samples above `g_floor` with 4 × 4 merged hold some too. A continuous ridge puts
+// samples in every column it crosses; a dotted one leaves gaps between its dots.
+int bins_for_ridges(const hist::Histogram& h, double g_floor) {
+  const int nx = h.axes[0].bins, ny = h.axes[1].bins;
+  const double dg = (h.axes[1].max - h.axes[1].min) / ny;
+  std::vector<char> held(static_cast<std::size_t>(nx), 0);  // column x holds samples above the floor
+  for (int x = 0; x < nx; ++x)
+    for (int y = 0; y < ny && !held[x]; ++y)
+      held[x] = h.axes[1].min + (y + 0.5) * dg >= g_floor && h.counts[static_cast<std::size_t>(x + nx * y)] > 0;
+  const auto columns_held = [&](int s) {
+    std::vector<char> c(static_cast<std::size_t>((nx + s - 1) / s), 0);
+    for (int x = 0; x < nx; ++x) c[x / s] |= held[x];
+    return c;
+  };
+  int coarsest = 1;
+  while (coarsest < 4 && nx / (2 * coarsest) >= 32 && ny / (2 * coarsest) >= 32) coarsest *= 2;
+  const std::vector<char> reference = columns_held(coarsest);
+  for (int s = 1; s < coarsest; s *= 2) {
+    const std::vector<char> c = columns_held(s);
+    std::size_t candidates = 0, filled = 0;
+    for (std::size_t x = 0; x < c.size(); ++x)
+      if (reference[x * s / coarsest]) {
+        ++candidates;
+        filled += c[x] != 0;
+      }
+    if (candidates == 0 || 5 * filled >= 4 * candidates) return s;
+  }
+  return coarsest;
+}
+
 }  // namespace
 
 std::vector<Arc> detect_arcs(const hist::Histogram& h, const ArcOptions& o) {
@@ -330,15 +380,20 @@ std::vector<Arc> detect_arcs(const hist::Histogram& h, const ArcOptions& o) {
     throw Error("", "bins", "arc detection needs at least 8 bins on each axis");
   const int cells = std::clamp(o.parameter_bins, 16, 256);
   const Coarse coarse = coarsen(h, cells);
-  const Columns cols(h);
-  const double range = h.axes[0].max - h.axes[0].min;
   // The lowest rows hold the materials' insides (|∇f| near 0), not boundaries.
   const double g_floor = std::max(h.axes[1].min, 0.0) + 2 * coarse.dg;
-  const double g_top = cols.g_max();
+  // The ridges are followed and scored in the finest bins that keep them continuous
+  // (bins_for_ridges): a boundary that few samples cross, or one narrower than the grid
+  // spacing, leaves a dotted ridge in fine bins (its samples sit on discrete values),
+  // whose gaps count against it while its dense feet pass alone as short arcs.
+  const int scale = bins_for_ridges(h, g_floor);
+  const hist::Histogram merged = scale > 1 ? merged_bins(h, scale) : hist::Histogram{};
+  const Columns cols(scale > 1 ? merged : h);
+  const double range = h.axes[0].max - h.axes[0].min;
   const int min_cols = std::max(3, static_cast<int>(std::ceil(o.min_width * coarse.nx)));
   // Heights up to 1.5× the axis: an arc whose apex the axis cut still shows its flanks.
   // At least 6 rows: lower "arcs" are the tops of the materials' blobs on the floor.
-  const double h_max = 1.5 * g_top, h_min = 6 * coarse.dg;
+  const double h_max = 1.5 * cols.g_max(), h_min = 6 * coarse.dg;
   const int kh = cells;
   // Each family's best peaks (scores of different families do not compare: a ramp's votes
   // pile up wherever a ridge is flat), fewer where a peak of another family, or a
@@ -370,6 +425,7 @@ std::vector<Arc> detect_arcs(const hist::Histogram& h, const ArcOptions& o) {
   };
   // The ridge near a curve, a fit, and again from the fitted curve. Returns the last fit's
   // residual, or a negative number when the first fit ran off.
+  const double g_top = cols.g_max();
   const auto refine = [&](BoundaryCurve& c) {
     double rms = -1;
     for (int it = 0; it < 3; ++it) {

@@ -64,6 +64,37 @@ TEST(DetectArcs, TheBlurredSphereHasOneArcOfItsWidth) {
   expect_arcs(found, {{0.0, 1.0, sigma}}, 1.0, arcs::BoundaryModel::blurred_step);
 }
 
+// Coarser grids and narrower boundaries: the sphere's ridge breaks into dots (its samples
+// sit on discrete radii), and the pieces of it must not pass as arcs of their own. σ is
+// the boundary's own widened by the estimator: Prewitt's central difference spans two
+// voxels, a box of variance (2h)²/12 = h²/3 along the normal at least (more off the
+// axes), so σ² + h²/3 is what an exact ridge would show. Ends within 3.5 % of the range
+// here: the widened arc's ends lie slightly further out than at 128³ with b = 0.2.
+TEST(DetectArcs, TheSphereIsOneArcOnCoarseGridsAndNarrowBoundaries) {
+  struct Case {
+    int n;
+    double b;
+    bool resolved;  // σ above the grid spacing: the ridge keeps the blurred step's shape
+  };
+  for (const Case c : {Case{64, 0.3, true}, Case{96, 0.2, true}, Case{128, 0.09375, false}, Case{192, 0.09375, true}}) {
+    SCOPED_TRACE(std::to_string(c.n) + "³, b = " + std::to_string(c.b));
+    synth::BlurredSphere sphere;
+    sphere.width = c.b;
+    const double h = 1.0 / (c.n - 1);
+    const double sigma = std::hypot(c.b / (12 * std::numbers::sqrt2), h / std::sqrt(3.0));
+    const auto found = arcs::detect_arcs(value_gradient(synth::sphere_grid(sphere, c.n)));
+    if (c.resolved) {
+      expect_arcs(found, {{0.0, 1.0, sigma}}, 1.0, arcs::BoundaryModel::blurred_step, 0.035);
+    } else {
+      // Narrower than a voxel, the boundary takes the estimator's own shape: any model.
+      ASSERT_EQ(found.size(), 1u) << describe(found);
+      EXPECT_NEAR(found[0].curve.v1, 0.0, 0.035);
+      EXPECT_NEAR(found[0].curve.v2, 1.0, 0.035);
+      EXPECT_NEAR(found[0].curve.sigma(), sigma, 0.2 * sigma);
+    }
+  }
+}
+
 synth::NestedShells shells_of(synth::ShellProfile p, std::vector<double> widths) {
   synth::NestedShells s;
   s.profile = p;

@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: MIT
 // The designer's arcs and simplification buttons over HTTP: "auto-arcs" adds the blurred
 // sphere's one boundary (from 0 to 1, so its widget's apex at the middle value) as an
-// undoable edit,
-// and POST /api/simplify writes a smaller valid mesh under the data root, refusing grids
+// undoable edit, and none in noise; POST /api/simplify writes a smaller valid mesh under the data root, refusing grids
 // and paths it must not write.
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <random>
 
 #include "server/server_fixture.hpp"
 #include "volsig/io.hpp"
@@ -35,8 +35,12 @@ TEST_F(ServerArcsSimplify, AutoArcsAddsTheSpheresBoundary) {
   ASSERT_EQ(widgets.size(), 1u);
   EXPECT_NEAR(widgets[0].centre[0], 0.5, 0.05);  // (v1 + v2) / 2 with v1 = 0, v2 = 1
   EXPECT_EQ(document_op({{"op", "undo"}})["document"], before["document"]) << "one undoable edit";
-  // Where there are none (the fixture's 24³ sphere is too coarse for them): an error.
-  post_json("/api/open", {{"path", kGridFile}});
+  // Where there are none (one material: the same value everywhere): an error.
+  Dataset flat = synth::sphere_grid(sphere, 32);
+  flat.steps[0].values = std::vector<float>(flat.sample_count(), 0.25f);
+  update_stats(flat.steps[0]);
+  io::write(flat, root() / "flat.nrrd");
+  post_json("/api/open", {{"path", "flat.nrrd"}});
   HttpResponse none = http().post("/api/document", Json{{"op", "auto-arcs"}});
   EXPECT_EQ(none.status, 400) << none.body;
   EXPECT_EQ(none.json().value("field", ""), "arcs");
