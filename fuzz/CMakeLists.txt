@@ -23,7 +23,11 @@ function(volsig_fuzz_target name)
       set(corpus ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
       set(crashes ${CMAKE_CURRENT_SOURCE_DIR}/crashes/${name})
       add_test(NAME Fuzz.${name} COMMAND ${name} ${corpus} ${crashes})
-      set_tests_properties(Fuzz.${name} PROPERTIES TIMEOUT 300)
+      # Under the sanitizers the replays leave VTK's own leaks on malformed files to the
+      # fuzzers' suppressions (lsan.supp: whole VTK libraries, such as MetaIO's), not to
+      # the unit tests' narrower ones.
+      set_tests_properties(Fuzz.${name} PROPERTIES TIMEOUT 300
+        ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
     endif()
   endif()
 endfunction()

@@ -9,12 +9,10 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_common.hpp"
-#include "volsig/arcs.hpp"
 #include "volsig/error.hpp"
 #include "volsig/picture.hpp"
 #include "volsig/session.hpp"
 #include "volsig/simplify.hpp"
-#include "volsig/statistics.hpp"
 #include "volsig/tf/document.hpp"
 
 namespace volsig::cli {
@@ -49,22 +47,16 @@ Dataset as_mesh(Dataset data) {
 // The default zone: the boundaries `volsig arcs` finds, with its default estimator.
 simplify::FeatureZone arcs_zone_of(const Dataset& data, std::size_t time, bool quiet, std::string& note) {
   const auto session = Session::open(Dataset(data));
-  stats::HistogramRequest request;
-  request.x = Quantity::value;
-  request.y = Quantity::gradmag;
-  request.bins_x = request.bins_y = 256;
-  request.time_step = time;
-  stats::HistogramResult res;
+  Session::FoundArcs found;
   {
     Progress p("finding the arcs", quiet);
-    res = session->histogram(request);
+    found = session->find_arcs(time);
   }
-  const auto found = arcs::detect_arcs(res.histogram, {});
-  if (found.empty()) {
+  if (found.arcs.empty()) {
     note = "no arcs found: no features held";
     return {};
   }
-  return simplify::arcs_zone(res.histogram, found);
+  return simplify::arcs_zone(found.histogram, found.arcs);
 }
 
 nlohmann::json error_json(const simplify::InterpolationError& e) {

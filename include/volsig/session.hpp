@@ -34,6 +34,7 @@
 #include <string>
 #include <vector>
 
+#include "volsig/arcs.hpp"
 #include "volsig/dataset.hpp"
 #include "volsig/highlight.hpp"
 #include "volsig/io.hpp"
@@ -185,6 +186,13 @@ class Session {
   // --- histograms ----------------------------------------------------------------------
   // Every kind stats::compute_histogram gives, bin for bin the same, from cached channels.
   stats::HistogramResult histogram(const stats::HistogramRequest& request);
+  // The boundaries of one step (docs/ARCS.md): its value × |∇f| histogram, 256² bins with
+  // the current estimator, and the arcs found in it (the CLI's and the designer's).
+  struct FoundArcs {
+    hist::Histogram histogram;
+    std::vector<arcs::Arc> arcs;
+  };
+  FoundArcs find_arcs(std::size_t step = 0);
   std::shared_ptr<Job<stats::HistogramResult>> histogram_job(const stats::HistogramRequest& request);
   // The histogram over a TF space (its quantities, bins and ranges) of one step, with the
   // current estimator: what a TF is drawn over, and what reductions weigh by.

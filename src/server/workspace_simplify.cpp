@@ -2,7 +2,6 @@
 // The designer's buttons for the arcs and the simplification (docs/SERVER.md: the
 // `auto-arcs` operation and POST /api/simplify): the boundaries `volsig arcs` finds as a
 // TF of the document, and the open mesh simplified into a file under the data root.
-#include "volsig/arcs.hpp"
 #include "volsig/error.hpp"
 #include "volsig/simplify.hpp"
 #include "volsig/tf.hpp"
@@ -14,27 +13,10 @@ namespace volsig::server::detail {
 
 namespace fs = std::filesystem;
 
-namespace {
-
-// The value × |∇f| histogram `volsig arcs` looks at (256² bins), with the session's
-// estimator, and the arcs in it.
-std::pair<hist::Histogram, std::vector<arcs::Arc>> find_arcs(Session& s) {
-  stats::HistogramRequest request;
-  request.x = Quantity::value;
-  request.y = Quantity::gradmag;
-  request.bins_x = request.bins_y = 256;
-  request.estimator = s.estimator();
-  hist::Histogram h = s.histogram(request).histogram;
-  std::vector<arcs::Arc> found = arcs::detect_arcs(h, {});
-  return {std::move(h), std::move(found)};
-}
-
-}  // namespace
-
 tf::Document Workspace::arcs_document(Session& s) const {
-  const auto [h, found] = find_arcs(s);
-  if (found.empty()) throw Error("", "arcs", "no boundary arcs were found in the value × |∇f| histogram");
-  return tf::tf_from_arcs(h, found);
+  const Session::FoundArcs found = s.find_arcs();
+  if (found.arcs.empty()) throw Error("", "arcs", "no boundary arcs were found in the value × |∇f| histogram");
+  return tf::tf_from_arcs(found.histogram, found.arcs);
 }
 
 json Workspace::simplify(const json& body) {
@@ -54,8 +36,10 @@ json Workspace::simplify(const json& body) {
   const auto step = static_cast<std::size_t>(
       integer_member(body, "", "step", 0, 0, static_cast<long long>(data.steps.size()) - 1));
   const std::span<const float> f = data.steps[step].values.span();
-  const auto [h, found] = find_arcs(*s);
-  const simplify::FeatureZone zone = found.empty() ? simplify::FeatureZone{} : simplify::arcs_zone(h, found);
+  // The arcs of the step that is simplified.
+  const Session::FoundArcs found = s->find_arcs(step);
+  const simplify::FeatureZone zone =
+      found.arcs.empty() ? simplify::FeatureZone{} : simplify::arcs_zone(found.histogram, found.arcs);
   const simplify::SimplifyResult r = simplify::simplify_mesh(data.mesh(), f, zone, options);
   Dataset small;
   small.geometry = r.mesh;

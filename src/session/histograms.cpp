@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Histograms and derivative arrays from the session's cache: the same axes and counts as
-// stats::compute_histogram (METHODS.md §4–§6), without recomputing what is cached.
+// stats::compute_histogram (METHODS.md §4–§6), without recomputing what is cached; and
+// the arcs found in one (docs/ARCS.md).
 #include <chrono>
 #include <string>
 
@@ -116,6 +117,18 @@ stats::HistogramResult Session::Impl::histogram(const stats::HistogramRequest& r
 
 stats::HistogramResult Session::histogram(const stats::HistogramRequest& request) {
   return impl_->histogram(request, nullptr);
+}
+
+Session::FoundArcs Session::find_arcs(std::size_t step) {
+  stats::HistogramRequest request;
+  request.x = Quantity::value;
+  request.y = Quantity::gradmag;
+  request.bins_x = request.bins_y = 256;
+  request.time_step = step;
+  request.estimator = estimator();
+  FoundArcs found{impl_->histogram(request, nullptr).histogram, {}};
+  found.arcs = arcs::detect_arcs(found.histogram);
+  return found;
 }
 
 std::shared_ptr<Job<stats::HistogramResult>> Session::histogram_job(const stats::HistogramRequest& request) {

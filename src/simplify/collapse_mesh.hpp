@@ -49,7 +49,6 @@ class CollapseMesh {
   std::size_t points() const { return p_.size(); }
   std::size_t alive_tets() const { return alive_tets_; }
   bool alive(std::uint32_t v) const { return !star_[v].empty(); }
-  std::uint32_t star_size(std::uint32_t v) const { return static_cast<std::uint32_t>(star_[v].size()); }
   // The mesh that is left, renumbered; fills kept/removed of r.
   void extract(SimplifyResult& r) const;
   double min_quality() const;

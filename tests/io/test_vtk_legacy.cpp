@@ -220,6 +220,21 @@ TEST(VtkLegacy, DamagedCellListsAreErrorsNotCrashes) {
   EXPECT_GT(reads, 0) << "damage to the values alone still reads";
 }
 
+// A polyhedron's points are a face stream VTK decomposes as it reads the cells: one whose
+// stream runs past its cell made vtkUnstructuredGrid::SetCells read beyond the array (a
+// crash, found by fuzz_read_vtk). It is refused before VTK reads, as volsig reads no
+// polyhedra; the message is the walk's (CELL_TYPES), not the converter's after VTK.
+TEST(VtkLegacy, PolyhedraAreRefusedBeforeVtkDecomposesThem) {
+  TempDir dir;
+  std::string text = "# vtk DataFile Version 4.2\nvtk output\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS 60 float\n";
+  for (int i = 0; i < 60; ++i) text += std::to_string(i % 4) + " " + std::to_string(i / 4 % 4) + " " + std::to_string(i / 16) + "\n";
+  // Faces: 59, the first of 59 points, in a cell of four values.
+  text += "CELLS 1 5\n4 59 59 59 59\nCELL_TYPES 1\n42\n";
+  const std::string f = (dir / "polyhedron.vtk").string();
+  write_text(f, text);
+  expect_error_naming([&] { read_vtk_legacy(f, {}); }, f, "CELL_TYPES: cell 0 is a polyhedron");
+}
+
 // The walk accepts what VTK 9.1 writes: the 5.1 layout (OFFSETS, CONNECTIVITY) and the
 // 4.2 one (counts and points), ASCII and BINARY, with a FIELD block and METADATA.
 TEST(VtkLegacy, EveryLayoutVtkWritesStillReads) {

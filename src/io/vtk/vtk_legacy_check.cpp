@@ -465,6 +465,13 @@ LegacySummary check_legacy_dataset(const fs::path& path, const std::string& file
       w.integers(static_cast<std::uint64_t>(n), "int", "CELL_TYPES", [&](std::int64_t t) {
         if (t < 0 || t >= VTK_NUMBER_OF_CELL_TYPES)
           throw Error(file, "CELL_TYPES", "cell " + std::to_string(i) + " has the unknown type " + std::to_string(t));
+        // A polyhedron's points are a face stream that vtkUnstructuredGrid::SetCells
+        // decomposes as it reads, past the cell's end when the stream is damaged (a
+        // crash). volsig reads no polyhedra (vtk_convert.cpp): refused before VTK's reader.
+        if (t == VTK_POLYHEDRON)
+          throw Error(file, "CELL_TYPES",
+                      "cell " + std::to_string(i) +
+                          " is a polyhedron: expected tetrahedra, hexahedra, wedges or pyramids");
         ++i;
       });
       out.cells = cells;
