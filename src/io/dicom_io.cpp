@@ -119,7 +119,7 @@ Dataset read_dicom(const std::vector<fs::path>& paths, const std::string& what,
     if (!ec) bytes += size;
   }
   dry_run_isolated(
-      label, "", bytes,
+      label, "", bytes, options.max_memory,
       [&](const Progress& progress) {
         for (std::size_t i = 0; i < files.size(); ++i) {
           progress(static_cast<int>(i));

@@ -5,6 +5,7 @@
 
 #include <fcntl.h>
 #include <poll.h>
+#include <sys/resource.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -15,8 +16,10 @@
 #include <filesystem>
 #include <cstdio>
 #include <cstring>
+#include <new>
 
 #include "volsig/error.hpp"
+#include "volsig/io.hpp"
 
 // Sanitizer builds (the fuzz targets) report a child's crash as their own and write it
 // down as a finding; the child must die quietly instead. Null outside them.
@@ -24,13 +27,18 @@ extern "C" void __sanitizer_set_death_callback(void (*callback)(void)) __attribu
 
 namespace volsig::io::detail {
 
+namespace {
+constexpr int kOutOfMemory = 3;  // the child's exit status when the reader ran out of memory
+}  // namespace
+
 std::chrono::milliseconds dry_run_time_limit(std::uint64_t bytes) {
   return std::chrono::milliseconds(5000 + static_cast<long long>(bytes / 10'000));
 }
 
-void dry_run_isolated(const std::string& file, const std::string& field, std::uint64_t bytes,
+void dry_run_isolated(const std::string& file, const std::string& field, std::uint64_t bytes, std::uint64_t memory,
                       const std::function<void(const Progress&)>& dry_run,
                       const std::function<std::string(int)>& name_of_input) {
+  const std::uint64_t limit_bytes = memory > 0 ? memory : available_memory();
   int fds[2];
   if (::pipe(fds) != 0) return;  // no isolation possible: the real read goes ahead
   std::fflush(stderr);
@@ -51,8 +59,17 @@ void dry_run_isolated(const std::string& file, const std::string& field, std::ui
     const Progress progress = [fd = fds[1]](int i) {
       [[maybe_unused]] const ssize_t n = ::write(fd, &i, sizeof i);
     };
+    // The heap and private mappings capped (RLIMIT_DATA covers both since Linux 4.7).
+    // Not under a sanitizer, whose shadow memory is such a mapping: the fuzz targets cap
+    // allocations themselves (-malloc_limit_mb).
+    if (__sanitizer_set_death_callback == nullptr && limit_bytes > 0) {
+      const rlimit cap{static_cast<rlim_t>(limit_bytes), static_cast<rlim_t>(limit_bytes)};
+      ::setrlimit(RLIMIT_DATA, &cap);
+    }
     try {
       dry_run(progress);
+    } catch (const std::bad_alloc&) {
+      ::_exit(kOutOfMemory);
     } catch (...) {
     }
     ::_exit(0);
@@ -92,6 +109,10 @@ void dry_run_isolated(const std::string& file, const std::string& field, std::ui
   }
   if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return;
   const std::string where = last >= 0 && name_of_input ? name_of_input(last) : file;
+  if (WIFEXITED(status) && WEXITSTATUS(status) == kOutOfMemory)
+    throw Error(where, field,
+                "the reader asked for more than the " + std::to_string(limit_bytes >> 20) +
+                    " MiB a read may fill (--max-memory): the file is damaged, or needs a larger limit");
   const std::string how = WIFSIGNALED(status) ? std::string(strsignal(WTERMSIG(status)))
                                               : "exit " + std::to_string(WEXITSTATUS(status));
   throw Error(where, field,

@@ -6,6 +6,7 @@ volsig_add_test(volsig_io_tests LIBS volsig_io volsig_deriv SOURCES
   test_raw.cpp
   test_series.cpp
   test_memory_limit.cpp
+  test_isolated.cpp
   test_vtk_legacy.cpp
   test_vtk_xml.cpp
   test_vtk_image_formats.cpp

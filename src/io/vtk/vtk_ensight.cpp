@@ -83,7 +83,7 @@ Dataset read_ensight(const fs::path& path, const ReadOptions& options) {
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(path.has_parent_path() ? path.parent_path() : fs::path("."), ec))
     if (e.is_regular_file(ec)) bytes += e.file_size(ec);
-  dry_run_isolated(file, "", bytes, [&](const Progress&) { read_case(file, nullptr); });
+  dry_run_isolated(file, "", bytes, options.max_memory, [&](const Progress&) { read_case(file, nullptr); });
   MeshSeries series(file, options);
   read_case(file, &series);
   return series.finish();

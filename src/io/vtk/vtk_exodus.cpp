@@ -91,7 +91,7 @@ Dataset read_exodus(const fs::path& path, const ReadOptions& options) {
   require_nonempty_file(file);
   check_magic(file);
   // The Exodus library crashes on some damaged files: read once in a child first.
-  dry_run_isolated(file, "", fs::file_size(path), [&](const Progress&) { read_steps(file, nullptr); });
+  dry_run_isolated(file, "", fs::file_size(path), options.max_memory, [&](const Progress&) { read_steps(file, nullptr); });
   MeshSeries series(file, options);
   read_steps(file, &series);
   return series.finish();
