@@ -28,7 +28,22 @@ extern "C" void __sanitizer_set_death_callback(void (*callback)(void)) __attribu
 namespace volsig::io::detail {
 
 namespace {
+
 constexpr int kOutOfMemory = 3;  // the child's exit status when the reader ran out of memory
+
+// This process's data memory, as RLIMIT_DATA counts it (VmData of /proc/self/status:
+// the heap and private writable mappings); 0 when unknown.
+std::uint64_t data_bytes_now() {
+  std::FILE* f = std::fopen("/proc/self/status", "r");
+  if (f == nullptr) return 0;
+  char line[256];
+  unsigned long long kb = 0;
+  while (std::fgets(line, sizeof line, f) != nullptr)
+    if (std::sscanf(line, "VmData: %llu kB", &kb) == 1) break;
+  std::fclose(f);
+  return static_cast<std::uint64_t>(kb) * 1024;
+}
+
 }  // namespace
 
 std::chrono::milliseconds dry_run_time_limit(std::uint64_t bytes) {
@@ -39,6 +54,9 @@ void dry_run_isolated(const std::string& file, const std::string& field, std::ui
                       const std::function<void(const Progress&)>& dry_run,
                       const std::function<std::string(int)>& name_of_input) {
   const std::uint64_t limit_bytes = memory > 0 ? memory : available_memory();
+  // The cap counts what the child inherits too (the parent's heap: a server may hold a
+  // dataset larger than the machine now has free), so it is that plus the limit.
+  const std::uint64_t inherited = data_bytes_now();
   int fds[2];
   if (::pipe(fds) != 0) return;  // no isolation possible: the real read goes ahead
   std::fflush(stderr);
@@ -63,7 +81,8 @@ void dry_run_isolated(const std::string& file, const std::string& field, std::ui
     // Not under a sanitizer, whose shadow memory is such a mapping: the fuzz targets cap
     // allocations themselves (-malloc_limit_mb).
     if (__sanitizer_set_death_callback == nullptr && limit_bytes > 0) {
-      const rlimit cap{static_cast<rlim_t>(limit_bytes), static_cast<rlim_t>(limit_bytes)};
+      const rlim_t bytes = static_cast<rlim_t>(inherited + limit_bytes);
+      const rlimit cap{bytes, bytes};
       ::setrlimit(RLIMIT_DATA, &cap);
     }
     try {

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // The dry run in a child (docs/FORMATS.md, "Readers that crash"): a crash, a loop and a
 // reader that asks for more memory than a read may fill are each an Error naming the
-// file, and a dry run that stays within its limits passes.
+// file, and a dry run that stays within its limits passes, whatever the parent holds.
 #include <gtest/gtest.h>
 
 #include <csignal>
@@ -49,6 +49,17 @@ TEST(DryRunIsolated, MemoryBeyondTheLimitIsAnErrorAndWithinItPasses) {
   EXPECT_NE(e.find("damaged.bin"), std::string::npos) << e;
   EXPECT_NE(e.find("1024 MiB"), std::string::npos) << e;
   EXPECT_EQ(error_of([](const auto&) { touch(1 << 20); }, kLimit), "");
+}
+
+TEST(DryRunIsolated, WhatTheParentHoldsDoesNotCountAgainstTheLimit) {
+  if (kSanitized) GTEST_SKIP() << "the sanitizers' shadow memory leaves the child uncapped (isolated.cpp)";
+  // A server holding a dataset larger than the limit still opens a small file.
+  constexpr std::uint64_t kLimit = std::uint64_t{256} << 20;
+  const auto held = std::make_unique<char[]>(4 * kLimit);
+  volatile char* p = held.get();
+  for (std::uint64_t i = 0; i < 4 * kLimit; i += 4096) p[i] = 1;
+  EXPECT_EQ(error_of([](const auto&) { touch(16 << 20); }, kLimit), "");
+  EXPECT_NE(error_of([](const auto&) { touch(4 * kLimit); }, kLimit), "");
 }
 
 }  // namespace
