@@ -43,6 +43,8 @@ struct ReadOptions {
   std::uint64_t max_memory = 0;
 };
 
+// The bytes a read with these options may fill: max_memory, or the available memory.
+std::uint64_t memory_limit(const ReadOptions& options);
 // The number of samples a read with these options may hold: max_samples, lowered to
 // max_memory (or the available memory) / 4 bytes.
 std::uint64_t sample_limit(const ReadOptions& options);

@@ -185,7 +185,7 @@ Dataset read(const fs::path& path, const ReadOptions& given) {
   // Every reader checks its sizes against max_samples: lower it to the memory limit once.
   ReadOptions options = given;
   options.max_samples = sample_limit(given);
-  options.max_memory = UINT64_MAX;  // resolved: the reads below keep this limit
+  options.max_memory = memory_limit(given);  // resolved once: the reads below keep it
   std::error_code ec;
   const fs::file_status st = fs::status(path, ec);
   if (!fs::exists(st)) throw Error(file, "", "no such file");

@@ -80,8 +80,11 @@ void dry_run_isolated(const std::string& file, const std::string& field, std::ui
     // The heap and private mappings capped (RLIMIT_DATA covers both since Linux 4.7).
     // Not under a sanitizer, whose shadow memory is such a mapping: the fuzz targets cap
     // allocations themselves (-malloc_limit_mb).
+    // The sum saturates: a limit of "any" (UINT64_MAX) must not wrap to a cap below what
+    // the child already holds.
     if (__sanitizer_set_death_callback == nullptr && limit_bytes > 0) {
-      const rlim_t bytes = static_cast<rlim_t>(inherited + limit_bytes);
+      const std::uint64_t sum = limit_bytes > UINT64_MAX - inherited ? UINT64_MAX : inherited + limit_bytes;
+      const rlim_t bytes = sum >= static_cast<std::uint64_t>(RLIM_INFINITY) ? RLIM_INFINITY : static_cast<rlim_t>(sum);
       const rlimit cap{bytes, bytes};
       ::setrlimit(RLIMIT_DATA, &cap);
     }

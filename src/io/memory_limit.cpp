@@ -30,9 +30,12 @@ std::uint64_t available_memory() {
   return std::uint64_t{1} << 40;  // unknown: the sample limit alone applies
 }
 
+std::uint64_t memory_limit(const ReadOptions& options) {
+  return options.max_memory != 0 ? options.max_memory : available_memory();
+}
+
 std::uint64_t sample_limit(const ReadOptions& options) {
-  const std::uint64_t memory = options.max_memory != 0 ? options.max_memory : available_memory();
-  return std::max<std::uint64_t>(1, std::min(options.max_samples, memory / sizeof(float)));
+  return std::max<std::uint64_t>(1, std::min(options.max_samples, memory_limit(options) / sizeof(float)));
 }
 
 std::uint64_t parse_memory_size(const std::string& text, const std::string& field) {

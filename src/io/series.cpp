@@ -92,7 +92,7 @@ Dataset read_series(const std::vector<fs::path>& files, const ReadOptions& given
   // shrinks as the steps arrive).
   ReadOptions options = given;
   options.max_samples = sample_limit(given);
-  options.max_memory = UINT64_MAX;  // resolved: the reads below keep this limit
+  options.max_memory = memory_limit(given);  // resolved once: the reads below keep it
   Dataset series = read(files.front(), options);
   const std::string first_file = files.front().string();
   // Every file holds at least as many samples as the first's geometry: refuse a series
@@ -134,7 +134,7 @@ Dataset read_inputs(const std::vector<std::string>& inputs, const ReadOptions& g
   if (inputs.empty()) throw Error("", "inputs", "expected an input file");
   ReadOptions options = given;
   options.max_samples = sample_limit(given);
-  options.max_memory = UINT64_MAX;  // resolved: the reads below keep this limit
+  options.max_memory = memory_limit(given);  // resolved once: the reads below keep it
   if (inputs.size() > 1) {
     std::vector<fs::path> files(inputs.begin(), inputs.end());
     // Several DICOM files are the slices of one volume, not a time series.

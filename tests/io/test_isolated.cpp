@@ -62,5 +62,11 @@ TEST(DryRunIsolated, WhatTheParentHoldsDoesNotCountAgainstTheLimit) {
   EXPECT_NE(error_of([](const auto&) { touch(4 * kLimit); }, kLimit), "");
 }
 
+TEST(DryRunIsolated, ALimitOfAnyAmountIsNoCap) {
+  // io::read resolves the limit once and passes it on; "no limit" (UINT64_MAX) plus what
+  // the parent holds must not wrap to a cap the child already exceeds.
+  EXPECT_EQ(error_of([](const auto&) { touch(16 << 20); }, UINT64_MAX), "");
+}
+
 }  // namespace
 }  // namespace volsig::test
