@@ -16,6 +16,7 @@ target_sources(volsig_io PRIVATE
   vtk_openfoam.cpp
   vtk_ensight.cpp
   vtk_exodus.cpp
+  netcdf_header_check.cpp
 )
 target_link_libraries(volsig_io PRIVATE ${VTK_LIBRARIES})
 vtk_module_autoinit(TARGETS volsig_io MODULES ${VTK_LIBRARIES})

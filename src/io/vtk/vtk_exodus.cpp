@@ -17,6 +17,7 @@
 #include "io/stderr_capture.hpp"
 #include "io/vtk/vtk_capture.hpp"
 #include "io/vtk/vtk_convert.hpp"
+#include "io/vtk/netcdf_header_check.hpp"
 #include "io/vtk/vtk_mesh_series.hpp"
 #include "volsig/error.hpp"
 
@@ -31,7 +32,12 @@ void check_magic(const std::string& file) {
   char m[8] = {};
   in.read(m, 8);
   const std::string s(m, static_cast<std::size_t>(in.gcount()));
-  if (s.rfind("CDF", 0) == 0 || s.rfind("\x89HDF\r\n\x1a\n", 0) == 0) return;
+  if (s.rfind("CDF", 0) == 0) {
+    // netCDF trusts its header's counts: they are checked against the file first.
+    check_netcdf_classic_header(file);
+    return;
+  }
+  if (s.rfind("\x89HDF\r\n\x1a\n", 0) == 0) return;  // netCDF-4: the child's memory cap bounds it
   throw Error(file, "", "not an Exodus II file (expected netCDF or HDF5 data)");
 }
 
