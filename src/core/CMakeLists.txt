@@ -13,6 +13,7 @@ add_library(volsig_core STATIC
   summary_json.cpp
   quantity.cpp
   image.cpp
+  huge_pages.cpp
 )
 target_include_directories(volsig_core PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(volsig_core PUBLIC TBB::tbb PRIVATE nlohmann_json::nlohmann_json volsig_warnings)

@@ -5,7 +5,10 @@
 #include <cmath>
 #include <string>
 
+#include <tbb/parallel_invoke.h>
+
 #include "grid_stencils.hpp"
+#include "volsig/huge_pages.hpp"
 #include "volsig/error.hpp"
 
 namespace volsig::deriv::detail {
@@ -214,10 +217,10 @@ Derivatives grid_derivatives(const GridGeometry& grid, std::span<const float> va
   const detail::GridView v{values.data(), grid.dims[0], grid.dims[1], grid.dims[2]};
   Derivatives d;
   const std::size_t n = grid.node_count();
-  d.gx.resize(n);
-  d.gy.resize(n);
-  d.gz.resize(n);
-  d.gradmag.resize(n);
+  // On huge pages, the four sized side by side: first touching them cost more than the
+  // stencils (volsig/huge_pages.hpp).
+  tbb::parallel_invoke([&] { resize_on_huge_pages(d.gx, n); }, [&] { resize_on_huge_pages(d.gy, n); },
+                       [&] { resize_on_huge_pages(d.gz, n); }, [&] { resize_on_huge_pages(d.gradmag, n); });
   detail::for_each_slice(v.nz, [&](std::int64_t k) {
     detail::RowScratch scratch(v.nx);
     for (std::int64_t j = 0; j < v.ny; ++j) {

@@ -9,6 +9,7 @@
 #include <algorithm>
 
 #include "grid_stencils.hpp"
+#include "volsig/huge_pages.hpp"
 
 namespace volsig::deriv::detail {
 
@@ -160,7 +161,8 @@ class HessianPath {
 
 // f'' = ∇|∇f| · ∇f / |∇f| with ∇|∇f| from the same stencil over the |∇f| array.
 std::vector<float> twice(const GridView& v, const GradientStencil& st, const Derivatives& d) {
-  std::vector<float> out(d.gradmag.size());
+  std::vector<float> out;
+  resize_on_huge_pages(out, d.gradmag.size());
   const GridView m{d.gradmag.data(), v.nx, v.ny, v.nz};
   for_each_slice(v.nz, [&](std::int64_t k) {
     RowScratch scratch(v.nx);
@@ -185,7 +187,8 @@ std::vector<float> grid_second_derivative(const GridGeometry& grid, const GridVi
                                           const GradientStencil& st, const Derivatives& d,
                                           SecondDerivative which) {
   if (which == SecondDerivative::twice) return twice(v, st, d);
-  std::vector<float> out(d.gradmag.size());
+  std::vector<float> out;
+  resize_on_huge_pages(out, d.gradmag.size());
   // One loop per estimator, chosen here and not per node.
   const auto run = [&](const auto& estimate) {
     for_each_slice(v.nz, [&](std::int64_t k) {

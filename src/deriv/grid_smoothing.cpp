@@ -10,6 +10,7 @@
 
 #include "grid_stencils.hpp"
 #include "volsig/error.hpp"
+#include "volsig/huge_pages.hpp"
 #include "volsig/smoothing.hpp"
 
 namespace volsig::deriv {
@@ -72,7 +73,10 @@ std::vector<float> smooth_grid(const GridGeometry& grid, std::span<const float> 
   if (options.levels < 0) throw Error("", "levels", "the smoothing level must be >= 0");
   const std::vector<double> wd = weights(options);
   const std::vector<float> w(wd.begin(), wd.end());
-  std::vector<float> a(values.begin(), values.end()), b(a.size());
+  std::vector<float> a, b;
+  resize_on_huge_pages(a, values.size());
+  std::copy(values.begin(), values.end(), a.begin());
+  resize_on_huge_pages(b, a.size());
   for (int level = 0; level < options.levels; ++level)
     for (int axis = 0; axis < 3; ++axis) {
       if (grid.dims[axis] > 1) {

@@ -13,6 +13,7 @@
 
 #include "deriv/mesh_fit.hpp"
 #include "volsig/error.hpp"
+#include "volsig/huge_pages.hpp"
 
 namespace volsig::deriv {
 namespace mesh {
@@ -210,7 +211,8 @@ Derivatives derivatives(const TetMesh& mesh, std::span<const float> values,
     throw Error("laplacian f'' needs a grid; use twice or hessian");
 
   Derivatives d;
-  d.gx.resize(n), d.gy.resize(n), d.gz.resize(n), d.gradmag.resize(n);
+  resize_on_huge_pages(d.gx, n), resize_on_huge_pages(d.gy, n), resize_on_huge_pages(d.gz, n),
+      resize_on_huge_pages(d.gradmag, n);
   std::vector<std::uint8_t> flags(n, 0);
   FitInput in{mesh.points, neighbours};
   std::vector<float> conditioning(n);

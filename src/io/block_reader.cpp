@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "io/convert.hpp"
+#include "volsig/huge_pages.hpp"
 #include "volsig/error.hpp"
 #include "volsig/read_cancel.hpp"
 
@@ -31,10 +32,19 @@ void read_block(const std::filesystem::path& path, std::uint64_t offset, BlockEn
                 const std::string& file) {
   const std::size_t type_size = scalar_type_size(type);
   field.original_type = type;
-  field.values.resize(static_cast<std::size_t>(count));
-  std::vector<char> buffer(static_cast<std::size_t>(std::min<std::uint64_t>(kChunkBytes, count * type_size)));
-  const std::size_t per_chunk = buffer.size() / type_size;
+  resize_on_huge_pages(field.values.own(), static_cast<std::size_t>(count));
+  // Floats in the host's byte order are read straight into the field: no buffer, no
+  // conversion, and one pass for both ranges after (docs/FORMATS.md, "NRRD data").
+  const bool direct = type == ScalarType::f32 && !swap;
+  std::vector<char> buffer(direct ? 0 : static_cast<std::size_t>(std::min<std::uint64_t>(kChunkBytes, count * type_size)));
+  const std::size_t per_chunk = (direct ? kChunkBytes : buffer.size()) / type_size;
+  float* const out = field.values.own().data();
   ScalarStats acc;
+  // Where the next chunk's bytes go, and what becomes of them there.
+  const auto destination = [&](std::size_t done) { return direct ? reinterpret_cast<char*>(out + done) : buffer.data(); };
+  const auto store = [&](std::size_t done, std::size_t n) {
+    if (!direct) convert_chunk(buffer.data(), type, n, swap, out + done, acc);
+  };
   std::size_t done = 0;
   const auto ended = [&](std::uint64_t got) {
     return Error(file, "data",
@@ -48,10 +58,10 @@ void read_block(const std::filesystem::path& path, std::uint64_t offset, BlockEn
     while (done < count) {
       check_read_cancelled();
       const std::size_t n = std::min<std::size_t>(per_chunk, static_cast<std::size_t>(count) - done);
-      in.read(buffer.data(), static_cast<std::streamsize>(n * type_size));
+      in.read(destination(done), static_cast<std::streamsize>(n * type_size));
       const auto got = static_cast<std::size_t>(std::max<std::streamsize>(in.gcount(), 0));
       if (got != n * type_size) throw ended(done * type_size + got);
-      convert_chunk(buffer.data(), type, n, swap, field.values.own().data() + done, acc);
+      store(done, n);
       done += n;
     }
   } else {
@@ -75,18 +85,21 @@ void read_block(const std::filesystem::path& path, std::uint64_t offset, BlockEn
     while (done < count) {
       check_read_cancelled();
       const std::size_t n = std::min<std::size_t>(per_chunk, static_cast<std::size_t>(count) - done);
-      const int got = gzread(gz.get(), buffer.data(), static_cast<unsigned>(n * type_size));
+      const int got = gzread(gz.get(), destination(done), static_cast<unsigned>(n * type_size));
       if (got < 0) {
         int code = 0;
         const char* message = gzerror(gz.get(), &code);
         throw Error(file, "data", std::string("the gzip data are corrupt: ") + (message ? message : "zlib error"));
       }
       if (static_cast<std::size_t>(got) != n * type_size) throw ended(done * type_size + static_cast<std::size_t>(got));
-      convert_chunk(buffer.data(), type, n, swap, field.values.own().data() + done, acc);
+      store(done, n);
       done += n;
     }
   }
-  finish_field(field, acc);
+  if (direct)
+    finish_float_field(field);
+  else
+    finish_field(field, acc);
 }
 
 }  // namespace volsig::io::detail

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <limits>
 
+#include "volsig/huge_pages.hpp"
 #include "volsig/error.hpp"
 #include "volsig/read_cancel.hpp"
 
@@ -190,9 +191,14 @@ void finish_field(ScalarField& field, const ScalarStats& original) {
   field.stats = compute_stats(field.values);
 }
 
+void finish_float_field(ScalarField& field) {
+  field.stats = compute_stats(field.values);
+  field.original = field.stats;
+}
+
 void convert_to_field(const void* data, ScalarType type, std::size_t count, bool swap_bytes,
                       ScalarField& field) {
-  field.values.resize(count);
+  resize_on_huge_pages(field.values.own(), count);
   field.original_type = type;
   ScalarStats acc;
   // In blocks, so that a cancelled read stops within one (docs/PYTHON.md, Ctrl+C); a block

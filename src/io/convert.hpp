@@ -38,5 +38,7 @@ void convert_to_field(const void* data, ScalarType type, std::size_t count, bool
 void convert_chunk(const void* data, ScalarType type, std::size_t count, bool swap_bytes,
                    float* out, ScalarStats& original_accumulator);
 void finish_field(ScalarField& field, const ScalarStats& original);
+// For values that are the file's own floats (no conversion): both ranges from one pass.
+void finish_float_field(ScalarField& field);
 
 }  // namespace volsig::io::detail

@@ -7,4 +7,5 @@ volsig_add_test(volsig_core_tests LIBS volsig_core SOURCES
   test_atomic_file.cpp
   test_json_limits.cpp
   test_image.cpp
+  test_huge_pages.cpp
 )

@@ -7,6 +7,7 @@
 
 #include <bit>
 #include <cstring>
+#include <limits>
 #include <memory>
 #include <tuple>
 
@@ -109,6 +110,42 @@ TEST(NrrdData, EveryLayoutReadsAsTeemReadsIt) {
     ASSERT_EQ(got.steps.front().values.size(), expected.size());
     for (std::size_t i = 0; i < expected.size(); ++i)
       EXPECT_EQ(got.steps.front().values[i], expected[i]) << "sample " << i;
+  }
+}
+
+// Floats read straight into the field over several 4 MiB chunks (raw and gzip, the
+// file's byte order and the other): Teem's values, and both ranges counted once, with a
+// NaN and an infinity left out of them.
+TEST(NrrdData, FloatsOverManyChunksReadAsTeemReadsThemWithTheirRanges) {
+  TempDir tmp;
+  const std::size_t n = 150 * 100 * 100;  // 6 MB of floats: two chunks and a part
+  std::vector<float> f(n);
+  for (std::size_t i = 0; i < n; ++i) f[i] = static_cast<float>(i % 1001) * 0.5f - 100.0f;
+  f[12345] = std::numeric_limits<float>::quiet_NaN();
+  f[n - 7] = std::numeric_limits<float>::infinity();
+  const std::string head = "NRRD0004\ndimension: 3\nsizes: 100 100 150\ntype: float\n";
+  const struct {
+    std::string name, header, data;
+  } files[] = {
+      {"le.nrrd", head + "encoding: raw\nendian: little\n\n", bytes_of(f, false)},
+      {"be.nrrd", head + "encoding: raw\nendian: big\n\n", bytes_of(f, true)},
+      {"gz.nrrd", head + "encoding: gzip\nendian: little\n\n", gzip(bytes_of(f, false))},
+  };
+  for (const auto& file : files) {
+    SCOPED_TRACE(file.name);
+    const fs::path p = tmp / file.name;
+    write_text(p, file.header + file.data);
+    const std::vector<float> expected = teem_floats(p);
+    const Dataset got = io::read(p);
+    const ScalarField& field = got.steps.front();
+    ASSERT_EQ(field.values.size(), n);
+    ASSERT_EQ(std::memcmp(field.values.data(), expected.data(), n * sizeof(float)), 0);
+    for (const ScalarStats* s : {&field.stats, &field.original}) {
+      EXPECT_EQ(s->min, -100.0);
+      EXPECT_EQ(s->max, 400.0);  // 1000 · 0.5 − 100
+      EXPECT_EQ(s->finite, n - 2);
+      EXPECT_EQ(s->nonfinite, 2u);
+    }
   }
 }
 

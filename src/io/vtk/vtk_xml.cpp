@@ -28,6 +28,7 @@
 #include "io/vtk/vtk_capture.hpp"
 #include "io/vtk/vtk_convert.hpp"
 #include "io/vtk/vtk_xml_check.hpp"
+#include "volsig/huge_pages.hpp"
 #include "volsig/error.hpp"
 #include "volsig/read_cancel.hpp"
 
@@ -124,7 +125,7 @@ Dataset read_vti(const fs::path& path, const ReadOptions& options) {
   ScalarField field;
   field.name = name;
   field.original_type = type;
-  field.values.resize(static_cast<std::size_t>(nx * ny * nz));
+  resize_on_huge_pages(field.values.own(), static_cast<std::size_t>(nx * ny * nz));
   if (auto t = time_of(out)) field.time = *t;
   ScalarStats acc;
   const std::size_t slice = static_cast<std::size_t>(nx * ny);
