@@ -45,6 +45,35 @@ def vtk_gm():
 
 
 vtk_ms = best_of(vtk_gm)
+
+# (a) What a VTK user runs for the joint histogram: the magnitude, then numpy's
+# histogram2d over (value, |grad f|) with 256 x 256 bins over the data's ranges.
+values_np = numpy_support.vtk_to_numpy(arr)
+
+
+def vtk_histogram():
+    vtk_gm()
+    g = numpy_support.vtk_to_numpy(gm.GetOutput().GetPointData().GetScalars())
+    np.histogram2d(values_np, g, bins=256)
+
+
+vtk_hist_ms = best_of(vtk_histogram)
+
+# (b) The derivative path like for like: the gradient volume and its magnitude, as
+# `volsig derive` (volsig's grid_derivatives, BM_GridDerivativesPrewitt) makes both.
+grad = vtk.vtkImageGradient()
+grad.SetDimensionality(3)
+grad.SetInputData(img)
+grad.SetNumberOfThreads(threads)
+
+
+def vtk_derive():
+    grad.Modified(); grad.Update()
+    vtk_gm()
+
+
+vtk_derive_ms = best_of(vtk_derive)
+
 # One thread, in CPU time: comparable with BM_FusedPrewittHistogram1Thread on a loaded box.
 gm.SetNumberOfThreads(1)
 vtk_cpu_ms = []
@@ -92,7 +121,12 @@ for label, ms in (("volsig fused histogram (auto ranges)", fused),
 if fused and read:
     print("fused / read          %6.2f   (target <= 3)" % (fused / read))
 if fused:
-    print("VTK gm / fused        %6.2f   (target >= 5)" % (vtk_ms / fused))
+    print("VTK gm / fused        %6.2f" % (vtk_ms / fused))
+    print("(a) VTK gm + numpy histogram2d: %.1f ms; / fused %6.2f   (target >= 5)" % (vtk_hist_ms, vtk_hist_ms / fused))
+derive = ours.get("BM_GridDerivativesPrewitt/%d/real_time" % N)
+if derive:
+    print("(b) derive: volsig grid_derivatives %.1f ms, VTK vtkImageGradient + vtkImageGradientMagnitude %.1f ms;"
+          " VTK / volsig %5.2f   (target >= 2)" % (derive, vtk_derive_ms, vtk_derive_ms / derive))
 if fused1_cpu:
     print("1 thread, CPU time: fused / read %5.2f, VTK gm / fused %5.2f" % (fused1_cpu / read_cpu, vtk_cpu_ms / fused1_cpu))
     if "vprobe" in teem:

@@ -42,6 +42,10 @@ class FloatBuffer {
   void resize(std::size_t count) { own().resize(count); }
   void reserve(std::size_t count) { own().reserve(count); }
   void push_back(float v) { own().push_back(v); }
+  void assign(std::size_t count, float value) {
+    release();
+    owned_.assign(count, value);
+  }
   template <class It>
   void assign(It first, It last) {
     release();

@@ -17,6 +17,7 @@
 #include "volsig/camera.hpp"
 #include "volsig/dataset.hpp"
 #include "volsig/image.hpp"
+#include "volsig/float_buffer.hpp"
 #include "volsig/statistics.hpp"
 #include "volsig/tf/bake.hpp"
 
@@ -24,12 +25,13 @@ namespace volsig::render {
 
 // Per-sample (grid node or mesh vertex) quantities. A table axis over gradmag needs
 // `gradmag`, over d2 `d2`, over cov `cov`; shading needs the gradient (gx, gy, gz, world
-// coordinates). Empty vectors: not available.
+// coordinates). Empty: not available. Each is owned, or borrowed from where it was
+// computed (a session's cache shares its arrays with the renderer: no copies).
 struct SampleChannels {
-  std::vector<float> value;
-  std::vector<float> gradmag, d2, cov;
-  std::vector<float> gx, gy, gz;
-  const std::vector<float>* channel(tf::Quantity q) const;  // nullptr when empty
+  FloatBuffer value;
+  FloatBuffer gradmag, d2, cov;
+  FloatBuffer gx, gy, gz;
+  const FloatBuffer* channel(tf::Quantity q) const;  // nullptr when empty
 };
 
 struct ChannelNeeds {

@@ -29,6 +29,7 @@
 #include "macro_cells.hpp"
 #include "sampling.hpp"
 #include "volsig/error.hpp"
+#include "volsig/huge_pages.hpp"
 
 namespace volsig::render {
 
@@ -94,7 +95,7 @@ double pixel_jitter(int px, int py) {
 std::vector<detail::V4> interleave(const SampleChannels& c) {
   std::vector<detail::V4> out;
   if (c.gx.empty()) return out;
-  out.resize(c.value.size());
+  resize_on_huge_pages(out, c.value.size());
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, out.size(), 1 << 16), [&](const tbb::blocked_range<std::size_t>& r) {
     for (std::size_t i = r.begin(); i != r.end(); ++i) out[i] = detail::V4{c.gx[i], c.gy[i], c.gz[i], c.value[i]};
   });

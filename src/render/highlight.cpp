@@ -146,7 +146,7 @@ Region parse_region(const std::string& text, const std::string& option) {
 }
 
 std::vector<std::size_t> select_samples(const SampleChannels& channels, const Region& region) {
-  const std::vector<float>& value = channels.value;
+  const FloatBuffer& value = channels.value;
   const bool open_gradmag = region.polygon.empty() && region.gradmag_min == -INFINITY &&
                             region.gradmag_max == INFINITY;
   if (!open_gradmag && channels.gradmag.size() != value.size())

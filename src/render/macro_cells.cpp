@@ -16,7 +16,7 @@ namespace {
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
 // Min/max of one channel over the nodes of every macro-cell in z-slab kz.
-void reduce_slab(const Index3& n, const MacroGrid& m, const std::vector<float>& v,
+void reduce_slab(const Index3& n, const MacroGrid& m, const FloatBuffer& v,
                  std::int64_t kz, std::vector<float>& lo, std::vector<float>& hi) {
   for (std::int64_t jy = 0; jy < m.dims[1]; ++jy)
     for (std::int64_t ix = 0; ix < m.dims[0]; ++ix) {
@@ -62,7 +62,7 @@ std::array<int, 2> entry_range(const tf::SpaceAxis& a, float lo, float hi) {
 MacroGrid build_macro_grid(const Index3& n, const SampleChannels& ch) {
   MacroGrid m;
   for (int a = 0; a < 3; ++a) m.dims[a] = (n[a] - 2) / kMacroCells + 1;  // n − 1 cells
-  const std::vector<float>* src[4] = {&ch.value, &ch.gradmag, &ch.d2, &ch.cov};
+  const FloatBuffer* src[4] = {&ch.value, &ch.gradmag, &ch.d2, &ch.cov};
   for (int q = 0; q < 4; ++q) {
     if (src[q]->empty()) continue;
     m.lo[q].resize(m.count());

@@ -10,8 +10,8 @@
 
 namespace volsig::render {
 
-const std::vector<float>* SampleChannels::channel(tf::Quantity q) const {
-  const std::vector<float>* c = nullptr;
+const FloatBuffer* SampleChannels::channel(tf::Quantity q) const {
+  const FloatBuffer* c = nullptr;
   switch (q) {
     case tf::Quantity::value: c = &value; break;
     case tf::Quantity::gradmag: c = &gradmag; break;
@@ -62,7 +62,7 @@ void check_options(const RenderOptions& o) {
 }
 
 void check_channels(const SampleChannels& c, std::size_t samples, const char* unit) {
-  const std::pair<const char*, const std::vector<float>*> all[] = {
+  const std::pair<const char*, const FloatBuffer*> all[] = {
       {"value", &c.value}, {"gradmag", &c.gradmag}, {"d2", &c.d2}, {"cov", &c.cov},
       {"gx", &c.gx},       {"gy", &c.gy},           {"gz", &c.gz}};
   if (c.value.empty()) throw Error("", "value", "the renderer needs the value channel");

@@ -16,7 +16,7 @@ namespace volsig::render::detail {
 // Which channel feeds each table axis, resolved once per render.
 struct AxisChannels {
   int dims = 1;
-  std::array<const std::vector<float>*, 3> channel{nullptr, nullptr, nullptr};
+  std::array<const FloatBuffer*, 3> channel{nullptr, nullptr, nullptr};
 };
 // Throws volsig::Error("", "render/table", …) when the table needs a channel that is missing
 // ("the TF is over value × gradmag: the renderer has no gradmag").

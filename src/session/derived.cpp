@@ -207,17 +207,26 @@ ArrayPtr Session::Impl::cov(const stats::EstimatorOptions& e, detail::JobState* 
 
 render::SampleChannels Session::Impl::channels(std::size_t step, const stats::EstimatorOptions& e,
                                                const render::ChannelNeeds& needs, detail::JobState* job) {
+  // The channels borrow the cached arrays (each keeps its owner alive): a renderer costs
+  // no copy of them. Copying was most of the set-up at 256³, page faults of the copies.
   render::SampleChannels ch;
-  ch.value = values(step, e, job)->to_vector();
+  const session::ValuesPtr v = values(step, e, job);
+  ch.value = FloatBuffer::borrow(v->span(), v);
   if (needs.gradient) {
     const auto g = gradient(step, e, job);
-    ch.gx = g->gx;
-    ch.gy = g->gy;
-    ch.gz = g->gz;
-    ch.gradmag = g->gradmag;
+    ch.gx = FloatBuffer::borrow(g->gx, g);
+    ch.gy = FloatBuffer::borrow(g->gy, g);
+    ch.gz = FloatBuffer::borrow(g->gz, g);
+    ch.gradmag = FloatBuffer::borrow(g->gradmag, g);
   }
-  if (needs.d2) ch.d2 = *d2(step, e, job);
-  if (needs.cov) ch.cov = *cov(e, job);
+  if (needs.d2) {
+    const session::ArrayPtr d = d2(step, e, job);
+    ch.d2 = FloatBuffer::borrow(*d, d);
+  }
+  if (needs.cov) {
+    const session::ArrayPtr c = cov(e, job);
+    ch.cov = FloatBuffer::borrow(*c, c);
+  }
   return ch;
 }
 
@@ -232,10 +241,12 @@ std::shared_ptr<const render::Renderer> Session::Impl::renderer(std::size_t step
   return cache.get<render::Renderer>(key, [&] {
     render::SampleChannels ch = channels(step, e, needs, job);
     stage(job, "channels", 0.6);
+    // What the renderer adds to the cache: the channels it owns (the borrowed ones are
+    // counted where they are cached), and the grid caster's (∇f, f) interleaved per node.
     std::uint64_t bytes = 0;
-    for (const Array* a : {&ch.value, &ch.gradmag, &ch.d2, &ch.cov, &ch.gx, &ch.gy, &ch.gz}) bytes += bytes_of(*a);
-    // The grid caster keeps (∇f, f) interleaved per node besides the channels.
-    if (data.structured() && !ch.gx.empty()) bytes += 4 * bytes_of(ch.value);
+    for (const FloatBuffer* a : {&ch.value, &ch.gradmag, &ch.d2, &ch.cov, &ch.gx, &ch.gy, &ch.gz})
+      if (!a->borrowed()) bytes += a->size() * sizeof(float);
+    if (data.structured() && !ch.gx.empty()) bytes += 4 * ch.value.size() * sizeof(float);
     std::shared_ptr<const render::Renderer> r = render::make_renderer(data, std::move(ch));
     return ChannelCache::Made{std::move(r), bytes};
   });

@@ -98,8 +98,8 @@ std::optional<Pick> Session::pick(const RenderRequest& request, double px, doubl
     std::call_once(m.locator_once, [&] { m.locator = std::make_unique<session::PointLocator>(m.data.mesh().points); });
     max_d2 = m.mean_edge() * m.mean_edge();
   }
-  const std::vector<const std::vector<float>*> axis_channel = [&] {
-    std::vector<const std::vector<float>*> c;
+  const std::vector<const FloatBuffer*> axis_channel = [&] {
+    std::vector<const FloatBuffer*> c;
     for (const tf::SpaceAxis& a : table->axes) c.push_back(ch.channel(a.quantity));
     return c;
   }();

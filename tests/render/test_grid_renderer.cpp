@@ -202,7 +202,7 @@ TEST(GridRenderer, JitterOffsetsEachPixelsSamples) {
   SampleChannels ch;
   ch.value.assign(g.node_count(), 0.0f);
   for (std::size_t k = 0; k < 9; ++k)
-    for (std::size_t i = 0; i < 9; ++i) ch.value[i + 9 * (4 + 9 * k)] = 1.0f;  // y = 4 (view along +y)
+    for (std::size_t i = 0; i < 9; ++i) ch.value.own()[i + 9 * (4 + 9 * k)] = 1.0f;  // y = 4 (view along +y)
   const GridRenderer r(g, ch);
   const tf::Table table = table_1d(1024, [](double v) { return tf::Rgba{1, 1, 1, static_cast<float>(v * v)}; });
   RenderOptions o = options(33);
@@ -382,7 +382,7 @@ TEST(GridRenderer, RejectsMissingChannelsAndBadGrids) {
   o.step = -1;
   EXPECT_THROW(r.render(boundary_tf(), o), volsig::Error);
   SampleChannels short_value = s.channels;
-  short_value.value.pop_back();
+  short_value.value.own().pop_back();
   EXPECT_THROW(GridRenderer(s.grid, short_value), volsig::Error);
   GridGeometry flat = s.grid;
   flat.dims[2] = 1;

@@ -109,7 +109,7 @@ lo, hi, glo, ghi = (float(a) for a in sys.argv[3:7])
 print(int(np.count_nonzero((v >= lo) & (v <= hi) & (g >= glo) & (g <= ghi))))
 )";
 
-void dump(const fs::path& p, const std::vector<float>& v) {
+void dump(const fs::path& p, std::span<const float> v) {
   const auto* b = reinterpret_cast<const unsigned char*>(v.data());
   write_bytes(p, std::vector<unsigned char>(b, b + v.size() * sizeof(float)));
 }

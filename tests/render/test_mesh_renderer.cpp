@@ -119,7 +119,7 @@ TEST(MeshRenderer, TwoCubesAlongTheViewMultiplyTransmittance) {
   const TetMesh mesh = test::merged(cube_tets(4), cube_tets(4, 0, 1, {0, 2, 0}));
   SampleChannels ch;
   ch.value.assign(mesh.points.size(), 0.25f);
-  std::fill(ch.value.begin() + static_cast<std::ptrdiff_t>(mesh.points.size() / 2), ch.value.end(), 0.75f);
+  std::fill(ch.value.own().begin() + static_cast<std::ptrdiff_t>(mesh.points.size() / 2), ch.value.own().end(), 0.75f);
   const MeshRenderer r(mesh, ch);
   const tf::Rgba c1{1, 0, 0, 0.2f}, c2{0, 0, 1, 0.4f};
   const RenderOptions o = plain_options(0, 0, 31);
