@@ -2,8 +2,8 @@
 #pragma once
 // Internal: a walk of a netCDF classic header (CDF-1, CDF-2 "64-bit offset", CDF-5
 // "64-bit data") before the Exodus library opens the file. netCDF trusts the counts of
-// its header: a file of 1.6 kB whose attribute claims 10⁸ values made it allocate and
-// clear 1.3 GB in nc_open (docs/FORMATS.md, "Exodus II headers"). The walk bounds every
+// its header: a file of 1.6 kB whose damaged dimension claimed 570,425,344 made it
+// allocate and clear 1.3 GB in nc_open (docs/FORMATS.md, "Exodus II headers"). The walk bounds every
 // count by the bytes left in the file, every dimension by the file's size and every
 // variable's data by where the file ends, and throws Error(file, "dimension 'n'" /
 // "attribute 'a'" / "variable 'v'" / "header", ...) at the first that does not fit.
