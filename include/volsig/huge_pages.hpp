@@ -2,10 +2,10 @@
 #pragma once
 // Large arrays on transparent huge pages. A fresh 64 MiB array costs 16,384 page faults
 // of 4 KiB when it is first written (zeroed by std::vector::resize): on this machine's
-// virtual CPUs that was most of grid_derivatives at 256³ (0.8 s of page faults and
+// virtual CPUs that was most of grid_derivatives at 256³ (0.7 s of page faults and
 // zeroing for its four arrays, the stencils themselves 30 ms). Asking the kernel for
 // 2 MiB pages (madvise MADV_HUGEPAGE) before the first write makes it 512 times fewer
-// faults (docs/PERFORMANCE.md, "Large arrays"). Where the kernel has no huge pages to
+// faults (docs/PERFORMANCE.md, "From the file to the answer: large arrays"). Where the kernel has no huge pages to
 // give, or THP is off, the array is the same, on 4 KiB pages.
 #include <cstddef>
 #include <type_traits>
