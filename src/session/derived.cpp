@@ -241,11 +241,12 @@ std::shared_ptr<const render::Renderer> Session::Impl::renderer(std::size_t step
   return cache.get<render::Renderer>(key, [&] {
     render::SampleChannels ch = channels(step, e, needs, job);
     stage(job, "channels", 0.6);
-    // What the renderer adds to the cache: the channels it owns (the borrowed ones are
-    // counted where they are cached), and the grid caster's (∇f, f) interleaved per node.
+    // Every channel is counted, borrowed or not: a borrowed array outlives its own cache
+    // entry while the renderer holds it, so the count stays an upper bound when that entry
+    // is evicted first. The grid caster also keeps (∇f, f) interleaved per node.
     std::uint64_t bytes = 0;
     for (const FloatBuffer* a : {&ch.value, &ch.gradmag, &ch.d2, &ch.cov, &ch.gx, &ch.gy, &ch.gz})
-      if (!a->borrowed()) bytes += a->size() * sizeof(float);
+      bytes += a->size() * sizeof(float);
     if (data.structured() && !ch.gx.empty()) bytes += 4 * ch.value.size() * sizeof(float);
     std::shared_ptr<const render::Renderer> r = render::make_renderer(data, std::move(ch));
     return ChannelCache::Made{std::move(r), bytes};
