@@ -380,6 +380,42 @@ TEST(VtkXml, DamagedDataHeadersAreRefusedBeforeVtkAllocates) {
   }
 }
 
+// A piece's extent must be an extent inside the whole one: an inverted piece extent made
+// vtkXMLStructuredDataReader read into an array it had not allocated (a crash found by
+// fuzzing). Files VTK writes in several pieces still read, value for value.
+TEST(VtkXml, PieceExtentsOutsideTheWholeExtentAreRefused) {
+  VOLSIG_REQUIRE_PYTHON_VTK();
+  TempDir dir;
+  python_ok(kVtiFixtures, {dir.path().string(), "6", "5", "20", "single"});
+  const std::string piece = "<Piece Extent=\"0 5 0 4 0 19\"";
+  for (const char* extent : {"4 0 0 4 0 19", "0 5 0 5 0 19", "-1 5 0 4 0 19", "0 5 0 4 0"}) {
+    SCOPED_TRACE(extent);
+    std::string text = read_text(dir / "g_appended_None.vti");
+    const auto at = text.find(piece);
+    ASSERT_NE(at, std::string::npos);
+    text.replace(at, piece.size(), std::string("<Piece Extent=\"") + extent + "\"");
+    const std::string damaged = (dir / "extent.vti").string();
+    write_text(damaged, text);
+    try {
+      read_vti(damaged, {});
+      ADD_FAILURE() << "accepted";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.field(), "Extent") << e.what();
+    }
+  }
+  python_ok(R"PY(
+import sys, vtk
+src = vtk.vtkXMLImageDataReader(); src.SetFileName(sys.argv[1]); src.Update()
+w = vtk.vtkXMLImageDataWriter(); w.SetInputData(src.GetOutput()); w.SetNumberOfPieces(3)
+w.SetDataModeToAppended(); w.SetFileName(sys.argv[2]); w.Write()
+)PY", {(dir / "g_appended_None.vti").string(), (dir / "pieces.vti").string()});
+  const std::string pieces = read_text(dir / "pieces.vti");
+  std::size_t count = 0;
+  for (auto at = pieces.find("<Piece Extent="); at != std::string::npos; at = pieces.find("<Piece Extent=", at + 1)) ++count;
+  ASSERT_EQ(count, 3u) << "VTK wrote no pieces";
+  check_analytic_grid(read_vti((dir / "pieces.vti").string(), {}), "f64", 6, 5, 20);
+}
+
 TEST(VtkXml, RealData) {
   VOLSIG_REQUIRE_SHARED_DATA();
   const fs::path data = shared_data();

@@ -11,6 +11,8 @@
 
 #include <algorithm>
 #include <array>
+#include <climits>
+#include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -253,6 +255,22 @@ void check_array(Stream s, const Layout& l, const std::string& file, const std::
   }
 }
 
+// Six whole numbers, as vtkXMLDataElement reads an extent (operator>> on ints).
+std::array<long long, 6> extent_of(const Tag& t, const std::string& key, const std::string& file) {
+  std::istringstream in(attribute(t, key));
+  std::array<long long, 6> e{};
+  for (long long& v : e)
+    if (!(in >> v) || v < INT_MIN || v > INT_MAX)
+      throw Error(file, key, "expected six whole numbers");
+  return e;
+}
+
+std::string attribute_text(const std::array<long long, 6>& e) {
+  std::string out;
+  for (const long long v : e) out += (out.empty() ? "" : " ") + std::to_string(v);
+  return out;
+}
+
 }  // namespace
 
 void check_xml_data_headers(const fs::path& path, const std::string& file, std::uint64_t max_bytes) {
@@ -265,6 +283,7 @@ void check_xml_data_headers(const fs::path& path, const std::string& file, std::
   std::vector<Pending> appended;
   std::uint64_t p = 0;
   bool seen_root = false;
+  std::optional<std::array<long long, 6>> whole;  // the structured kinds' WholeExtent
   while (true) {
     p = b.find(p, '<');  // the text between tags
     if (p >= b.size()) break;
@@ -282,6 +301,19 @@ void check_xml_data_headers(const fs::path& path, const std::string& file, std::
       // The largest inflation each can produce: deflate 1032:1, LZ4 255:1; LZMA has no
       // fixed bound, and 7,000:1 is what xz reaches on zeros: 20,000 leaves room.
       layout.ratio = c.empty() ? 0 : c == "vtkZLibDataCompressor" ? 1032 : c == "vtkLZ4DataCompressor" ? 256 : 20000;
+    } else if ((t.name == "ImageData" || t.name == "StructuredGrid" || t.name == "RectilinearGrid") &&
+               seen_root && t.attributes.count("WholeExtent") != 0) {
+      whole = extent_of(t, "WholeExtent", file);
+    } else if (t.name == "Piece" && whole && t.attributes.count("Extent") != 0) {
+      // A piece's extent must be one (min ≤ max) inside the whole extent: an inverted one,
+      // or one reaching past the whole, made vtkXMLStructuredDataReader read a piece's
+      // values into an array it had not allocated (a crash found by fuzzing).
+      const std::array<long long, 6> e = extent_of(t, "Extent", file);
+      for (int a = 0; a < 3; ++a)
+        if (e[2 * a] > e[2 * a + 1] || e[2 * a] < (*whole)[2 * a] || e[2 * a + 1] > (*whole)[2 * a + 1])
+          throw Error(file, "Extent",
+                      "a piece's extent " + attribute_text(e) + " is not an extent inside the WholeExtent " +
+                          attribute_text(*whole));
     } else if (t.name == "DataArray" && seen_root) {
       const std::string format = attribute(t, "format");
       const std::string name = attribute(t, "Name");
