@@ -238,11 +238,12 @@ export class Panels {
       try {
         const r = await postJSON('/api/simplify', { target: Number(byId('simplify-target').value), path });
         clearError('simplify-msg');
+        // The list offers the new mesh before the result says it is done.
+        this.app.datasets = await getJSON('/api/datasets');
+        this.fillDatasets(this.app.datasets, this.app.datasetPath);
         result.textContent = `${r.path}: ${r.tets_before} → ${r.tets_after} tets in ${r.seconds.toFixed(1)} s; ` +
           `histogram L1 ${r.l1.toFixed(3)}, EMD ${r.emd.toFixed(4)}; arc samples ${r.feature_samples_before} → ` +
           `${r.feature_samples_after}; f error rms ${r.f_error_rms.toPrecision(3)}`;
-        this.app.datasets = await getJSON('/api/datasets');
-        this.fillDatasets(this.app.datasets, this.app.datasetPath);
       } catch (err) {
         result.textContent = '';
         showError('simplify-msg', 'simplify', err);
