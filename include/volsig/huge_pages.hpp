@@ -34,18 +34,4 @@ void resize_on_huge_pages(std::vector<T>& v, std::size_t n) {
   v.resize(n);
 }
 
-// v.assign(first, last) (a copy of another array), on huge pages as above: the copy is
-// the first write, so nothing is zeroed first.
-template <class T>
-void assign_on_huge_pages(std::vector<T>& v, const T* first, const T* last) {
-  static_assert(std::is_trivially_copyable_v<T>, "for arrays of plain numbers");
-  const auto n = static_cast<std::size_t>(last - first);
-  if (n > v.capacity() && n * sizeof(T) >= kHugePageMinimumBytes) {
-    v.clear();
-    v.reserve(n);
-    advise_huge_pages(v.data(), n * sizeof(T));
-  }
-  v.assign(first, last);
-}
-
 }  // namespace volsig

@@ -8,8 +8,8 @@
 #include <tbb/parallel_invoke.h>
 
 #include "grid_stencils.hpp"
-#include "volsig/huge_pages.hpp"
 #include "volsig/error.hpp"
+#include "volsig/huge_pages.hpp"
 
 namespace volsig::deriv::detail {
 

@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "io/convert.hpp"
-#include "volsig/huge_pages.hpp"
 #include "volsig/error.hpp"
+#include "volsig/huge_pages.hpp"
 #include "volsig/read_cancel.hpp"
 
 namespace volsig::io::detail {

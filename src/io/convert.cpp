@@ -8,8 +8,8 @@
 #include <cstring>
 #include <limits>
 
-#include "volsig/huge_pages.hpp"
 #include "volsig/error.hpp"
+#include "volsig/huge_pages.hpp"
 #include "volsig/read_cancel.hpp"
 
 namespace volsig::io::detail {

@@ -80,21 +80,5 @@ TEST(HugePages, ALargeArrayIsMarkedForHugePages) {
   EXPECT_EQ(vm_flags_at(reinterpret_cast<const void*>(pa)).find(" hg"), std::string::npos);
 }
 
-TEST(HugePages, AssignCopiesAndMarksTheCopy) {
-  std::vector<float> source(kFloats);
-  for (std::size_t i = 0; i < kFloats; ++i) source[i] = static_cast<float>(i % 977);
-  std::vector<float> copy(3, 5.0f);
-  assign_on_huge_pages(copy, source.data(), source.data() + source.size());
-  EXPECT_EQ(copy, source);
-  if (std::filesystem::exists("/sys/kernel/mm/transparent_hugepage/enabled")) {
-    const auto start = reinterpret_cast<std::uintptr_t>(copy.data());
-    const std::uintptr_t aligned = (start + (std::uintptr_t{2} << 20) - 1) & ~((std::uintptr_t{2} << 20) - 1);
-    EXPECT_NE(vm_flags_at(reinterpret_cast<const void*>(aligned)).find(" hg"), std::string::npos);
-  }
-  const float few[2] = {1.0f, 2.0f};  // into the capacity it has: a plain assign
-  assign_on_huge_pages(copy, few, few + 2);
-  EXPECT_EQ(copy, (std::vector<float>{1.0f, 2.0f}));
-}
-
 }  // namespace
 }  // namespace volsig::test

@@ -28,8 +28,8 @@
 #include "io/vtk/vtk_capture.hpp"
 #include "io/vtk/vtk_convert.hpp"
 #include "io/vtk/vtk_xml_check.hpp"
-#include "volsig/huge_pages.hpp"
 #include "volsig/error.hpp"
+#include "volsig/huge_pages.hpp"
 #include "volsig/read_cancel.hpp"
 
 namespace volsig::io::detail {
