@@ -26,3 +26,13 @@ target_link_libraries(volsig_teem INTERFACE ${TEEM_LIB})
 target_include_directories(volsig_teem SYSTEM INTERFACE ${TEEM_INCLUDE_DIR})
 
 find_path(NANOFLANN_INCLUDE_DIR nanoflann.hpp REQUIRED)
+
+# MPI (OpenMPI, installed with libvtk9-dev) and DIY2 as vendored in VTK's headers
+# (vtk-9.1/vtkdiy2, namespace vtkdiy2), for src/dist; docs/DISTRIBUTED.md. Without MPI
+# the distributed code builds in DIY's one-process mode.
+option(VOLSIG_MPI "Build the distributed statistics with MPI (DIY in one-process mode without)" ON)
+find_path(VOLSIG_DIY2_INCLUDE_DIR vtk_diy2.h PATH_SUFFIXES vtk-9.1 REQUIRED)
+if(VOLSIG_MPI)
+  find_package(MPI REQUIRED COMPONENTS C)
+  find_program(VOLSIG_MPIEXEC NAMES mpirun mpiexec REQUIRED)
+endif()

@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
 # Layers, lowest first (docs/ARCHITECTURE.md): core → io, synth → hist → arcs, deriv → picture
-# → stats → study, tf → simplify → render → session, registry → server → apps. Each layer is its own static
+# → stats → dist, study, tf → simplify → render → session, registry → server → apps. Each layer is its own static
 # library and links only the layers below.
 add_subdirectory(core)
 add_subdirectory(io)
@@ -10,6 +10,7 @@ add_subdirectory(arcs)
 add_subdirectory(deriv)
 add_subdirectory(picture)
 add_subdirectory(stats)
+add_subdirectory(dist)
 add_subdirectory(study)
 add_subdirectory(tf)
 add_subdirectory(simplify)
@@ -20,5 +21,5 @@ add_subdirectory(server)
 
 add_library(volsig INTERFACE)
 target_link_libraries(volsig INTERFACE volsig_core volsig_io volsig_synth volsig_hist volsig_arcs
-  volsig_deriv volsig_picture volsig_stats volsig_study volsig_tf volsig_simplify volsig_render
+  volsig_deriv volsig_picture volsig_stats volsig_dist volsig_study volsig_tf volsig_simplify volsig_render
   volsig_session volsig_registry volsig_server)

@@ -4,17 +4,20 @@
 #include <cstdio>
 #include <cmath>
 #include <iostream>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <tuple>
 
 #include "cli_common.hpp"
 #include "stats_options.hpp"
+#include "volsig/dist.hpp"
 #include "volsig/error.hpp"
 #include "volsig/picture.hpp"
 #include "volsig/request_options.hpp"
 #include "volsig/session.hpp"
 #include "volsig/statistics.hpp"
+#include "volsig/synth.hpp"
 
 namespace volsig::cli {
 
@@ -33,6 +36,7 @@ struct HistState {
   std::string output, counts;
   bool json = false;
   bool linear = false;
+  int blocks = 0;  // distributed runs: blocks of the decomposition (0: one per rank)
 };
 
 // A quantity, or nothing for "none" (y: a 1D histogram, z: no third axis).
@@ -152,6 +156,38 @@ std::string clipped_note(const hist::Histogram& h) {
   return note;
 }
 
+// "synth:sphere:N": the blurred sphere on an N³ grid, made where it is used (under mpirun
+// box by box, so that no process holds it whole).
+std::optional<std::int64_t> synthetic_sphere(const std::vector<std::string>& inputs) {
+  static const std::string prefix = "synth:sphere:";
+  if (inputs.size() != 1 || inputs[0].rfind(prefix, 0) != 0) return std::nullopt;
+  const std::string n = inputs[0].substr(prefix.size());
+  std::size_t used = 0;
+  long long v = 0;
+  try {
+    v = std::stoll(n, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != n.size() || v < 2) throw Error("", "FILE", "expected synth:sphere:N with N ≥ 2, got '" + inputs[0] + "'");
+  return v;
+}
+
+nlohmann::json distributed_summary(const dist::Report& r, const dist::GridSource& source) {
+  return {{"ranks", r.ranks},
+          {"blocks", r.blocks},
+          {"ghost_layers", r.ghost_layers},
+          {"access", source.access},
+          {"nodes_read", r.nodes_read},
+          {"passes", r.passes},
+          {"kept", r.kept},
+          {"reduction_rounds", r.reduction_rounds},
+          {"reduction_bytes", r.reduction_bytes},
+          {"all_reduces", r.all_reduces},
+          {"all_reduce_bytes", r.all_reduce_bytes},
+          {"seconds", r.seconds}};
+}
+
 }  // namespace
 
 void register_hist(CLI::App& app, const GlobalOptions& global) {
@@ -175,15 +211,33 @@ void register_hist(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("-o,--output", st->output, "Picture (.png)")->required();
   cmd->add_option("--counts", st->counts, "Also write the raw counts (.nrrd or .csv)");
   cmd->add_flag("--json", st->json, "Print a JSON summary (samples, outliers, ranges, timings)");
+  cmd->add_option("--blocks", st->blocks,
+                  "Under mpirun: blocks of the grid's decomposition (default one per rank; more "
+                  "blocks than ranks bound each block's memory)")
+      ->check(CLI::PositiveNumber);
   cmd->callback([st, &global] {
     if (std::filesystem::path(st->output).extension() != ".png")
       throw Error("", "--output", "expected a .png file, got '" + st->output + "'");
     const stats::HistogramRequest request = make_request(*st);
     auto t0 = std::chrono::steady_clock::now();
-    const auto session = Session::open(read_input(st->inputs, st->in, global.quiet));
-    const double read_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     stats::HistogramResult res;
-    {
+    double read_s = 0;
+    std::optional<nlohmann::json> distributed;
+    const auto sphere_n = synthetic_sphere(st->inputs);
+    if (dist::launched_by_mpi()) {
+      // Every rank reads its blocks; rank 0 writes what the serial command writes.
+      if (st->inputs.size() != 1)
+        throw Error("", "FILE", "a distributed histogram takes one grid file (or synth:sphere:N)");
+      const dist::GridSource source = sphere_n ? dist::sphere_source({}, *sphere_n)
+                                               : dist::file_source(st->inputs[0], to_read_options(st->in));
+      dist::Report report;
+      res = dist::histogram(source, request, {.blocks = st->blocks}, &report);
+      if (dist::rank() != 0) return;
+      distributed = distributed_summary(report, source);
+    } else {
+      const auto session = Session::open(sphere_n ? synth::sphere_grid({}, *sphere_n)
+                                                  : read_input(st->inputs, st->in, global.quiet));
+      read_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       Progress p("computing the histogram", global.quiet);
       res = session->histogram(request);
     }
@@ -193,8 +247,11 @@ void register_hist(CLI::App& app, const GlobalOptions& global) {
     picture::write_png(img, st->output);
     if (!st->counts.empty()) picture::write_counts(res.histogram, st->counts);
     const double write_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (st->json)
-      std::cout << summary(res, read_s, write_s).dump(2) << "\n";
+    if (st->json) {
+      nlohmann::json j = summary(res, read_s, write_s);
+      if (distributed) j["distributed"] = *distributed;
+      std::cout << j.dump(2) << "\n";
+    }
     else if (!global.quiet)
       std::cerr << "volsig: wrote " << st->output << " (" << res.histogram.samples << " samples"
                 << clipped_note(res.histogram)

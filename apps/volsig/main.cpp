@@ -10,6 +10,7 @@
 #include "cli_common.hpp"
 #include "field_flags.hpp"
 #include "volsig/atomic_file.hpp"
+#include "volsig/dist.hpp"
 #include "volsig/error.hpp"
 
 namespace {
@@ -26,7 +27,8 @@ int fail(int code, const std::string& message) {
   std::string line = message;
   for (char& c : line)
     if (c == '\n' || c == '\r') c = ' ';
-  std::cerr << "volsig: error: " << line << "\n";
+  // Under mpirun every rank meets the same error (dist.hpp agrees on it): rank 0 says it.
+  if (volsig::dist::rank() == 0) std::cerr << "volsig: error: " << line << "\n";
   return code;
 }
 
@@ -35,6 +37,8 @@ int fail(int code, const std::string& message) {
 int main(int argc, char** argv) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
+  // Under an MPI launcher: MPI for the life of main (finalised after the last command).
+  const volsig::dist::World world(argc, argv);
 
   CLI::App app{"volsig: transfer-function design from function statistics of volume data"};
   app.set_version_flag("--version", std::string("volsig ") + VOLSIG_VERSION);
@@ -57,6 +61,15 @@ int main(int argc, char** argv) {
   volsig::cli::register_render(app, global);
   volsig::cli::register_methods(app, global);
   volsig::cli::register_serve(app, global);
+  // Only hist runs distributed: under mpirun with several ranks the other commands would
+  // each do the whole work once per rank.
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; }))
+    if (sub->get_name() != "hist")
+      sub->preparse_callback([name = sub->get_name()](std::size_t) {
+        if (volsig::dist::ranks() > 1)
+          throw volsig::Error("", "", "volsig " + name +
+                                          " does not run distributed; run it without mpirun (volsig hist does)");
+      });
 
   try {
     app.parse(argc, argv);

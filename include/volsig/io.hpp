@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -70,6 +71,26 @@ Dataset read_inputs(const std::vector<std::string>& inputs, const ReadOptions& o
 // Expands a printf-style pattern with one integer conversion ("step_%03d.vti") into the
 // files that exist, in numeric order, starting at 0 or 1, until the first missing index.
 std::vector<std::filesystem::path> expand_pattern(const std::string& pattern);
+
+// Where the samples of an uncompressed grid file lie, so that a box of it can be read
+// without the rest (the distributed reads of volsig/dist.hpp).
+struct GridLayout {
+  GridGeometry geometry;
+  std::string field = "scalars";  // the array's name
+  std::filesystem::path data_file;
+  std::uint64_t offset = 0;       // byte offset of node (0, 0, 0) in data_file
+  ScalarType type = ScalarType::f32;
+  bool swap = false;              // the values are in the other byte order
+};
+// The layout of a NRRD file with raw encoding (attached, or one detached data file) or of
+// a headerless raw volume (options.raw), checked as read() checks them except for the
+// sample and memory limits (no whole array is allocated). Nothing for any other format or
+// encoding (gzip, ASCII, several data files): those are decoded whole. Throws
+// volsig::Error for a file read() would refuse.
+std::optional<GridLayout> grid_layout(const std::filesystem::path& path, const ReadOptions& options = {});
+// The samples of the nodes [lo, hi) (x fastest), converted to float, into out (the box's
+// size). Throws volsig::Error naming the file when it ends first or a read fails.
+void read_grid_box(const GridLayout& layout, const Index3& lo, const Index3& hi, std::span<float> out);
 
 // A per-sample array of several components (a gradient: 3), written beside the main
 // scalar. `values` is interleaved: sample n's components at [n·components, (n + 1)·components).

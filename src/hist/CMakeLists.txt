@@ -5,5 +5,6 @@ add_library(volsig_hist STATIC
   outlier.cpp
   time_stats.cpp
   tail_sketch.cpp
+  order_statistics.cpp
 )
 target_link_libraries(volsig_hist PUBLIC volsig_core PRIVATE volsig_warnings)

@@ -14,6 +14,7 @@
 #include <tuple>
 
 #include "binning.hpp"
+#include "order_statistics.hpp"
 #include "tail_sketch.hpp"
 #include "volsig/error.hpp"
 #include "volsig/histogram.hpp"
@@ -107,23 +108,12 @@ std::pair<double, double> order_pair(std::vector<float>& v, std::size_t first, s
   return {xk, xk1};
 }
 
-// Percentile convention: numpy.percentile's default ("linear", type 7 of Hyndman & Fan):
-// with the n values sorted, h = (p/100)·(n − 1), and the result interpolates linearly
-// between x_(⌊h⌋) and x_(⌊h⌋+1) with weight h − ⌊h⌋ (numpy's two-sided lerp, so the weight
-// 1 end is exact). Exact order statistics, not a binned approximation.
-double lerp_numpy(double a, double b, double t) {
-  const double d = b - a;
-  return t >= 0.5 ? b - d * (1 - t) : a + d * t;
-}
-
 std::pair<double, double> percentiles(std::vector<float>& v, double p_lo, double p_hi) {
-  const double n1 = static_cast<double>(v.size() - 1);
-  const double h_lo = p_lo / 100.0 * n1, h_hi = p_hi / 100.0 * n1;
-  const auto k_lo = static_cast<std::size_t>(std::floor(h_lo));
-  const auto k_hi = static_cast<std::size_t>(std::floor(h_hi));
-  const auto [a0, a1] = order_pair(v, 0, k_lo);
-  const auto [b0, b1] = k_hi == k_lo ? std::pair{a0, a1} : order_pair(v, k_lo + 1, k_hi);
-  return {lerp_numpy(a0, a1, h_lo - std::floor(h_lo)), lerp_numpy(b0, b1, h_hi - std::floor(h_hi))};
+  const auto lo = detail::percentile_position(p_lo, v.size());
+  const auto hi = detail::percentile_position(p_hi, v.size());
+  const auto [a0, a1] = order_pair(v, 0, lo.k);
+  const auto [b0, b1] = hi.k == lo.k ? std::pair{a0, a1} : order_pair(v, lo.k + 1, hi.k);
+  return {detail::lerp_numpy(a0, a1, lo.weight), detail::lerp_numpy(b0, b1, hi.weight)};
 }
 
 }  // namespace
@@ -200,15 +190,7 @@ Axis resolve_axis(Quantity quantity, int bins, const RangeSpec& range, std::span
       break;
     }
   }
-  // One percentile band of equal values still needs a bin to land in.
-  if (lo == hi) {
-    lo -= 0.5;
-    hi += 0.5;
-  }
-  Axis axis{.quantity = quantity, .bins = bins};
-  axis.min = lo;
-  axis.max = hi;
-  return axis;
+  return detail::bounded_axis(quantity, bins, lo, hi);
 }
 
 }  // namespace

@@ -4,6 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+
+#include "volsig/error.hpp"
 
 namespace volsig::hist::detail {
 
@@ -19,6 +22,15 @@ double value_of(std::uint32_t u) {
 void TailSketch::merge(const TailSketch& o) {
   for (std::size_t k = 0; k < kKeys; ++k) counts_[k] += o.counts_[k];
   n_ += o.n_;
+}
+
+TailSketch TailSketch::from_counts(std::vector<std::uint64_t> counts) {
+  TailSketch s;
+  if (counts.size() != kKeys)
+    throw Error("", "sketch", "expected " + std::to_string(kKeys) + " counts, got " + std::to_string(counts.size()));
+  s.counts_ = std::move(counts);
+  for (const auto c : s.counts_) s.n_ += c;
+  return s;
 }
 
 TailSketch::Ends TailSketch::robust_ends(double lo, double hi) const {

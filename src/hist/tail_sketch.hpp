@@ -29,6 +29,10 @@ class TailSketch {
     n_ += times;
   }
   void merge(const TailSketch& o);
+  // The counts per key, and a sketch made of such counts (summed over processes by the
+  // distributed histograms: integer sums, so the merged sketch is exact).
+  const std::vector<std::uint64_t>& counts() const { return counts_; }
+  static TailSketch from_counts(std::vector<std::uint64_t> counts);
 
   struct Ends {
     double lo, hi;

@@ -7,6 +7,7 @@ add_library(volsig_io STATIC
   nrrd_io.cpp
   off_io.cpp
   raw_reader.cpp
+  grid_box.cpp
   block_reader.cpp
   series.cpp
   series_writer.cpp

@@ -21,6 +21,9 @@ void write_nrrd(const Dataset& data, const fs::path& path, const WriteOptions& o
 Dataset read_off(const fs::path& path, const ReadOptions& options);       // off_io.cpp
 void write_off(const Dataset& data, const fs::path& path, const WriteOptions& options);
 Dataset read_raw(const fs::path& path, const RawLayout& layout, const ReadOptions& options);
+// Their box layouts (io::grid_layout): the same header checks, no data read.
+std::optional<GridLayout> nrrd_layout(const fs::path& path, const ReadOptions& options);
+GridLayout raw_layout(const fs::path& path, const RawLayout& layout, const ReadOptions& options);
 
 // DICOM through GDCM (dicom_io.cpp): the files of one series, stacked by position;
 // `what` names them in messages (the folder, or the first file).

@@ -309,6 +309,29 @@ std::optional<DataAt> own_data(const fs::path& header_path, const NrrdIoState* n
 
 }  // namespace
 
+std::optional<GridLayout> nrrd_layout(const fs::path& path, const ReadOptions& options) {
+  const std::string file = path.string();
+  check_magic(path, file);
+  const std::lock_guard<std::mutex> lock(g_teem_mutex);
+  nrrdStateVerboseIO = 0;
+  NrrdPtr header(nrrdNew());
+  IoPtr nio(nrrdIoStateNew());
+  nio->skipData = AIR_TRUE;
+  if (load(header.get(), file, nio.get()) != 0) throw_biff(file, "cannot read the NRRD header");
+  const ScalarType type = check_header(header.get(), file, options);
+  const GridGeometry g = header_geometry(header.get(), file);
+  const auto at = own_data(path, nio.get(), g.node_count() * scalar_type_size(type));
+  if (!at || at->encoding != BlockEncoding::raw) return std::nullopt;
+  GridLayout out;
+  out.geometry = g;
+  out.field = (header->content && *header->content) ? header->content : "scalars";
+  out.data_file = at->file;
+  out.offset = at->offset;
+  out.type = type;
+  out.swap = scalar_type_size(type) > 1 && nio->endian != airMyEndian();
+  return out;
+}
+
 Dataset read_nrrd(const fs::path& path, const ReadOptions& options) {
   const std::string file = path.string();
   check_magic(path, file);

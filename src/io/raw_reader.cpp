@@ -16,7 +16,7 @@
 
 namespace volsig::io::detail {
 
-Dataset read_raw(const fs::path& path, const RawLayout& layout, const ReadOptions& options) {
+GridLayout raw_layout(const fs::path& path, const RawLayout& layout, const ReadOptions& options) {
   const std::string file = path.string();
   std::error_code ec;
   if (!fs::exists(path, ec)) throw Error(file, "", "no such file");
@@ -43,18 +43,25 @@ Dataset read_raw(const fs::path& path, const RawLayout& layout, const ReadOption
                     std::to_string(layout.dims[1]) + "×" + std::to_string(layout.dims[2]) +
                     " × " + std::to_string(type_size) + "-byte " +
                     std::string(scalar_type_name(layout.type)) + ")");
-
   const bool host_little = std::endian::native == std::endian::little;
-  const bool swap = (layout.endian == Endian::little) != host_little;
-  ScalarField field;
-  field.name = "scalars";
-  read_block(path, layout.header_bytes, BlockEncoding::raw, layout.type, count, swap, field, file);
+  GridLayout out;
+  out.geometry.dims = layout.dims;
+  out.geometry.spacing = layout.spacing;
+  out.data_file = path;
+  out.offset = layout.header_bytes;
+  out.type = layout.type;
+  out.swap = type_size > 1 && (layout.endian == Endian::little) != host_little;
+  return out;
+}
 
-  GridGeometry g;
-  g.dims = layout.dims;
-  g.spacing = layout.spacing;
+Dataset read_raw(const fs::path& path, const RawLayout& layout, const ReadOptions& options) {
+  const std::string file = path.string();
+  const GridLayout at = raw_layout(path, layout, options);
+  ScalarField field;
+  field.name = at.field;
+  read_block(path, at.offset, BlockEncoding::raw, at.type, at.geometry.node_count(), at.swap, field, file);
   Dataset data;
-  data.geometry = g;
+  data.geometry = at.geometry;
   data.steps.push_back(std::move(field));
   data.source = file;
   return data;

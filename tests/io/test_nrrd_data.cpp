@@ -149,6 +149,80 @@ TEST(NrrdData, FloatsOverManyChunksReadAsTeemReadsThemWithTheirRanges) {
   }
 }
 
+// Boxes read by offset (io::read_grid_box, the distributed reads): every raw layout gives
+// Teem's values of the box, for boxes whole in x and y, whole in x, and neither; encoded
+// data has no box layout (it is decoded whole).
+TEST(NrrdData, BoxesOfEveryRawLayoutAreTeemsValuesOfTheBox) {
+  TempDir dir;
+  const Index3 n{7, 5, 4};
+  const std::size_t count = 7 * 5 * 4;
+  std::vector<float> f(count);
+  for (std::size_t i = 0; i < count; ++i) f[i] = 0.25f * static_cast<float>(i) - 9.0f;
+  std::vector<std::int16_t> s(count);
+  for (std::size_t i = 0; i < count; ++i) s[i] = static_cast<std::int16_t>(3000 - 61 * static_cast<int>(i));
+  std::vector<double> d(f.begin(), f.end());
+  std::vector<std::uint8_t> u(count);
+  for (std::size_t i = 0; i < count; ++i) u[i] = static_cast<std::uint8_t>((i * 37) % 251);
+  const std::string head = "NRRD0004\ndimension: 3\nsizes: 7 5 4\n";
+  const std::vector<Layout> layouts{
+      {"le_float.nrrd", head + "type: float\nencoding: raw\nendian: little\n", "", bytes_of(f, false)},
+      {"be_float.nrrd", head + "type: float\nencoding: raw\nendian: big\n", "", bytes_of(f, true)},
+      {"be_short.nrrd", head + "type: short\nencoding: raw\nendian: big\n", "", bytes_of(s, true)},
+      {"be_double.nrrd", head + "type: double\nencoding: raw\nendian: big\n", "", bytes_of(d, true)},
+      {"uchar.nrrd", head + "type: uchar\nencoding: raw\n", "", bytes_of(u, false)},
+      {"detached.nhdr", head + "type: float\nencoding: raw\nendian: little\ndata file: detached.raw\n",
+       "detached.raw", bytes_of(f, false)},
+      {"skips.nhdr", head + "type: short\nencoding: raw\nendian: big\nline skip: 2\nbyte skip: 5\ndata file: skips.raw\n",
+       "skips.raw", "first line\nsecond\n12345" + bytes_of(s, true)},
+      {"tail.nhdr", head + "type: float\nencoding: raw\nendian: little\nbyte skip: -1\ndata file: tail.raw\n",
+       "tail.raw", std::string(37, '#') + bytes_of(f, false)},
+  };
+  const std::vector<std::pair<Index3, Index3>> boxes{
+      {{0, 0, 0}, {7, 5, 4}}, {{0, 0, 1}, {7, 5, 3}}, {{0, 1, 0}, {7, 4, 4}},
+      {{2, 1, 1}, {5, 3, 4}}, {{6, 4, 3}, {7, 5, 4}}, {{0, 2, 2}, {1, 5, 3}}};
+  for (const Layout& l : layouts) {
+    SCOPED_TRACE(l.name);
+    const fs::path header = dir / l.name;
+    if (l.data_file.empty()) {
+      write_text(header, l.header + "\n" + l.data);
+    } else {
+      write_text(header, l.header + "\n");
+      write_text(dir / l.data_file, l.data);
+    }
+    const std::vector<float> all = teem_floats(header);
+    ASSERT_EQ(all.size(), count);
+    const auto layout = io::grid_layout(header);
+    ASSERT_TRUE(layout.has_value());
+    EXPECT_EQ(layout->geometry.dims, n);
+    for (const auto& [lo, hi] : boxes) {
+      std::vector<float> got(static_cast<std::size_t>((hi[0] - lo[0]) * (hi[1] - lo[1]) * (hi[2] - lo[2])));
+      io::read_grid_box(*layout, lo, hi, got);
+      std::size_t at = 0;
+      for (std::int64_t k = lo[2]; k < hi[2]; ++k)
+        for (std::int64_t j = lo[1]; j < hi[1]; ++j)
+          for (std::int64_t i = lo[0]; i < hi[0]; ++i, ++at)
+            ASSERT_EQ(got[at], all[static_cast<std::size_t>(i + 7 * (j + 5 * k))])
+                << "box from " << lo[0] << "," << lo[1] << "," << lo[2] << ": node " << i << "," << j << "," << k;
+    }
+  }
+  // Encoded data has no layout to read by offset.
+  write_text(dir / "gz.nrrd", head + "type: float\nencoding: gzip\nendian: little\n\n" + gzip(bytes_of(f, false)));
+  EXPECT_FALSE(io::grid_layout(dir / "gz.nrrd").has_value());
+  // A box outside the grid, and data cut after the header was read, are Errors naming the file.
+  const auto layout = io::grid_layout(dir / "le_float.nrrd");
+  std::vector<float> one(1);
+  EXPECT_THROW(io::read_grid_box(*layout, {7, 0, 0}, {8, 1, 1}, one), Error);
+  write_text(dir / "le_float.nrrd", head + "type: float\nencoding: raw\nendian: little\n\n" + bytes_of(f, false).substr(0, 100));
+  std::vector<float> whole(count);
+  try {
+    io::read_grid_box(*layout, {0, 0, 0}, n, whole);
+    ADD_FAILURE() << "a cut file read";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.file(), (dir / "le_float.nrrd").string());
+    EXPECT_EQ(e.field(), "data");
+  }
+}
+
 TEST(NrrdData, DamagedGzipIsOneErrorNamingTheData) {
   TempDir dir;
   std::vector<float> f(1000);

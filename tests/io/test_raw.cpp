@@ -81,6 +81,30 @@ TEST(RawRead, StreamsAcrossManyChunks) {
   EXPECT_EQ(d.steps[0].original.min, -100);
 }
 
+// A box of a raw volume read by offset (io::read_grid_box): the values written at those
+// nodes, in both byte orders, after a header.
+TEST(RawRead, BoxesReadByOffset) {
+  TempDir dir;
+  const Index3 dims{6, 5, 4};
+  std::vector<std::uint16_t> v(6 * 5 * 4);
+  for (std::size_t i = 0; i < v.size(); ++i) v[i] = static_cast<std::uint16_t>(40000 - 113 * i);
+  for (const io::Endian endian : {io::Endian::little, io::Endian::big}) {
+    const fs::path p = dir / "box.raw";
+    write_bytes(p, encode(v, endian, 17));
+    const auto layout = io::grid_layout(p, raw_options(dims, ScalarType::u16, endian, 17));
+    ASSERT_TRUE(layout.has_value());
+    EXPECT_EQ(layout->geometry.spacing, (Vec3{1, 2, 0.5}));
+    const Index3 lo{1, 2, 1}, hi{5, 4, 4};
+    std::vector<float> got(4 * 2 * 3);
+    io::read_grid_box(*layout, lo, hi, got);
+    std::size_t at = 0;
+    for (std::int64_t k = lo[2]; k < hi[2]; ++k)
+      for (std::int64_t j = lo[1]; j < hi[1]; ++j)
+        for (std::int64_t i = lo[0]; i < hi[0]; ++i)
+          EXPECT_EQ(got[at++], float(v[static_cast<std::size_t>(i + 6 * (j + 5 * k))]));
+  }
+}
+
 TEST(RawBroken, WrongSizeNamesBothNumbers) {
   TempDir dir;
   write_bytes(dir / "short.raw", std::vector<unsigned char>(23, 1));

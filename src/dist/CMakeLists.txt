@@ -1,0 +1,20 @@
+# SPDX-License-Identifier: MIT
+# The MPI/DIY layer is compiled as C++17: vtkdiy2's headers do not build as C++20.
+add_library(volsig_dist_layer STATIC diy_layer.cpp)
+set_target_properties(volsig_dist_layer PROPERTIES CXX_STANDARD 17)
+target_include_directories(volsig_dist_layer SYSTEM PRIVATE ${VOLSIG_DIY2_INCLUDE_DIR})
+if(VOLSIG_MPI)
+  target_link_libraries(volsig_dist_layer PUBLIC MPI::MPI_C)
+else()
+  target_compile_definitions(volsig_dist_layer PRIVATE DIY_NO_MPI)
+endif()
+target_link_libraries(volsig_dist_layer PRIVATE volsig_warnings volsig_sanitize)
+
+add_library(volsig_dist STATIC
+  world.cpp
+  grid_source.cpp
+  grid_histogram.cpp
+)
+target_include_directories(volsig_dist PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(volsig_dist PUBLIC volsig_stats volsig_io volsig_synth
+  PRIVATE volsig_dist_layer volsig_warnings)

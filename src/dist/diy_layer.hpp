@@ -1,0 +1,64 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// Internal: the one place that speaks MPI and DIY (docs/DISTRIBUTED.md). DIY is VTK's
+// vendored copy (vtkdiy2) today; this header names neither, so upstream DIY can replace it
+// in diy_layer.cpp alone. That file is compiled as C++17, because vtkdiy2's headers do not
+// build as C++20 (its small_vector uses allocator members C++20 removed), so this header
+// uses nothing newer either, and no other volsig header.
+//
+// Without MPI at build time (VOLSIG_MPI off) DIY runs in its one-process mode: one rank,
+// the same blocks and reductions.
+#include <array>
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace volsig::dist::layer {
+
+// Whether an MPI launcher (mpirun, mpiexec, srun with PMIx) started this process, from the
+// environment it sets; and whether this build has MPI at all.
+bool launched_by_mpi();
+bool built_with_mpi();
+
+// MPI_Init_thread (funneled: only the main thread calls MPI; TBB's workers never do) and,
+// at the end, MPI_Finalize. Calls without MPI, or a second initialise, do nothing.
+void initialise(int* argc, char*** argv);
+void finalise();
+bool initialised();
+int rank();         // 0 when not initialised
+int size();         // 1 when not initialised
+int local_size();   // ranks on this machine (shared memory), 1 when not initialised
+void abort(int code);
+
+// One block of a regular decomposition: its core [lo, hi) in nodes, x fastest.
+struct Block {
+  int gid = 0;
+  std::array<std::int64_t, 3> lo{0, 0, 0}, hi{0, 0, 0};
+};
+// DIY's regular decomposition of dims nodes into `blocks` blocks (RegularDecomposer, as
+// even as the factors of `blocks` allow), with their owners (ContiguousAssigner): the
+// blocks of this rank, in gid order.
+std::vector<Block> local_blocks(const std::array<std::int64_t, 3>& dims, int blocks);
+int owner(int gid, int blocks);
+
+// All-reduces over the ranks, in place (exact: min, max and integer sums).
+void all_min(std::vector<double>& v);
+void all_max(std::vector<double>& v);
+void all_sum(std::vector<std::uint64_t>& v);
+// Whether any rank's `mine` is non-empty; then every rank gets the message of the lowest
+// such rank (so that every rank throws the same error and none waits in a collective).
+std::string first_error(const std::string& mine);
+
+// What one rank sent in a reduction (the model of docs/DISTRIBUTED.md counts the same).
+struct Traffic {
+  int rounds = 0;               // rounds of the reduction
+  std::uint64_t bytes_sent = 0; // payload bytes this rank enqueued to other blocks
+  std::uint64_t messages = 0;
+};
+// Sums, element by element, one vector per rank (all the same length) with DIY's k-ary
+// merge reduction (RegularMergePartners over one block per rank); the total ends on rank 0,
+// which gets it back (the other ranks get an empty vector).
+std::vector<std::uint64_t> merge_sum(std::vector<std::uint64_t> mine, int k, Traffic& traffic);
+
+}  // namespace volsig::dist::layer

@@ -1,0 +1,33 @@
+# SPDX-License-Identifier: MIT
+# The distributed tests run as one process (no launcher: one rank) and under mpirun with
+# 1, 2, 3, 4 and 8 ranks (oversubscribed on small machines; CI runs as root).
+add_executable(volsig_dist_tests test_main.cpp test_grid_histogram.cpp)
+target_link_libraries(volsig_dist_tests PRIVATE volsig_dist volsig_test_support GTest::gtest
+  volsig_warnings)
+if(VOLSIG_MPI)
+  target_link_libraries(volsig_dist_tests PRIVATE MPI::MPI_C)
+  # The C bindings only (OpenMPI's mpi.h would pull in its deprecated C++ ones).
+  target_compile_definitions(volsig_dist_tests PRIVATE VOLSIG_TEST_MPI OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
+endif()
+set(VOLSIG_MPI_ENV OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+  OMPI_MCA_rmaps_base_oversubscribe=1)
+add_test(NAME Distributed.OneProcess COMMAND volsig_dist_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(Distributed.OneProcess PROPERTIES TIMEOUT 600)
+if(VOLSIG_MPI)
+  foreach(np 1 2 3 4 8)
+    add_test(NAME Distributed.Ranks${np}
+      COMMAND ${VOLSIG_MPIEXEC} --oversubscribe -np ${np} $<TARGET_FILE:volsig_dist_tests>
+      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(Distributed.Ranks${np} PROPERTIES TIMEOUT 600 ENVIRONMENT "${VOLSIG_MPI_ENV}"
+      PROCESSORS 2)
+  endforeach()
+  # The control: without ghost layers the comparison with the serial counts must fail,
+  # and fail for that reason.
+  add_test(NAME Distributed.WithoutGhostLayersTheCountsDiffer
+    COMMAND ${VOLSIG_MPIEXEC} --oversubscribe -np 3 $<TARGET_FILE:volsig_dist_tests>
+      --gtest_filter=*GiveTheSerialCounts*
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Distributed.WithoutGhostLayersTheCountsDiffer PROPERTIES TIMEOUT 600
+    ENVIRONMENT "${VOLSIG_MPI_ENV};VOLSIG_TEST_GHOST_LAYERS=0"
+    PASS_REGULAR_EXPRESSION "distributed counts differ from the serial ones" PROCESSORS 2)
+endif()

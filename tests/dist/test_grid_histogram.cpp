@@ -1,0 +1,274 @@
+// SPDX-License-Identifier: MIT
+// The distributed grid histogram against the single-process one (stats::compute_histogram
+// on the whole file), bit for bit: every grid estimator, every f'' path, smoothing, every
+// range kind, 1D/2D/3D, files read by offset and files decoded whole, as many blocks as
+// ranks and more (an odd number), arrays kept and computed again. CTest runs this file
+// under mpirun with 1, 2, 3, 4 and 8 ranks, and once with the ghost layers turned off
+// (VOLSIG_TEST_GHOST_LAYERS=0), where the comparison must fail.
+#include <bit>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <sstream>
+
+#include "support/test_support.hpp"
+#include "volsig/dist.hpp"
+#include "volsig/error.hpp"
+#include "volsig/io.hpp"
+#include "volsig/statistics.hpp"
+#include "volsig/synth.hpp"
+
+namespace volsig::test {
+namespace {
+
+// 37 × 29 × 23 nodes, anisotropic, rotated about z: a blurred sphere with a ripple (so that
+// every stencil sees varying data), a constant background corner and three NaN samples.
+Dataset field() {
+  GridGeometry g;
+  g.dims = {37, 29, 23};
+  g.spacing = {0.9, 1.1, 1.7};
+  g.origin = {-3, 2, 5};
+  const double c = std::cos(0.5), s = std::sin(0.5);
+  g.direction = {c, -s, 0, s, c, 0, 0, 0, 1};
+  const synth::BlurredSphere sphere{.centre = {0.5, 0.5, 0.5}, .radius = 0.3, .width = 0.2};
+  ScalarField f;
+  f.name = "rippled";
+  std::vector<float> v(g.node_count());
+  for (std::int64_t k = 0; k < 23; ++k)
+    for (std::int64_t j = 0; j < 29; ++j)
+      for (std::int64_t i = 0; i < 37; ++i) {
+        const Vec3 p{i / 36.0, j / 28.0, k / 22.0};
+        double x = sphere.value(p) + 0.05 * std::sin(9 * p[0] + 4 * p[1] * p[2]);
+        if (i < 6 && j < 6 && k < 6) x = 0.25;  // background: the fused path skips it
+        v[g.index(i, j, k)] = static_cast<float>(x);
+      }
+  for (const std::size_t i : {std::size_t{400}, std::size_t{9000}, g.node_count() - 2})
+    v[i] = std::numeric_limits<float>::quiet_NaN();
+  f.values = std::move(v);
+  update_stats(f);
+  Dataset d;
+  d.geometry = g;
+  d.steps.push_back(std::move(f));
+  return d;
+}
+
+// The same field quantised to big-endian int16, a NRRD written by hand (box reads that
+// convert and swap).
+void write_be_short(const Dataset& d, const fs::path& p) {
+  const GridGeometry& g = d.grid();
+  std::ostringstream h;
+  h.precision(17);
+  h << "NRRD0004\ntype: short\ndimension: 3\nspace dimension: 3\nsizes: 37 29 23\nspace directions:";
+  for (int a = 0; a < 3; ++a)
+    h << " (" << g.direction[a] * g.spacing[a] << "," << g.direction[3 + a] * g.spacing[a] << ","
+      << g.direction[6 + a] * g.spacing[a] << ")";
+  h << "\nspace origin: (" << g.origin[0] << "," << g.origin[1] << "," << g.origin[2]
+    << ")\nencoding: raw\nendian: big\n\n";
+  std::string bytes = h.str();
+  for (const float v : d.steps[0].values) {
+    const auto q = static_cast<std::uint16_t>(static_cast<std::int16_t>(std::isfinite(v) ? std::lround(v * 20000) : 0));
+    bytes.push_back(static_cast<char>(q >> 8));
+    bytes.push_back(static_cast<char>(q & 0xff));
+  }
+  write_text(p, bytes);
+}
+
+std::vector<std::pair<std::string, stats::HistogramRequest>> requests() {
+  std::vector<std::pair<std::string, stats::HistogramRequest>> out;
+  const auto add = [&](std::string name, auto&& edit) {
+    stats::HistogramRequest r;
+    r.bins_x = 37;
+    r.bins_y = 19;
+    edit(r);
+    out.emplace_back(std::move(name), r);
+  };
+  add("value x gradmag (the fused path)", [](auto&) {});
+  for (const auto& g : deriv::gradient_registry())
+    if (g.for_grids) add("gradient " + std::string(g.name), [&](auto& r) { r.estimator.gradient = g.id; });
+  for (const auto& s : deriv::second_derivative_registry())
+    if (s.for_grids)
+      add("value x d2, " + std::string(s.name), [&](auto& r) {
+        r.y = Quantity::d2;
+        r.estimator.second = s.id;
+      });
+  add("value x d2, central + hessian", [](auto& r) {
+    r.y = Quantity::d2;
+    r.estimator.gradient = deriv::Gradient::central;
+  });
+  add("value x d2, ls26 + twice", [](auto& r) {
+    r.y = Quantity::d2;
+    r.estimator.gradient = deriv::Gradient::ls26;
+    r.estimator.second = deriv::SecondDerivative::twice;
+  });
+  add("smoothed twice", [](auto& r) { r.estimator.smooth_levels = 2; });
+  add("smoothed, value x d2", [](auto& r) {
+    r.estimator.smooth_levels = 1;
+    r.y = Quantity::d2;
+  });
+  add("histogram volume", [](auto& r) {
+    r.z = Quantity::d2;
+    r.bins_z = 11;
+  });
+  add("exact gradmag range", [](auto& r) { r.range_y.kind = hist::RangeSpec::Kind::exact; });
+  add("given ranges (edge rows)", [](auto& r) {
+    r.range_x = {.kind = hist::RangeSpec::Kind::given, .a = 0.1, .b = 0.7};
+    r.range_y = {.kind = hist::RangeSpec::Kind::given, .a = 0.0, .b = 0.2};
+  });
+  add("percentile gradmag", [](auto& r) { r.range_y = {.kind = hist::RangeSpec::Kind::percentile, .a = 2, .b = 98}; });
+  add("1D value, percentiles", [](auto& r) {
+    r.y.reset();
+    r.range_x = {.kind = hist::RangeSpec::Kind::percentile, .a = 0, .b = 100};
+  });
+  add("1D gradmag, percentiles", [](auto& r) {
+    r.x = Quantity::gradmag;
+    r.y.reset();
+    r.range_x = {.kind = hist::RangeSpec::Kind::percentile, .a = 5, .b = 95.5};
+  });
+  add("1D d2 (robust range)", [](auto& r) {
+    r.x = Quantity::d2;
+    r.y.reset();
+  });
+  return out;
+}
+
+// The first difference between two histograms, or "" when they are the same bit for bit.
+std::string difference(const hist::Histogram& a, const hist::Histogram& b) {
+  if (a.axes.size() != b.axes.size()) return "axis count";
+  for (std::size_t i = 0; i < a.axes.size(); ++i) {
+    const hist::Axis &x = a.axes[i], &y = b.axes[i];
+    if (x.quantity != y.quantity || x.bins != y.bins || x.min != y.min || x.max != y.max ||
+        x.exact_min != y.exact_min || x.exact_max != y.exact_max || x.clipped != y.clipped)
+      return "axis " + std::to_string(i) + ": [" + std::to_string(x.min) + ", " + std::to_string(x.max) +
+             "] against [" + std::to_string(y.min) + ", " + std::to_string(y.max) + "]";
+  }
+  if (a.counts != b.counts) {
+    std::size_t c = 0;
+    while (c < a.counts.size() && c < b.counts.size() && a.counts[c] == b.counts[c]) ++c;
+    return "counts, first at cell " + std::to_string(c);
+  }
+  if (a.samples != b.samples || a.out_of_range != b.out_of_range || a.nonfinite != b.nonfinite ||
+      a.excluded != b.excluded)
+    return "totals";
+  if (a.overflow != b.overflow || a.underflow != b.underflow) return "edge rows";
+  return "";
+}
+
+dist::Options options(int blocks) {
+  dist::Options o;
+  o.blocks = blocks;
+  if (const char* g = std::getenv("VOLSIG_TEST_GHOST_LAYERS")) o.ghost_layers = std::atoi(g);
+  return o;
+}
+
+// Every request over `source`, with one block per rank and with 2·ranks + 1 blocks.
+void expect_serial_counts(const dist::GridSource& source, const Dataset& whole, bool also_recompute) {
+  const int ranks = dist::ranks();
+  for (const auto& [name, request] : requests()) {
+    SCOPED_TRACE(name);
+    const stats::HistogramResult serial = stats::compute_histogram(whole, request);
+    for (const int blocks : {ranks, 2 * ranks + 1}) {
+      for (const bool recompute : {false, true}) {
+        if (recompute && !also_recompute) continue;
+        dist::Options o = options(blocks);
+        if (recompute) o.keep_bytes = 1;
+        dist::Report report;
+        const stats::HistogramResult got = dist::histogram(source, request, o, &report);
+        EXPECT_EQ(report.blocks, blocks);
+        EXPECT_EQ(report.kept, !recompute);
+        if (dist::rank() != 0) {
+          EXPECT_TRUE(got.histogram.counts.empty());
+          continue;
+        }
+        EXPECT_EQ(difference(got.histogram, serial.histogram), "")
+            << "distributed counts differ from the serial ones (" << ranks << " ranks, " << blocks
+            << " blocks, " << (recompute ? "computed again" : "kept") << ", " << report.ghost_layers
+            << " ghost layers)";
+        EXPECT_EQ(got.gradient, serial.gradient);
+      }
+    }
+  }
+}
+
+TEST(DistributedGridHistogram, BoxReadsOfARawNrrdGiveTheSerialCounts) {
+  TempDir dir;
+  const Dataset d = field();
+  io::write(d, dir / "f.nrrd", {.compress = false});
+  const dist::GridSource source = dist::file_source(dir / "f.nrrd");
+  ASSERT_EQ(source.access, "box reads");
+  expect_serial_counts(source, io::read(dir / "f.nrrd"), true);
+}
+
+TEST(DistributedGridHistogram, ConvertedBigEndianShortsGiveTheSerialCounts) {
+  TempDir dir;
+  write_be_short(field(), dir / "s.nrrd");
+  const dist::GridSource source = dist::file_source(dir / "s.nrrd");
+  ASSERT_EQ(source.access, "box reads");
+  expect_serial_counts(source, io::read(dir / "s.nrrd"), false);
+}
+
+TEST(DistributedGridHistogram, WholeReadsOfAGzipNrrdGiveTheSerialCounts) {
+  TempDir dir;
+  io::write(field(), dir / "z.nrrd", {.compress = true});
+  const dist::GridSource source = dist::file_source(dir / "z.nrrd");
+  ASSERT_EQ(source.access, "whole file");
+  expect_serial_counts(source, io::read(dir / "z.nrrd"), false);
+}
+
+// The sphere made box by box is synth::sphere_grid's sphere, node for node.
+TEST(DistributedGridHistogram, TheSphereMadeBoxByBoxIsTheSynthSphere) {
+  const synth::BlurredSphere sphere;
+  const dist::GridSource source = dist::sphere_source(sphere, 33);
+  const Dataset whole = synth::sphere_grid(sphere, 33);
+  stats::HistogramRequest r;
+  r.y = Quantity::d2;
+  const stats::HistogramResult serial = stats::compute_histogram(whole, r);
+  const stats::HistogramResult got = dist::histogram(source, r, options(3 * dist::ranks()));
+  if (dist::rank() == 0) {
+    EXPECT_EQ(difference(got.histogram, serial.histogram), "") << "distributed counts differ from the serial ones";
+  }
+}
+
+// A failure on one rank reaches every rank as the same Error, so none waits in a
+// collective; requests the distributed path cannot do are refused on every rank.
+TEST(DistributedGridHistogram, ErrorsAreAgreedByEveryRank) {
+  dist::GridSource source = dist::sphere_source({}, 17);
+  const int failing = dist::ranks() - 1;
+  auto read = source.read;
+  source.read = [read, failing](const Index3& lo, const Index3& hi, std::span<float> out) {
+    if (dist::rank() == failing) throw Error("disk.raw", "data", "the disk failed on rank " + std::to_string(failing));
+    read(lo, hi, out);
+  };
+  try {
+    dist::histogram(source, {});
+    ADD_FAILURE() << "no error on rank " << dist::rank();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.file(), "disk.raw");
+    EXPECT_EQ(e.field(), "data");
+    EXPECT_EQ(e.detail(), "the disk failed on rank " + std::to_string(failing));
+  }
+  stats::HistogramRequest outliers;
+  outliers.estimator.outlier_sigmas = 3;
+  try {
+    dist::histogram(dist::sphere_source({}, 17), outliers);
+    ADD_FAILURE() << "the outlier filter ran distributed";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.field(), "estimator/outlier_sigmas");
+  }
+  EXPECT_THROW(dist::histogram(dist::sphere_source({}, 3), {}, {.blocks = 28}), Error);  // 27 nodes
+}
+
+// The ghost layers each request's stencils need (dist::ghost_layers): fewer give other
+// counts on some request (the comparison above can fail).
+TEST(DistributedGridHistogram, GhostLayersFollowTheStencils) {
+  stats::HistogramRequest r;
+  EXPECT_EQ(dist::ghost_layers(r), 1);
+  r.y = Quantity::d2;
+  EXPECT_EQ(dist::ghost_layers(r), 2);
+  r.estimator.smooth_levels = 2;
+  EXPECT_EQ(dist::ghost_layers(r), 2 + 2 * 3);  // the Gaussian's cut-off is 3 samples
+  r.y.reset();
+  EXPECT_EQ(dist::ghost_layers(r), 0 + 2 * 3);
+}
+
+}  // namespace
+}  // namespace volsig::test
