@@ -173,6 +173,13 @@ std::optional<std::int64_t> synthetic_sphere(const std::vector<std::string>& inp
   return v;
 }
 
+// The files of a series as read_input takes them: one file, a printf pattern, or a list.
+std::vector<std::filesystem::path> input_files(const std::vector<std::string>& inputs) {
+  if (inputs.size() == 1 && inputs[0].find('%') != std::string::npos && !std::filesystem::exists(inputs[0]))
+    return io::expand_pattern(inputs[0]);
+  return {inputs.begin(), inputs.end()};
+}
+
 nlohmann::json distributed_summary(const dist::Report& r, const dist::GridSource& source) {
   return {{"ranks", r.ranks},
           {"blocks", r.blocks},
@@ -185,7 +192,8 @@ nlohmann::json distributed_summary(const dist::Report& r, const dist::GridSource
           {"reduction_bytes", r.reduction_bytes},
           {"all_reduces", r.all_reduces},
           {"all_reduce_bytes", r.all_reduce_bytes},
-          {"seconds", r.seconds}};
+          {"seconds", r.seconds},
+          {"peak_rank_bytes", r.peak_rank_bytes}};
 }
 
 }  // namespace
@@ -226,10 +234,8 @@ void register_hist(CLI::App& app, const GlobalOptions& global) {
     const auto sphere_n = synthetic_sphere(st->inputs);
     if (dist::launched_by_mpi()) {
       // Every rank reads its blocks; rank 0 writes what the serial command writes.
-      if (st->inputs.size() != 1)
-        throw Error("", "FILE", "a distributed histogram takes one grid file (or synth:sphere:N)");
       const dist::GridSource source = sphere_n ? dist::sphere_source({}, *sphere_n)
-                                               : dist::file_source(st->inputs[0], to_read_options(st->in));
+                                               : dist::file_source(input_files(st->inputs), to_read_options(st->in));
       dist::Report report;
       res = dist::histogram(source, request, {.blocks = st->blocks}, &report);
       if (dist::rank() != 0) return;

@@ -38,29 +38,37 @@ bool built_with_mpi();
 int rank();              // this process's rank, 0 without MPI
 int ranks();             // the number of ranks, 1 without MPI
 
-// Where a rank gets the samples of a box of the grid.
+// Where a rank gets the samples of a box of the grid, at each time step.
 struct GridSource {
   GridGeometry geometry;
+  std::size_t steps = 1;    // time steps (a series)
   std::string name;         // the file or what generated the data (error messages, titles)
   std::string field = "scalars";
-  // Fills `out` with the samples of the nodes [lo, hi), x fastest; `out` has the box's size.
-  std::function<void(const Index3& lo, const Index3& hi, std::span<float> out)> read;
-  // How it reads: "box reads" (only the box's bytes) or "whole file" (the whole file read
-  // once by each rank: a format whose layout volsig cannot address by offset).
+  // Fills `out` with the samples of the nodes [lo, hi) at `step`, x fastest; `out` has the
+  // box's size.
+  std::function<void(std::size_t step, const Index3& lo, const Index3& hi, std::span<float> out)> read;
+  // How it reads: "box reads" (only the box's bytes), "whole file" (each rank reads the
+  // whole file once: a format whose layout volsig cannot address by offset) or "generated".
   std::string access;
 };
 
 // A grid file as a source. Uncompressed NRRD (attached or one detached data file) and
 // headerless raw volumes are read box by box with pread at their offsets (io::grid_layout);
-// every other grid format is read whole, once per rank, and cropped. Throws volsig::Error
-// for a mesh or a series.
+// every other grid format is read whole, once per rank, and cropped (a .pvd series too).
+// Throws volsig::Error for a mesh.
 GridSource file_source(const std::filesystem::path& path, const io::ReadOptions& options = {});
-// The blurred sphere on an n³ grid (synth::sphere_grid's samples), made box by box: data
-// larger than any one process holds.
+// A series, one file per step, each read as above; every step must have the first one's
+// grid (Error naming the file that differs).
+GridSource file_source(const std::vector<std::filesystem::path>& steps, const io::ReadOptions& options = {});
+// Synthetic data made box by box (data larger than any one process holds): the blurred
+// sphere on an n³ grid (synth::sphere_grid's samples) and the pulse series
+// (synth::pulse_series's).
 GridSource sphere_source(const synth::BlurredSphere& sphere, std::int64_t n);
+GridSource pulse_source(const synth::Pulse& pulse);
 
 struct Options {
-  int blocks = 0;        // blocks of the decomposition; 0 = one per rank
+  int blocks = 0;        // blocks of the decomposition of the grid; 0 = one per rank (a
+                         // series' steps are (step, block) pairs where steps are pooled)
   int ghost_layers = -1; // -1: what the request's stencils need (ghost_layers()); a smaller
                          // number gives wrong results near block faces (the tests' control)
   int merge_k = 2;       // arity of the merge reduction (k-ary tree)
@@ -71,8 +79,9 @@ struct Options {
 };
 
 // The ghost layers the request's stencils need around a block (METHODS.md §2–§3): the
-// smoothing cut-off per level, plus 1 for the gradient and the Hessian or Laplacian
-// stencils, or 2 for f'' by the gradient applied twice.
+// smoothing cut-off per level, plus 1 for the gradient, or 2 for f'' (the second-difference
+// stencils are centred one node in at the grid's faces; the gradient applied twice reads
+// the neighbours' gradients).
 int ghost_layers(const stats::HistogramRequest& request);
 
 // What a distributed run did, for the JSON summary and docs/DISTRIBUTED.md's model.
@@ -86,13 +95,15 @@ struct Report {
   std::uint64_t all_reduce_bytes = 0;  // per rank: bytes contributed to the all-reduces
   int all_reduces = 0;
   double seconds = 0;                  // wall time on rank 0
+  std::uint64_t peak_rank_bytes = 0;   // the largest peak resident memory of any rank
 };
 
 // The histogram of stats::compute_histogram over a grid source, with every rank taking
 // part; rank 0 gets the result (the other ranks get an empty histogram and the report).
-// Single-step value/|∇f|/f'' histograms; the outlier filter and time statistics are not
-// distributed (they throw volsig::Error naming the field). Errors are agreed: every rank
-// throws the same volsig::Error, so none is left waiting.
+// Every request compute_histogram takes on a grid: value, |∇f|, f'' of one step or pooled
+// over all steps, the histogram volume, CoV and value × CoV, and the time histogram (with
+// its dynamics). The outlier filter is not distributed (Error naming its field). Errors
+// are agreed: every rank throws the same volsig::Error, so none is left waiting.
 stats::HistogramResult histogram(const GridSource& source, const stats::HistogramRequest& request,
                                  const Options& options = {}, Report* report = nullptr);
 

@@ -13,6 +13,7 @@ target_link_libraries(volsig_dist_layer PRIVATE volsig_warnings volsig_sanitize)
 add_library(volsig_dist STATIC
   world.cpp
   grid_source.cpp
+  unit_histogram.cpp
   grid_histogram.cpp
 )
 target_include_directories(volsig_dist PRIVATE ${PROJECT_SOURCE_DIR}/src)

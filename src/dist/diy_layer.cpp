@@ -106,13 +106,14 @@ void abort(int code) {
   std::exit(code);
 }
 
-int owner(int gid, int blocks) { return diy::ContiguousAssigner(size(), blocks).rank(gid); }
 
-std::vector<Block> local_blocks(const std::array<std::int64_t, 3>& dims, int blocks) {
-  diy::ContiguousAssigner assigner(size(), blocks);
+namespace {
+
+std::vector<Block> decomposed(const std::array<std::int64_t, 3>& dims, int blocks, int ranks, int me) {
+  diy::ContiguousAssigner assigner(ranks, blocks);
   diy::RegularDecomposer<diy::DiscreteBounds> decomposer(3, domain_of(dims), blocks);
   std::vector<Block> out;
-  decomposer.decompose(rank(), assigner,
+  decomposer.decompose(me, assigner,
                        [&](int gid, const diy::DiscreteBounds& core, const diy::DiscreteBounds&,
                            const diy::DiscreteBounds&, const diy::RegularGridLink&) {
                          Block b;
@@ -125,6 +126,22 @@ std::vector<Block> local_blocks(const std::array<std::int64_t, 3>& dims, int blo
                        });
   std::sort(out.begin(), out.end(), [](const Block& a, const Block& b) { return a.gid < b.gid; });
   return out;
+}
+
+}  // namespace
+
+std::vector<Block> local_blocks(const std::array<std::int64_t, 3>& dims, int blocks) {
+  return decomposed(dims, blocks, size(), rank());
+}
+
+std::vector<Block> all_blocks(const std::array<std::int64_t, 3>& dims, int blocks) {
+  return decomposed(dims, blocks, 1, 0);  // one rank holds them all
+}
+
+std::vector<int> local_units(int count) {
+  std::vector<int> gids;
+  diy::ContiguousAssigner(size(), count).local_gids(rank(), gids);
+  return gids;
 }
 
 void all_min(std::vector<double>& v) {

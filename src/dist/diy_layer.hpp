@@ -40,7 +40,10 @@ struct Block {
 // even as the factors of `blocks` allow), with their owners (ContiguousAssigner): the
 // blocks of this rank, in gid order.
 std::vector<Block> local_blocks(const std::array<std::int64_t, 3>& dims, int blocks);
-int owner(int gid, int blocks);
+// Every block of that decomposition, in gid order.
+std::vector<Block> all_blocks(const std::array<std::int64_t, 3>& dims, int blocks);
+// The gids of `count` units that ContiguousAssigner gives this rank ((step, block) pairs).
+std::vector<int> local_units(int count);
 
 // All-reduces over the ranks, in place (exact: min, max and integer sums).
 void all_min(std::vector<double>& v);

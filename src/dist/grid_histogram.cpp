@@ -1,51 +1,37 @@
 // SPDX-License-Identifier: MIT
-// The distributed grid histogram (dist.hpp, docs/DISTRIBUTED.md): blocks with ghost layers
-// → smoothing and derivatives per block (the library's own kernels, so every owned node
-// gets the serial run's value bit for bit) → axis ranges agreed by all-reduces (min, max,
-// the robust rule's sketch, exact order statistics for percentiles) → counts per block,
-// summed per rank and merged over the ranks by DIY's merge reduction.
+// The distributed grid histograms (dist.hpp, docs/DISTRIBUTED.md): what each unit of work
+// computes for the histogram engine (unit_histogram.hpp).
+// - derivative histograms: (step, block) pairs over the steps used; each reads its block
+//   with the ghost layers its stencils need, smooths and differentiates it with the
+//   library's own kernels (so every owned node gets the single-process value bit for bit)
+//   and keeps the core;
+// - CoV and value × CoV: blocks, each reading its box at every step (the per-sample sums
+//   run over the steps in order, as hist::time_statistics does);
+// - the time histogram: (step, block) pairs, each one row's share, the time axis one bin per
+//   step.
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <optional>
 #include <string>
 #include <vector>
 
-#include "dist/distributed_select.hpp"
+#include "dist/agreed.hpp"
 #include "dist/diy_layer.hpp"
-#include "hist/order_statistics.hpp"
-#include "hist/tail_sketch.hpp"
+#include "dist/unit_histogram.hpp"
 #include "volsig/dist.hpp"
 #include "volsig/error.hpp"
 #include "volsig/smoothing.hpp"
+#include "volsig/time_stats.hpp"
 
 namespace volsig::dist {
 
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-// Runs `work` (local work only: no collective inside) on every rank; when any rank fails,
-// every rank throws the error of the lowest failing one, so that no rank is left waiting
-// in a collective the failed one never reaches.
-template <class Work>
-void agreed(Work&& work) {
-  std::string mine;
-  const auto encode = [](const Error& e) { return e.file() + '\x1f' + e.field() + '\x1f' + e.detail(); };
-  try {
-    work();
-  } catch (const Error& e) {
-    mine = encode(e);
-  } catch (const std::bad_alloc&) {
-    mine = encode(Error("", "", "out of memory on rank " + std::to_string(layer::rank())));
-  } catch (const std::exception& e) {
-    mine = encode(Error("", "", e.what()));
-  }
-  const std::string first = layer::first_error(mine);
-  if (first.empty()) return;
-  const std::size_t a = first.find('\x1f'), b = first.find('\x1f', a + 1);
-  throw Error(first.substr(0, a), first.substr(a + 1, b - a - 1), first.substr(b + 1));
-}
+using detail::AxisPlan;
+using detail::Columns;
 
 bool needs_d2(const stats::HistogramRequest& r) {
   return r.x == Quantity::d2 || r.y == Quantity::d2 || r.z == Quantity::d2;
@@ -53,112 +39,68 @@ bool needs_d2(const stats::HistogramRequest& r) {
 bool needs_gradmag(const stats::HistogramRequest& r) {
   return r.x == Quantity::gradmag || r.y == Quantity::gradmag;
 }
+bool over_time(const stats::HistogramRequest& r) {
+  return r.x == Quantity::cov || r.y == Quantity::cov || r.y == Quantity::time;
+}
 
-// One block's owned samples of each quantity the request uses.
-struct BlockArrays {
-  std::vector<float> value, gradmag, d2;
-  const std::vector<float>& of(Quantity q) const {
-    return q == Quantity::value ? value : q == Quantity::gradmag ? gradmag : d2;
-  }
-};
+std::uint64_t volume(const layer::Block& b) {
+  return static_cast<std::uint64_t>((b.hi[0] - b.lo[0]) * (b.hi[1] - b.lo[1]) * (b.hi[2] - b.lo[2]));
+}
 
-struct AxisPlan {
-  Quantity quantity;
-  int bins;
-  hist::RangeSpec range;
-};
-
-class BlockWork {
+// A block's samples with `ghost` layers (clipped at the grid), smoothed as the request asks.
+class BoxReader {
  public:
-  BlockWork(const GridSource& source, const stats::HistogramRequest& r, int ghost)
-      : source_(source), request_(r), ghost_(ghost),
-        gradient_(r.estimator.gradient.value_or(deriv::GridDerivativeOptions{}.gradient)),
-        need_d2_(needs_d2(r)), need_gradmag_(needs_gradmag(r)) {}
+  BoxReader(const GridSource& source, int ghost, int smooth_levels, std::uint64_t& nodes_read)
+      : source_(source), ghost_(ghost), levels_(smooth_levels), nodes_read_(nodes_read) {}
 
-  // Reads the block with its ghosts, smooths, differentiates and keeps the core.
-  BlockArrays compute(const layer::Block& b, std::uint64_t& nodes_read) const {
+  struct Box {
+    GridGeometry geometry;  // the box with its ghosts, as a grid of its own
+    Index3 lo;              // its first node in the whole grid
+    std::vector<float> values;
+  };
+  Box read(const layer::Block& b, std::size_t step) const {
     const GridGeometry& g = source_.geometry;
-    Index3 lo{}, hi{}, n{};
+    Box box;
+    Index3 hi{};
+    box.geometry = g;
     for (int a = 0; a < 3; ++a) {
-      lo[a] = std::max<std::int64_t>(0, b.lo[a] - ghost_);
+      box.lo[a] = std::max<std::int64_t>(0, b.lo[a] - ghost_);
       hi[a] = std::min<std::int64_t>(g.dims[a], b.hi[a] + ghost_);
-      n[a] = hi[a] - lo[a];
+      box.geometry.dims[a] = hi[a] - box.lo[a];
     }
-    GridGeometry box = g;
-    box.dims = n;
-    box.origin = g.position(lo[0], lo[1], lo[2]);
-    std::vector<float> values(box.node_count());
-    source_.read(lo, hi, values);
-    nodes_read += values.size();
-    if (request_.estimator.smooth_levels > 0)
-      values = deriv::smooth_grid(box, values, {.levels = request_.estimator.smooth_levels});
-    deriv::Derivatives dv;
-    if (need_gradmag_ || need_d2_)
-      dv = deriv::grid_derivatives(
-          box, values,
-          {.gradient = gradient_, .second = need_d2_ ? request_.estimator.second : deriv::SecondDerivative::none});
-    BlockArrays out;
-    const auto core = [&](const std::vector<float>& all, std::vector<float>& to) {
-      const std::int64_t cx = b.hi[0] - b.lo[0], cy = b.hi[1] - b.lo[1], cz = b.hi[2] - b.lo[2];
-      to.resize(static_cast<std::size_t>(cx * cy * cz));
-      float* p = to.data();
-      for (std::int64_t k = b.lo[2]; k < b.hi[2]; ++k)
-        for (std::int64_t j = b.lo[1]; j < b.hi[1]; ++j, p += cx) {
-          const float* from = all.data() + box.index(b.lo[0] - lo[0], j - lo[1], k - lo[2]);
-          std::copy(from, from + cx, p);
-        }
-    };
-    core(values, out.value);
-    if (need_gradmag_) core(dv.gradmag, out.gradmag);
-    if (need_d2_) core(dv.d2, out.d2);
-    return out;
+    box.geometry.origin = g.position(box.lo[0], box.lo[1], box.lo[2]);
+    box.values.resize(box.geometry.node_count());
+    source_.read(step, box.lo, hi, box.values);
+    nodes_read_ += box.values.size();
+    if (levels_ > 0) box.values = deriv::smooth_grid(box.geometry, box.values, {.levels = levels_});
+    return box;
   }
-
-  std::string gradient_name() const {
-    return need_gradmag_ || need_d2_ ? std::string(deriv::gradient_name(gradient_)) : std::string();
+  // The block's own nodes of an array over the box.
+  static std::vector<float> core(const Box& box, const layer::Block& b, const std::vector<float>& all) {
+    const std::int64_t cx = b.hi[0] - b.lo[0];
+    std::vector<float> out(volume(b));
+    float* p = out.data();
+    for (std::int64_t k = b.lo[2]; k < b.hi[2]; ++k)
+      for (std::int64_t j = b.lo[1]; j < b.hi[1]; ++j, p += cx) {
+        const float* from = all.data() + box.geometry.index(b.lo[0] - box.lo[0], j - box.lo[1], k - box.lo[2]);
+        std::copy(from, from + cx, p);
+      }
+    return out;
   }
 
  private:
   const GridSource& source_;
-  const stats::HistogramRequest& request_;
-  int ghost_;
-  deriv::Gradient gradient_;
-  bool need_d2_, need_gradmag_;
+  int ghost_, levels_;
+  std::uint64_t& nodes_read_;
 };
 
-// The histogram as one vector of counts (fixed length, so ranks add them element by
-// element): the bins, the four totals, then the overflow and underflow rows in full.
-std::vector<std::uint64_t> flatten(const hist::Histogram& h, std::size_t cells, std::size_t row) {
-  std::vector<std::uint64_t> v(cells + 4 + 2 * row, 0);
-  std::copy(h.counts.begin(), h.counts.end(), v.begin());
-  v[cells] = h.samples;
-  v[cells + 1] = h.out_of_range;
-  v[cells + 2] = h.nonfinite;
-  v[cells + 3] = h.excluded;
-  std::copy(h.overflow.begin(), h.overflow.end(), v.begin() + static_cast<std::ptrdiff_t>(cells + 4));
-  std::copy(h.underflow.begin(), h.underflow.end(),
-            v.begin() + static_cast<std::ptrdiff_t>(cells + 4 + row));
-  return v;
-}
-
-hist::Histogram unflatten(const std::vector<hist::Axis>& axes, const std::vector<std::uint64_t>& v,
-                          std::size_t cells, std::size_t row) {
-  hist::Histogram h;
-  h.axes = axes;
-  h.counts.assign(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(cells));
-  h.samples = v[cells];
-  h.out_of_range = v[cells + 1];
-  h.nonfinite = v[cells + 2];
-  h.excluded = v[cells + 3];
-  const auto rows = [&](std::size_t from, std::vector<std::uint64_t>& to) {
-    const auto first = v.begin() + static_cast<std::ptrdiff_t>(from);
-    // As hist::histogram: a row is kept only when something is in it.
-    if (std::any_of(first, first + static_cast<std::ptrdiff_t>(row), [](std::uint64_t c) { return c != 0; }))
-      to.assign(first, first + static_cast<std::ptrdiff_t>(row));
-  };
-  rows(cells + 4, h.overflow);
-  rows(cells + 4 + row, h.underflow);
-  return h;
+std::vector<AxisPlan> axes_of(const stats::HistogramRequest& r) {
+  std::vector<AxisPlan> plan;
+  const std::tuple<std::optional<Quantity>, int, const hist::RangeSpec*> specs[3] = {
+      {r.x, r.bins_x, &r.range_x}, {r.y, r.bins_y, &r.range_y}, {r.z, r.bins_z, &r.range_z}};
+  for (const auto& [q, bins, range] : specs)
+    if (q) plan.push_back({*q, bins, *range, *q == Quantity::gradmag});
+  return plan;
 }
 
 }  // namespace
@@ -166,10 +108,8 @@ hist::Histogram unflatten(const std::vector<hist::Axis>& axes, const std::vector
 int ghost_layers(const stats::HistogramRequest& r) {
   const int smoothing = static_cast<int>(std::floor(deriv::GridSmoothing{}.cutoff)) *
                         std::max(0, r.estimator.smooth_levels);
-  // At the grid's faces the second-difference stencils are centred one node in (grid_second),
-  // and f'' by the gradient twice reads the neighbours' gradients: both reach 2 nodes.
-  const int derivatives = needs_d2(r) ? 2 : needs_gradmag(r) ? 1 : 0;
-  return smoothing + derivatives;
+  if (over_time(r)) return smoothing;
+  return smoothing + (needs_d2(r) ? 2 : needs_gradmag(r) ? 1 : 0);
 }
 
 stats::HistogramResult histogram(const GridSource& source, const stats::HistogramRequest& r,
@@ -177,163 +117,124 @@ stats::HistogramResult histogram(const GridSource& source, const stats::Histogra
   const auto t_start = Clock::now();
   Report rep;
   rep.ranks = layer::size();
-  std::vector<layer::Block> blocks;
-  std::vector<AxisPlan> plan;
-  agreed([&] {
+  std::vector<layer::Block> blocks;  // every block of the decomposition
+  detail::agreed([&] {
     Dataset shape;
     shape.geometry = source.geometry;
-    shape.steps.resize(1);
-    shape.steps[0].name = source.field;
+    shape.steps.resize(source.steps);
+    for (auto& s : shape.steps) s.name = source.field;
     shape.source = source.name;
     r.validate(shape);
     if (r.estimator.outlier_sigmas)
       throw Error("", "estimator/outlier_sigmas",
                   "the outlier filter does not run distributed yet (its mean and deviation are sums "
                   "in the serial order); run without mpirun");
-    if (r.all_steps || (r.time_step && *r.time_step > 0))
-      throw Error("", "histogram/time_step", "distributed histograms take one step");
+    if (r.y == Quantity::time && source.steps > static_cast<std::size_t>(hist::kMaxBins))
+      throw Error("", "time", "at most " + std::to_string(hist::kMaxBins) + " steps fit a time histogram");
     const std::uint64_t nodes = source.geometry.node_count();
     rep.blocks = options.blocks > 0 ? options.blocks : rep.ranks;
     if (options.blocks < 0 || static_cast<std::uint64_t>(rep.blocks) > nodes)
       throw Error("", "blocks", "expected 1 to " + std::to_string(nodes) + " blocks (one node at least each)");
     if (options.merge_k < 2) throw Error("", "merge_k", "expected a reduction arity of 2 or more");
     rep.ghost_layers = options.ghost_layers >= 0 ? options.ghost_layers : ghost_layers(r);
-    blocks = layer::local_blocks(source.geometry.dims, rep.blocks);
-    const std::tuple<std::optional<Quantity>, int, const hist::RangeSpec*> specs[3] = {
-        {r.x, r.bins_x, &r.range_x}, {r.y, r.bins_y, &r.range_y}, {r.z, r.bins_z, &r.range_z}};
-    for (const auto& [q, bins, range] : specs)
-      if (q) plan.push_back({*q, bins, *range});
+    blocks = layer::all_blocks(source.geometry.dims, rep.blocks);
   });
 
-  const BlockWork work(source, r, rep.ghost_layers);
-  // Kept when this rank's owned arrays fit; otherwise each pass computes its blocks again.
-  std::uint64_t owned = 0;
-  for (const auto& b : blocks)
-    owned += static_cast<std::uint64_t>((b.hi[0] - b.lo[0]) * (b.hi[1] - b.lo[1]) * (b.hi[2] - b.lo[2]));
-  const std::uint64_t keep_limit =
-      options.keep_bytes > 0 ? options.keep_bytes
-                             : io::available_memory() / 4 / static_cast<std::uint64_t>(std::max(1, layer::local_size()));
-  rep.kept = owned * plan.size() * sizeof(float) <= keep_limit;
-  std::vector<std::optional<BlockArrays>> kept(blocks.size());
   std::uint64_t nodes_read = 0;
-  // Calls fn(arrays) for each of this rank's blocks, from the kept arrays or computed again;
-  // a pass is agreed: a block that fails to read fails the pass on every rank.
-  const auto for_each_block = [&](auto&& fn) {
-    ++rep.passes;
-    agreed([&] {
-      for (std::size_t i = 0; i < blocks.size(); ++i) {
-        if (kept[i]) {
-          fn(*kept[i]);
-          continue;
-        }
-        BlockArrays a = work.compute(blocks[i], nodes_read);
-        fn(a);
-        if (rep.kept) kept[i] = std::move(a);
-      }
-    });
-  };
-
-  // Ranges: min and max of the automatic and exact axes, the robust rule's sketch.
-  std::vector<hist::Axis> axes(plan.size());
-  {
-    std::vector<double> lo(plan.size(), INFINITY), hi(plan.size(), -INFINITY);
-    std::vector<std::optional<hist::detail::TailSketch>> sketch(plan.size());
-    bool any_extent = false;
-    for (std::size_t a = 0; a < plan.size(); ++a) {
-      const auto kind = plan[a].range.kind;
-      any_extent |= kind == hist::RangeSpec::Kind::automatic || kind == hist::RangeSpec::Kind::exact;
-      if (kind == hist::RangeSpec::Kind::automatic && hist::has_robust_range(plan[a].quantity)) sketch[a].emplace();
-    }
-    if (any_extent)
-      for_each_block([&](const BlockArrays& b) {
-        for (std::size_t a = 0; a < plan.size(); ++a) {
-          const auto kind = plan[a].range.kind;
-          if (kind != hist::RangeSpec::Kind::automatic && kind != hist::RangeSpec::Kind::exact) continue;
-          for (const float v : b.of(plan[a].quantity)) {
-            if (!std::isfinite(v)) continue;
-            lo[a] = std::min(lo[a], double(v));
-            hi[a] = std::max(hi[a], double(v));
-            if (sketch[a]) sketch[a]->add(v);
-          }
-        }
-      });
-    layer::all_min(lo);
-    layer::all_max(hi);
-    rep.all_reduces += 2;
-    rep.all_reduce_bytes += 2 * plan.size() * sizeof(double);
-    for (std::size_t a = 0; a < plan.size(); ++a) {
-      const AxisPlan& p = plan[a];
-      switch (p.range.kind) {
-        case hist::RangeSpec::Kind::automatic:
-        case hist::RangeSpec::Kind::exact: {
-          std::optional<hist::detail::TailSketch> merged;
-          if (sketch[a]) {
-            std::vector<std::uint64_t> counts = sketch[a]->counts();
-            layer::all_sum(counts);
-            ++rep.all_reduces;
-            rep.all_reduce_bytes += counts.size() * sizeof(std::uint64_t);
-            merged = hist::detail::TailSketch::from_counts(std::move(counts));
-          }
-          axes[a] = hist::detail::extent_axis(p.quantity, p.bins, p.range.kind, lo[a], hi[a],
-                                              merged ? &*merged : nullptr, p.quantity == Quantity::gradmag);
-          break;
-        }
-        case hist::RangeSpec::Kind::given:
-          if (!(std::isfinite(p.range.a) && std::isfinite(p.range.b) && p.range.a < p.range.b))
-            throw Error("", quantity_name(p.quantity), "a given range needs finite a < b");
-          axes[a] = hist::detail::bounded_axis(p.quantity, p.bins, p.range.a, p.range.b);
-          break;
-        case hist::RangeSpec::Kind::percentile: {
-          if (!(p.range.a >= 0 && p.range.b <= 100 && p.range.a < p.range.b))
-            throw Error("", quantity_name(p.quantity), "percentiles need 0 <= lo < hi <= 100");
-          const Quantity q = p.quantity;
-          const auto values = [&](auto&& visit) {
-            for_each_block([&](const BlockArrays& b) {
-              for (const float v : b.of(q))
-                if (std::isfinite(v)) visit(v);
-            });
-          };
-          SelectTraffic traffic;
-          const auto [min, max] = distributed_percentiles(values, p.range.a, p.range.b, traffic);
-          rep.all_reduces += traffic.all_reduces;
-          rep.all_reduce_bytes += traffic.bytes;
-          axes[a] = hist::detail::bounded_axis(q, p.bins, min, max);
-          break;
-        }
-      }
-    }
-  }
-
-  // Counts: per block, summed on the rank, merged over the ranks.
-  std::size_t cells = 1, row = 1;
-  for (std::size_t a = 0; a < axes.size(); ++a) {
-    cells *= static_cast<std::size_t>(axes[a].bins);
-    if (a + 1 < axes.size()) row *= static_cast<std::size_t>(axes[a].bins);
-  }
-  std::vector<std::uint64_t> mine(cells + 4 + 2 * row, 0);
-  for_each_block([&](const BlockArrays& b) {
-    std::vector<std::span<const float>> columns;
-    for (const AxisPlan& p : plan) columns.emplace_back(b.of(p.quantity));
-    const std::vector<std::uint64_t> v = flatten(hist::histogram(axes, columns), cells, row);
-    for (std::size_t i = 0; i < v.size(); ++i) mine[i] += v[i];
-  });
-  kept.clear();
-  layer::Traffic traffic;
-  std::vector<std::uint64_t> total;
-  total = layer::merge_sum(std::move(mine), options.merge_k, traffic);
-
-  // Totals of the report over the ranks.
-  std::vector<std::uint64_t> sums{nodes_read, traffic.bytes_sent};
-  layer::all_sum(sums);
-  rep.nodes_read = sums[0];
-  rep.reduction_bytes = sums[1];
-  rep.reduction_rounds = traffic.rounds;
-  rep.seconds = std::chrono::duration<double>(Clock::now() - t_start).count();
-  if (report) *report = rep;
-
+  const BoxReader reader(source, rep.ghost_layers, r.estimator.smooth_levels, nodes_read);
+  const int nblocks = rep.blocks;
+  std::vector<AxisPlan> plan = axes_of(r);
+  std::vector<int> units;
+  std::function<Columns(int)> compute;
+  std::uint64_t owned = 0;
   stats::HistogramResult out;
-  out.gradient = work.gradient_name();
-  if (layer::rank() == 0) out.histogram = unflatten(axes, total, cells, row);
+
+  if (r.x == Quantity::cov || r.y == Quantity::cov) {
+    // Blocks, every step of each: E, Var and Cv per sample over the steps in order.
+    units = layer::local_units(nblocks);
+    for (const int u : units) owned += volume(blocks[static_cast<std::size_t>(u)]);
+    compute = [&](int u) {
+      const layer::Block& b = blocks[static_cast<std::size_t>(u)];
+      std::vector<ScalarField> steps(source.steps);
+      for (std::size_t s = 0; s < source.steps; ++s) {
+        const BoxReader::Box box = reader.read(b, s);
+        steps[s].values = BoxReader::core(box, b, box.values);
+      }
+      hist::TimeStatistics ts = hist::time_statistics(steps);
+      Columns c;
+      c.undefined = ts.undefined;
+      if (r.x == Quantity::cov) {
+        c.columns.push_back(std::move(ts.cov));
+      } else {
+        c.columns.push_back(std::move(ts.mean));  // x is value: the mean over time (METHODS.md §6)
+        c.columns.push_back(std::move(ts.cov));
+      }
+      return c;
+    };
+    for (AxisPlan& p : plan) p.from_zero = false;
+  } else if (r.y == Quantity::time) {
+    // (step, block) pairs, each its block's share of the step's row.
+    const int nt = static_cast<int>(source.steps);
+    units = layer::local_units(nblocks * nt);
+    for (const int u : units) owned += 2 * volume(blocks[static_cast<std::size_t>(u % nblocks)]);
+    compute = [&](int u) {
+      const layer::Block& b = blocks[static_cast<std::size_t>(u % nblocks)];
+      const std::size_t step = static_cast<std::size_t>(u / nblocks);
+      const BoxReader::Box box = reader.read(b, step);
+      Columns c;
+      c.columns.push_back(BoxReader::core(box, b, box.values));
+      c.columns.emplace_back(c.columns[0].size(), static_cast<float>(step));
+      return c;
+    };
+    // The time axis: one bin per step over [-0.5, steps - 0.5] (hist::time_histogram).
+    plan[1] = {Quantity::time, nt, {.kind = hist::RangeSpec::Kind::given, .a = -0.5, .b = nt - 0.5}, false};
+  } else {
+    // (step, block) pairs over the steps used (one, or all of them pooled).
+    std::vector<std::size_t> steps;
+    if (r.all_steps)
+      for (std::size_t s = 0; s < source.steps; ++s) steps.push_back(s);
+    else
+      steps.push_back(r.time_step.value_or(0));
+    const deriv::Gradient gradient = r.estimator.gradient.value_or(deriv::GridDerivativeOptions{}.gradient);
+    const bool gradmag = needs_gradmag(r), d2 = needs_d2(r);
+    units = layer::local_units(nblocks * static_cast<int>(steps.size()));
+    for (const int u : units) owned += volume(blocks[static_cast<std::size_t>(u % nblocks)]);
+    compute = [&, steps, gradient, gradmag, d2](int u) {
+      const layer::Block& b = blocks[static_cast<std::size_t>(u % nblocks)];
+      const BoxReader::Box box = reader.read(b, steps[static_cast<std::size_t>(u / nblocks)]);
+      deriv::Derivatives dv;
+      if (gradmag || d2)
+        dv = deriv::grid_derivatives(
+            box.geometry, box.values,
+            {.gradient = gradient, .second = d2 ? r.estimator.second : deriv::SecondDerivative::none});
+      Columns c;
+      for (const AxisPlan& p : plan) {
+        const std::vector<float>& all = p.quantity == Quantity::value     ? box.values
+                                        : p.quantity == Quantity::gradmag ? dv.gradmag
+                                                                          : dv.d2;
+        c.columns.push_back(BoxReader::core(box, b, all));
+      }
+      return c;
+    };
+    if (gradmag || d2) out.gradient = deriv::gradient_name(gradient);
+  }
+
+  const detail::UnitResult result = detail::histogram_of_units(units, compute, owned, plan, options, rep);
+  out.histogram = result.histogram;
+  out.undefined_cov = result.undefined;
+  if (r.y == Quantity::time && layer::rank() == 0) out.dynamics = hist::classify_dynamics(out.histogram);
+
+  // The report's totals over the ranks.
+  std::vector<std::uint64_t> read{nodes_read};
+  layer::all_sum(read);
+  rep.nodes_read = read[0];
+  rep.seconds = std::chrono::duration<double>(Clock::now() - t_start).count();
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  std::vector<double> peak{static_cast<double>(usage.ru_maxrss) * 1024.0};  // ru_maxrss: KiB
+  layer::all_max(peak);
+  rep.peak_rank_bytes = static_cast<std::uint64_t>(peak[0]);
+  if (report) *report = rep;
   out.timings.histogram = rep.seconds;
   return out;
 }

@@ -31,3 +31,10 @@ if(VOLSIG_MPI)
     ENVIRONMENT "${VOLSIG_MPI_ENV};VOLSIG_TEST_GHOST_LAYERS=0"
     PASS_REGULAR_EXPRESSION "distributed counts differ from the serial ones" PROCESSORS 2)
 endif()
+
+# The CLI under mpirun, started from an ordinary test process.
+if(VOLSIG_MPI)
+  volsig_add_test(volsig_dist_cli_tests LIBS nlohmann_json::nlohmann_json SOURCES test_hist_under_mpirun.cpp)
+  target_compile_definitions(volsig_dist_cli_tests PRIVATE VOLSIG_MPIEXEC="${VOLSIG_MPIEXEC}")
+  add_dependencies(volsig_dist_cli_tests volsig_cli)
+endif()

@@ -228,15 +228,87 @@ TEST(DistributedGridHistogram, TheSphereMadeBoxByBoxIsTheSynthSphere) {
   }
 }
 
+std::vector<std::pair<std::string, stats::HistogramRequest>> series_requests() {
+  std::vector<std::pair<std::string, stats::HistogramRequest>> out;
+  const auto add = [&](std::string name, auto&& edit) {
+    stats::HistogramRequest r;
+    r.bins_x = 41;
+    r.bins_y = 23;
+    edit(r);
+    out.emplace_back(std::move(name), r);
+  };
+  add("1D cov", [](auto& r) {
+    r.x = Quantity::cov;
+    r.y.reset();
+  });
+  add("value x cov", [](auto& r) { r.y = Quantity::cov; });
+  add("value x cov, smoothed, percentile cov", [](auto& r) {
+    r.y = Quantity::cov;
+    r.estimator.smooth_levels = 1;
+    r.range_y = {.kind = hist::RangeSpec::Kind::percentile, .a = 1, .b = 99};
+  });
+  add("time histogram", [](auto& r) { r.y = Quantity::time; });
+  add("time histogram, smoothed, percentile values", [](auto& r) {
+    r.y = Quantity::time;
+    r.estimator.smooth_levels = 1;
+    r.range_x = {.kind = hist::RangeSpec::Kind::percentile, .a = 3, .b = 97};
+  });
+  add("all steps pooled, value x gradmag", [](auto& r) { r.all_steps = true; });
+  add("step 3, value x d2", [](auto& r) {
+    r.time_step = 3;
+    r.y = Quantity::d2;
+  });
+  return out;
+}
+
+void expect_serial_series_counts(const dist::GridSource& source, const Dataset& whole) {
+  for (const auto& [name, request] : series_requests()) {
+    SCOPED_TRACE(name);
+    const stats::HistogramResult serial = stats::compute_histogram(whole, request);
+    for (const int blocks : {dist::ranks(), 2 * dist::ranks() + 1}) {
+      const stats::HistogramResult got = dist::histogram(source, request, options(blocks));
+      EXPECT_EQ(got.undefined_cov, serial.undefined_cov);
+      if (dist::rank() != 0) continue;
+      EXPECT_EQ(difference(got.histogram, serial.histogram), "")
+          << "distributed counts differ from the serial ones (" << blocks << " blocks)";
+      ASSERT_EQ(got.dynamics.has_value(), serial.dynamics.has_value());
+      if (got.dynamics) {
+        EXPECT_EQ(got.dynamics->max_row_distance, serial.dynamics->max_row_distance);
+        EXPECT_EQ(got.dynamics->is_static, serial.dynamics->is_static);
+      }
+    }
+  }
+}
+
+// Series: CoV and value × CoV over blocks (every step of each), the time histogram and
+// pooled steps over (step, block) pairs; the pulse made box by box is synth's pulse.
+TEST(DistributedGridHistogram, TheSeriesStatisticsGiveTheSerialCounts) {
+  const synth::Pulse pulse{.grid = 23, .steps = 6};
+  expect_serial_series_counts(dist::pulse_source(pulse), synth::pulse_series(pulse));
+}
+
+// A series of files, one per step, read by offset (a raw NRRD per step).
+TEST(DistributedGridHistogram, ASeriesOfFilesGivesTheSerialCounts) {
+  TempDir dir;
+  const Dataset pulse = synth::pulse_series({.grid = 19, .steps = 5});
+  io::write_series(pulse, (dir / "step_%02d.nrrd").string(), {.compress = false});
+  const std::vector<fs::path> files = io::expand_pattern((dir / "step_%02d.nrrd").string());
+  ASSERT_EQ(files.size(), 5u);
+  const dist::GridSource source = dist::file_source(files);
+  EXPECT_EQ(source.steps, 5u);
+  EXPECT_EQ(source.access, "box reads");
+  expect_serial_series_counts(source, io::read_series(files));
+}
+
 // A failure on one rank reaches every rank as the same Error, so none waits in a
 // collective; requests the distributed path cannot do are refused on every rank.
 TEST(DistributedGridHistogram, ErrorsAreAgreedByEveryRank) {
   dist::GridSource source = dist::sphere_source({}, 17);
   const int failing = dist::ranks() - 1;
   auto read = source.read;
-  source.read = [read, failing](const Index3& lo, const Index3& hi, std::span<float> out) {
+  source.read = [read, failing](std::size_t step, const Index3& lo, const Index3& hi, std::span<float> out) {
     if (dist::rank() == failing) throw Error("disk.raw", "data", "the disk failed on rank " + std::to_string(failing));
-    read(lo, hi, out);
+    read(step, lo, hi, out);
   };
   try {
     dist::histogram(source, {});

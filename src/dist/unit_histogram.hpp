@@ -1,0 +1,42 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// The distributed histogram over units of work (blocks, or (step, block) pairs), whatever
+// the units compute: each unit gives one column per axis for the samples it owns; the axis
+// ranges are agreed over every rank (min and max by all-reduce, the robust rule's sketch
+// summed, percentiles by exact selection), each rank counts its units and DIY's merge
+// reduction adds the ranks' counts on rank 0. The same rules as hist::make_axis and
+// hist::histogram, so that the counts are the single-process ones.
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "volsig/dist.hpp"
+#include "volsig/histogram.hpp"
+
+namespace volsig::dist::detail {
+
+struct AxisPlan {
+  Quantity quantity;
+  int bins;
+  hist::RangeSpec range;
+  bool from_zero;  // an automatic or exact range starts at 0 (|∇f|)
+};
+
+// One unit's samples: a column per axis, all the same length.
+struct Columns {
+  std::vector<std::vector<float>> columns;
+  std::uint64_t undefined = 0;  // samples whose statistic is undefined (CoV where E = 0)
+};
+
+struct UnitResult {
+  hist::Histogram histogram;    // on rank 0; empty elsewhere
+  std::uint64_t undefined = 0;  // over every rank's units (every rank gets it)
+};
+
+// `units` are this rank's; compute(u) gives unit u's columns (it may be called once per
+// pass when the columns are not kept). `owned_samples`: this rank's samples over its units.
+UnitResult histogram_of_units(const std::vector<int>& units, const std::function<Columns(int)>& compute,
+                              std::uint64_t owned_samples, const std::vector<AxisPlan>& plan,
+                              const Options& options, Report& report);
+
+}  // namespace volsig::dist::detail

@@ -1,0 +1,83 @@
+// SPDX-License-Identifier: MIT
+// `mpirun -np N volsig hist` as a user runs it: the counts file byte for byte the serial
+// command's, on a NRRD read by offset and on the sphere made box by box; the report of what
+// was read and sent; the other commands refused under several ranks; errors said once.
+#include <nlohmann/json.hpp>
+
+#include <cstdlib>
+
+#include "support/test_support.hpp"
+
+namespace volsig::test {
+namespace {
+
+std::vector<std::string> mpirun(int np, std::vector<std::string> args) {
+  std::vector<std::string> argv{VOLSIG_MPIEXEC, "--oversubscribe", "-np", std::to_string(np), cli_path()};
+  argv.insert(argv.end(), args.begin(), args.end());
+  return argv;
+}
+
+class HistUnderMpirun : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    // CI runs as root, where OpenMPI wants to be told that this is intended.
+    ::setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
+    ::setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
+  }
+};
+
+TEST_F(HistUnderMpirun, CountsAreTheSerialCommandsByteForByte) {
+  TempDir dir;
+  const std::string f = (dir / "s.nrrd").string();
+  ASSERT_EQ(run_cli({"synth", "sphere", "--grid", "45", "-o", (dir / "z.nrrd").string(), "-q"}).exit_code, 0);
+  ASSERT_EQ(run_cli({"convert", (dir / "z.nrrd").string(), "-o", f, "--no-compress", "-q"}).exit_code, 0);
+  for (const std::vector<std::string>& extra :
+       {std::vector<std::string>{}, {"--y", "d2", "--smooth", "1"}, {"--range-y", "p1:p99", "--bins", "64x48"}}) {
+    std::vector<std::string> serial{"hist", f, "-o", (dir / "a.png").string(), "--counts", (dir / "a.nrrd").string(), "-q"};
+    serial.insert(serial.end(), extra.begin(), extra.end());
+    ASSERT_EQ(run_cli(serial).exit_code, 0);
+    std::vector<std::string> args{"hist", f, "-o", (dir / "b.png").string(), "--counts", (dir / "b.nrrd").string(),
+                                  "--blocks", "7", "--json", "-q"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const RunResult r = run(mpirun(3, args));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(read_text(dir / "a.nrrd"), read_text(dir / "b.nrrd"));
+    const auto j = nlohmann::json::parse(r.out);  // one summary: rank 0's
+    EXPECT_EQ(j["distributed"]["ranks"], 3);
+    EXPECT_EQ(j["distributed"]["blocks"], 7);
+    EXPECT_EQ(j["distributed"]["access"], "box reads");
+    // Every node once, plus the ghost layers of the faces between blocks.
+    EXPECT_GT(j["distributed"]["nodes_read"].get<std::uint64_t>(), 45u * 45u * 45u);
+    // Every sample counted once: in a bin, out of the (robust or percentile) range, or not finite.
+    EXPECT_EQ(j["samples"].get<std::uint64_t>() + j["out_of_range"].get<std::uint64_t>() +
+                  j["nonfinite"].get<std::uint64_t>(),
+              45u * 45u * 45u);
+  }
+}
+
+TEST_F(HistUnderMpirun, TheSphereMadeBoxByBoxIsSynthsSphere) {
+  TempDir dir;
+  ASSERT_EQ(run_cli({"synth", "sphere", "--grid", "40", "-o", (dir / "s.nrrd").string(), "-q"}).exit_code, 0);
+  ASSERT_EQ(run_cli({"hist", (dir / "s.nrrd").string(), "-o", (dir / "a.png").string(), "--counts",
+                     (dir / "a.nrrd").string(), "-q"}).exit_code, 0);
+  const RunResult r = run(mpirun(2, {"hist", "synth:sphere:40", "-o", (dir / "b.png").string(), "--counts",
+                                     (dir / "b.nrrd").string(), "--blocks", "5", "-q"}));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(read_text(dir / "a.nrrd"), read_text(dir / "b.nrrd"));
+}
+
+TEST_F(HistUnderMpirun, OtherCommandsAndBadInputAreOneLineFromRankZero) {
+  TempDir dir;
+  const RunResult render = run(mpirun(2, {"info", "synth:sphere:9"}));
+  EXPECT_NE(render.exit_code, 0);
+  EXPECT_NE(render.err.find("volsig: error: volsig info does not run distributed"), std::string::npos) << render.err;
+  const RunResult missing = run(mpirun(3, {"hist", (dir / "none.nrrd").string(), "-o", (dir / "x.png").string()}));
+  EXPECT_NE(missing.exit_code, 0);
+  std::size_t lines = 0;
+  for (std::size_t at = 0; (at = missing.err.find("volsig: error:", at)) != std::string::npos; ++at) ++lines;
+  EXPECT_EQ(lines, 1u) << missing.err;
+  EXPECT_FALSE(fs::exists(dir / "x.png"));
+}
+
+}  // namespace
+}  // namespace volsig::test
