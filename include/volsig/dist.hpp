@@ -102,8 +102,9 @@ struct Report {
 // part; rank 0 gets the result (the other ranks get an empty histogram and the report).
 // Every request compute_histogram takes on a grid: value, |∇f|, f'' of one step or pooled
 // over all steps, the histogram volume, CoV and value × CoV, and the time histogram (with
-// its dynamics). The outlier filter is not distributed (Error naming its field). Errors
-// are agreed: every rank throws the same volsig::Error, so none is left waiting.
+// its dynamics), with the outlier filter (its mean and deviation from exact sums, as in one
+// process). Errors are agreed: every rank throws the same volsig::Error, so none is left
+// waiting.
 stats::HistogramResult histogram(const GridSource& source, const stats::HistogramRequest& request,
                                  const Options& options = {}, Report* report = nullptr);
 

@@ -125,10 +125,6 @@ stats::HistogramResult histogram(const GridSource& source, const stats::Histogra
     for (auto& s : shape.steps) s.name = source.field;
     shape.source = source.name;
     r.validate(shape);
-    if (r.estimator.outlier_sigmas)
-      throw Error("", "estimator/outlier_sigmas",
-                  "the outlier filter does not run distributed yet (its mean and deviation are sums "
-                  "in the serial order); run without mpirun");
     if (r.y == Quantity::time && source.steps > static_cast<std::size_t>(hist::kMaxBins))
       throw Error("", "time", "at most " + std::to_string(hist::kMaxBins) + " steps fit a time histogram");
     const std::uint64_t nodes = source.geometry.node_count();
@@ -196,10 +192,11 @@ stats::HistogramResult histogram(const GridSource& source, const stats::Histogra
     else
       steps.push_back(r.time_step.value_or(0));
     const deriv::Gradient gradient = r.estimator.gradient.value_or(deriv::GridDerivativeOptions{}.gradient);
-    const bool gradmag = needs_gradmag(r), d2 = needs_d2(r);
+    const bool filter = r.estimator.outlier_sigmas.has_value();  // the filter works on |∇f|
+    const bool gradmag = needs_gradmag(r) || filter, d2 = needs_d2(r);
     units = layer::local_units(nblocks * static_cast<int>(steps.size()));
     for (const int u : units) owned += volume(blocks[static_cast<std::size_t>(u % nblocks)]);
-    compute = [&, steps, gradient, gradmag, d2](int u) {
+    compute = [&, steps, gradient, gradmag, d2, filter](int u) {
       const layer::Block& b = blocks[static_cast<std::size_t>(u % nblocks)];
       const BoxReader::Box box = reader.read(b, steps[static_cast<std::size_t>(u / nblocks)]);
       deriv::Derivatives dv;
@@ -214,14 +211,19 @@ stats::HistogramResult histogram(const GridSource& source, const stats::Histogra
                                                                           : dv.d2;
         c.columns.push_back(BoxReader::core(box, b, all));
       }
+      if (filter) c.filter = BoxReader::core(box, b, dv.gradmag);
       return c;
     };
     if (gradmag || d2) out.gradient = deriv::gradient_name(gradient);
   }
 
-  const detail::UnitResult result = detail::histogram_of_units(units, compute, owned, plan, options, rep);
+  // As compute_histogram: the filter applies to value, |∇f| and f'' histograms, not to the
+  // statistics over time.
+  const std::optional<double> outliers = over_time(r) ? std::nullopt : r.estimator.outlier_sigmas;
+  const detail::UnitResult result = detail::histogram_of_units(units, compute, owned, plan, outliers, options, rep);
   out.histogram = result.histogram;
   out.undefined_cov = result.undefined;
+  out.outliers = result.outliers;
   if (r.y == Quantity::time && layer::rank() == 0) out.dynamics = hist::classify_dynamics(out.histogram);
 
   // The report's totals over the ranks.

@@ -10,6 +10,7 @@
 #include "dist/agreed.hpp"
 #include "dist/distributed_select.hpp"
 #include "dist/diy_layer.hpp"
+#include "hist/exact_sum.hpp"
 #include "hist/order_statistics.hpp"
 #include "hist/tail_sketch.hpp"
 #include "volsig/error.hpp"
@@ -59,13 +60,14 @@ hist::Histogram unflatten(const std::vector<hist::Axis>& axes, const std::vector
 
 UnitResult histogram_of_units(const std::vector<int>& units, const std::function<Columns(int)>& compute,
                               std::uint64_t owned_samples, const std::vector<AxisPlan>& plan,
-                              const Options& options, Report& rep) {
+                              std::optional<double> outlier_sigmas, const Options& options, Report& rep) {
   // Kept when this rank's columns fit; otherwise each pass computes its units again.
   const std::uint64_t keep_limit =
       options.keep_bytes > 0
           ? options.keep_bytes
           : io::available_memory() / 4 / static_cast<std::uint64_t>(std::max(1, layer::local_size()));
-  rep.kept = owned_samples * plan.size() * sizeof(float) <= keep_limit;
+  const std::size_t columns = plan.size() + (outlier_sigmas ? 1 : 0);
+  rep.kept = owned_samples * columns * sizeof(float) <= keep_limit;
   std::vector<std::optional<Columns>> kept(units.size());
   std::uint64_t undefined = 0;
   // Calls fn(columns) for each unit, from the kept columns or computed again; a pass is
@@ -90,6 +92,60 @@ UnitResult histogram_of_units(const std::vector<int>& units, const std::function
     });
   };
 
+  // The outlier filter (hist::outlier_mask): μ and s of the filter column over every rank,
+  // from exact sums; `excluded(c)` is a unit's mask (empty: nothing excluded).
+  bool filtering = false;
+  double mu = 0, limit = 0;
+  if (outlier_sigmas) {
+    if (!(std::isfinite(*outlier_sigmas) && *outlier_sigmas > 0))
+      throw Error("", "outlier", "n (standard deviations) must be a positive number");
+    hist::detail::ExactSum sum;
+    std::vector<std::uint64_t> count{0};
+    std::vector<double> lowest{INFINITY}, highest{-INFINITY};
+    for_each_unit([&](const Columns& c) {
+      for (const float v : c.filter)
+        if (std::isfinite(v)) {
+          sum.add(v);
+          ++count[0];
+          lowest[0] = std::min(lowest[0], double(v));
+          highest[0] = std::max(highest[0], double(v));
+        }
+    });
+    std::vector<std::uint64_t> digits = sum.digits();
+    digits.push_back(count[0]);
+    layer::all_sum(digits);
+    layer::all_min(lowest);
+    layer::all_max(highest);
+    rep.all_reduces += 3;
+    rep.all_reduce_bytes += digits.size() * sizeof(std::uint64_t) + 2 * sizeof(double);
+    const std::uint64_t n = digits.back();
+    digits.pop_back();
+    if (n > 0) {
+      mu = hist::detail::ExactSum::from_digits(digits).value() / static_cast<double>(n);
+      hist::detail::ExactSum squares;
+      for_each_unit([&](const Columns& c) {
+        for (const float v : c.filter)
+          if (std::isfinite(v)) squares.add((double(v) - mu) * (double(v) - mu));
+      });
+      std::vector<std::uint64_t> d2 = squares.digits();
+      layer::all_sum(d2);
+      ++rep.all_reduces;
+      rep.all_reduce_bytes += d2.size() * sizeof(std::uint64_t);
+      const double stddev = std::sqrt(hist::detail::ExactSum::from_digits(d2).value() / static_cast<double>(n));
+      // All values equal: nothing is an outlier, whatever rounding did to μ.
+      filtering = lowest[0] != highest[0];
+      limit = *outlier_sigmas * stddev;
+    }
+  }
+  const auto excluded = [&](const Columns& c) {
+    std::vector<std::uint8_t> mask;
+    if (!filtering) return mask;
+    mask.resize(c.filter.size(), 0);
+    for (std::size_t i = 0; i < c.filter.size(); ++i)
+      mask[i] = std::isfinite(c.filter[i]) && std::abs(double(c.filter[i]) - mu) > limit ? 1 : 0;
+    return mask;
+  };
+
   // Ranges: min and max of the automatic and exact axes and the robust rule's sketch in one
   // pass; percentiles by exact selection; given ranges as given.
   std::vector<hist::Axis> axes(plan.size());
@@ -103,11 +159,13 @@ UnitResult histogram_of_units(const std::vector<int>& units, const std::function
   }
   if (any_extent)
     for_each_unit([&](const Columns& c) {
+      const std::vector<std::uint8_t> mask = excluded(c);
       for (std::size_t a = 0; a < plan.size(); ++a) {
         const Kind kind = plan[a].range.kind;
         if (kind != Kind::automatic && kind != Kind::exact) continue;
-        for (const float v : c.columns[a]) {
-          if (!std::isfinite(v)) continue;
+        for (std::size_t i = 0; i < c.columns[a].size(); ++i) {
+          const float v = c.columns[a][i];
+          if (!std::isfinite(v) || (!mask.empty() && mask[i] != 0)) continue;
           lo[a] = std::min(lo[a], double(v));
           hi[a] = std::max(hi[a], double(v));
           if (sketch[a]) sketch[a]->add(v);
@@ -145,8 +203,9 @@ UnitResult histogram_of_units(const std::vector<int>& units, const std::function
           throw Error("", quantity_name(p.quantity), "percentiles need 0 <= lo < hi <= 100");
         const auto values = [&](auto&& visit) {
           for_each_unit([&](const Columns& c) {
-            for (const float v : c.columns[a])
-              if (std::isfinite(v)) visit(v);
+            const std::vector<std::uint8_t> mask = excluded(c);
+            for (std::size_t i = 0; i < c.columns[a].size(); ++i)
+              if (std::isfinite(c.columns[a][i]) && (mask.empty() || mask[i] == 0)) visit(c.columns[a][i]);
           });
         };
         SelectTraffic traffic;
@@ -166,21 +225,25 @@ UnitResult histogram_of_units(const std::vector<int>& units, const std::function
     if (a + 1 < axes.size()) row *= static_cast<std::size_t>(axes[a].bins);
   }
   std::vector<std::uint64_t> mine(cells + 4 + 2 * row, 0);
+  std::uint64_t dropped = 0;
   for_each_unit([&](const Columns& c) {
-    std::vector<std::span<const float>> columns(c.columns.begin(), c.columns.end());
-    const std::vector<std::uint64_t> v = flatten(hist::histogram(axes, columns), cells, row);
+    const std::vector<std::span<const float>> spans(c.columns.begin(), c.columns.end());
+    const std::vector<std::uint8_t> mask = excluded(c);
+    dropped += static_cast<std::uint64_t>(std::count(mask.begin(), mask.end(), std::uint8_t{1}));
+    const std::vector<std::uint64_t> v = flatten(hist::histogram(axes, spans, mask), cells, row);
     for (std::size_t i = 0; i < v.size(); ++i) mine[i] += v[i];
   });
   kept.clear();
   layer::Traffic traffic;
   const std::vector<std::uint64_t> total = layer::merge_sum(std::move(mine), options.merge_k, traffic);
-  std::vector<std::uint64_t> sums{traffic.bytes_sent, undefined};
+  std::vector<std::uint64_t> sums{traffic.bytes_sent, undefined, dropped};
   layer::all_sum(sums);
   rep.reduction_bytes = sums[0];
   rep.reduction_rounds = traffic.rounds;
 
   UnitResult out;
   out.undefined = sums[1];
+  out.outliers = sums[2];
   if (layer::rank() == 0) out.histogram = unflatten(axes, total, cells, row);
   return out;
 }

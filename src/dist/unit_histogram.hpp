@@ -8,6 +8,7 @@
 // hist::histogram, so that the counts are the single-process ones.
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <vector>
 
 #include "volsig/dist.hpp"
@@ -25,18 +26,23 @@ struct AxisPlan {
 // One unit's samples: a column per axis, all the same length.
 struct Columns {
   std::vector<std::vector<float>> columns;
+  std::vector<float> filter;    // |∇f| for the outlier filter (when it is asked for)
   std::uint64_t undefined = 0;  // samples whose statistic is undefined (CoV where E = 0)
 };
 
 struct UnitResult {
   hist::Histogram histogram;    // on rank 0; empty elsewhere
   std::uint64_t undefined = 0;  // over every rank's units (every rank gets it)
+  std::uint64_t outliers = 0;   // samples the outlier filter dropped (every rank gets it)
 };
 
 // `units` are this rank's; compute(u) gives unit u's columns (it may be called once per
 // pass when the columns are not kept). `owned_samples`: this rank's samples over its units.
+// With `outlier_sigmas`, the outlier filter of hist::outlier_mask over every rank's filter
+// column (its μ and s from exact sums, so the same as one process's) drops samples from
+// the ranges and the counts, as stats::histogram_of_arrays does.
 UnitResult histogram_of_units(const std::vector<int>& units, const std::function<Columns(int)>& compute,
                               std::uint64_t owned_samples, const std::vector<AxisPlan>& plan,
-                              const Options& options, Report& report);
+                              std::optional<double> outlier_sigmas, const Options& options, Report& report);
 
 }  // namespace volsig::dist::detail

@@ -6,5 +6,6 @@ add_library(volsig_hist STATIC
   time_stats.cpp
   tail_sketch.cpp
   order_statistics.cpp
+  exact_sum.cpp
 )
 target_link_libraries(volsig_hist PUBLIC volsig_core PRIVATE volsig_warnings)

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 // Statistical outlier filter (METHODS.md §4, decision: standard deviation, not variance).
 // μ and s are the mean and the population standard deviation (divide by N, numpy's
-// np.std default) of f' over the finite samples. Both passes reduce fixed-size blocks in
-// index order, so μ, s and the mask do not depend on the thread count. Non-finite samples
+// np.std default) of f' over the finite samples, from exact sums (exact_sum.hpp), so μ, s
+// and the mask depend on the samples alone, not on threads or blocks. Non-finite samples
 // are left unmarked: histograms already count them as non-finite.
 #include <tbb/parallel_for.h>
 
@@ -10,6 +10,7 @@
 #include <array>
 #include <cmath>
 
+#include "exact_sum.hpp"
 #include "volsig/error.hpp"
 #include "volsig/histogram.hpp"
 
@@ -25,12 +26,14 @@ constexpr std::array<OutlierFilterInfo, 1> kFilters{{
 }};
 
 struct Moments {
-  double sum = 0;  // Σ x, then Σ (x − μ)² in the second pass
+  detail::ExactSum sum;  // Σ x, then Σ (x − μ)² in the second pass
   std::uint64_t count = 0;
   double min = INFINITY, max = -INFINITY;
 };
 
-// Runs `body(i, m)` over every finite sample in fixed blocks and folds the blocks in order.
+// Runs `body(i, m)` over every finite sample in fixed blocks and merges the blocks. The sums
+// are exact, so μ and s do not depend on the thread count, the blocks or how the samples
+// are spread over processes (the distributed histograms reach the same μ and s).
 template <class Body>
 Moments reduce_blocks(std::span<const float> x, Body body) {
   const std::size_t blocks = (x.size() + kBlock - 1) / kBlock;
@@ -44,7 +47,7 @@ Moments reduce_blocks(std::span<const float> x, Body body) {
   });
   Moments all;
   for (const auto& m : parts) {
-    all.sum += m.sum;
+    all.sum.merge(m.sum);
     all.count += m.count;
     all.min = std::min(all.min, m.min);
     all.max = std::max(all.max, m.max);
@@ -62,19 +65,19 @@ OutlierMask outlier_mask(std::span<const float> gradmag, double n_sigma) {
   OutlierMask out;
   out.excluded.assign(gradmag.size(), 0);
   const Moments first = reduce_blocks(gradmag, [](double v, Moments& m) {
-    m.sum += v;
+    m.sum.add(v);
     ++m.count;
     m.min = std::min(m.min, v);
     m.max = std::max(m.max, v);
   });
   if (first.count == 0) return out;
-  const double mu = first.sum / static_cast<double>(first.count);
+  const double mu = first.sum.value() / static_cast<double>(first.count);
   const Moments second = reduce_blocks(gradmag, [mu](double v, Moments& m) {
-    m.sum += (v - mu) * (v - mu);
+    m.sum.add((v - mu) * (v - mu));
     ++m.count;
   });
   out.mean = mu;
-  out.stddev = std::sqrt(second.sum / static_cast<double>(second.count));
+  out.stddev = std::sqrt(second.sum.value() / static_cast<double>(second.count));
   // All values equal: nothing is an outlier, whatever rounding did to μ.
   if (first.min == first.max) return out;
 

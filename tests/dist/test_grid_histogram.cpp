@@ -128,6 +128,12 @@ std::vector<std::pair<std::string, stats::HistogramRequest>> requests() {
     r.x = Quantity::d2;
     r.y.reset();
   });
+  add("outlier filter, 2 sigmas", [](auto& r) { r.estimator.outlier_sigmas = 2; });
+  add("outlier filter on value x d2, percentile d2", [](auto& r) {
+    r.y = Quantity::d2;
+    r.estimator.outlier_sigmas = 1.5;
+    r.range_y = {.kind = hist::RangeSpec::Kind::percentile, .a = 1, .b = 99};
+  });
   return out;
 }
 
@@ -166,6 +172,9 @@ void expect_serial_counts(const dist::GridSource& source, const Dataset& whole, 
   for (const auto& [name, request] : requests()) {
     SCOPED_TRACE(name);
     const stats::HistogramResult serial = stats::compute_histogram(whole, request);
+    if (request.estimator.outlier_sigmas) {
+      EXPECT_GT(serial.outliers, 0u) << "the filter must have samples to drop";
+    }
     for (const int blocks : {ranks, 2 * ranks + 1}) {
       for (const bool recompute : {false, true}) {
         if (recompute && !also_recompute) continue;
@@ -184,6 +193,7 @@ void expect_serial_counts(const dist::GridSource& source, const Dataset& whole, 
             << " blocks, " << (recompute ? "computed again" : "kept") << ", " << report.ghost_layers
             << " ghost layers)";
         EXPECT_EQ(got.gradient, serial.gradient);
+        EXPECT_EQ(got.outliers, serial.outliers);
       }
     }
   }
@@ -318,11 +328,11 @@ TEST(DistributedGridHistogram, ErrorsAreAgreedByEveryRank) {
     EXPECT_EQ(e.field(), "data");
     EXPECT_EQ(e.detail(), "the disk failed on rank " + std::to_string(failing));
   }
-  stats::HistogramRequest outliers;
-  outliers.estimator.outlier_sigmas = 3;
+  stats::HistogramRequest bad;
+  bad.estimator.outlier_sigmas = -1;
   try {
-    dist::histogram(dist::sphere_source({}, 17), outliers);
-    ADD_FAILURE() << "the outlier filter ran distributed";
+    dist::histogram(dist::sphere_source({}, 17), bad);
+    ADD_FAILURE() << "a negative outlier filter ran";
   } catch (const Error& e) {
     EXPECT_EQ(e.field(), "estimator/outlier_sigmas");
   }

@@ -5,4 +5,5 @@ volsig_add_test(volsig_hist_tests LIBS volsig_hist SOURCES
   test_outlier.cpp
   test_time_stats.cpp
   test_robust_range.cpp
+  test_exact_sum.cpp
 )
