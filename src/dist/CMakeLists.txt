@@ -9,6 +9,12 @@ else()
   target_compile_definitions(volsig_dist_layer PRIVATE DIY_NO_MPI)
 endif()
 target_link_libraries(volsig_dist_layer PRIVATE volsig_warnings volsig_sanitize)
+# vtkdiy2's mpi/optional.hpp keeps an MPI status in an unaligned char buffer (a store UBSan
+# reports as misaligned; harmless on x86, where the layer runs): that one check is off for
+# the file that includes DIY, as source options follow the sanitizer's.
+if(VOLSIG_SANITIZE)
+  set_source_files_properties(diy_layer.cpp PROPERTIES COMPILE_OPTIONS -fno-sanitize=alignment)
+endif()
 
 add_library(volsig_dist STATIC
   world.cpp

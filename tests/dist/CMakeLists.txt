@@ -11,6 +11,13 @@ if(VOLSIG_MPI)
 endif()
 set(VOLSIG_MPI_ENV OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
   OMPI_MCA_rmaps_base_oversubscribe=1)
+# Under the sanitizers, MPI_Finalize leaves OpenMPI's own allocations behind, many in MCA
+# components it has already unloaded (no module left for a suppression to name): leak
+# checking is off under mpirun, the address and UB checks stay on. The same code runs
+# leak-checked as one process (Distributed.OneProcess).
+if(VOLSIG_SANITIZE)
+  list(APPEND VOLSIG_MPI_ENV "ASAN_OPTIONS=detect_leaks=0:abort_on_error=0:halt_on_error=1")
+endif()
 add_test(NAME Distributed.OneProcess COMMAND volsig_dist_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(Distributed.OneProcess PROPERTIES TIMEOUT 600)
 if(VOLSIG_MPI)

@@ -23,6 +23,9 @@ class HistUnderMpirun : public ::testing::Test {
     // CI runs as root, where OpenMPI wants to be told that this is intended.
     ::setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
     ::setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
+    // OpenMPI leaves allocations behind at MPI_Finalize, in components it has unloaded
+    // (tests/dist/CMakeLists.txt): the ranks' leak check is off, the other checks stay on.
+    if (kSanitized) ::setenv("ASAN_OPTIONS", "detect_leaks=0:abort_on_error=0:halt_on_error=1", 1);
   }
 };
 
