@@ -25,13 +25,18 @@ namespace volsig::dist {
 
 // The MPI world for the life of the object: initialised when an MPI launcher started the
 // process (mpirun sets its environment), finalised at the end. Without a launcher nothing
-// is initialised and there is one rank.
+// is initialised and there is one rank. Under a launcher each rank's worker threads are
+// its share of the machine's cores (the cores over the ranks on this machine), so that
+// ranks and threads do not oversubscribe the cores between them.
 class World {
  public:
   World(int& argc, char**& argv);
   ~World();
   World(const World&) = delete;
   World& operator=(const World&) = delete;
+
+ private:
+  std::shared_ptr<void> threads_;  // the thread limit (tbb::global_control) while it lives
 };
 bool launched_by_mpi();  // an MPI launcher started this process
 bool built_with_mpi();

@@ -345,4 +345,21 @@ hist::Histogram grid_value_gradient_histogram(const GridGeometry& grid,
   return h;
 }
 
+FusedExtents grid_value_gradient_extents(const GridGeometry& grid, std::span<const float> values,
+                                         Gradient gradient, std::span<const std::uint8_t> excluded,
+                                         bool want_sketch) {
+  detail::check_grid(grid, values.size());
+  if (!excluded.empty() && excluded.size() != values.size())
+    throw Error("", "excluded", "exclusion mask length differs from the node count");
+  const detail::GradientStencil st = detail::make_gradient_stencil(gradient, grid.spacing);
+  const GridView v{values.data(), grid.dims[0], grid.dims[1], grid.dims[2]};
+  const std::uint8_t* mask = excluded.empty() ? nullptr : excluded.data();
+  Background bg(v, mask, true);
+  FusedExtents e;
+  const Range g = gradmag_range(v, st, bg, mask, want_sketch ? &e.sketch : nullptr);  // fills bg
+  if (g.lo <= g.hi) e.gradmag_lo = g.lo, e.gradmag_hi = g.hi;
+  if (bg.values().lo <= bg.values().hi) e.value_lo = bg.values().lo, e.value_hi = bg.values().hi;
+  return e;
+}
+
 }  // namespace volsig::deriv

@@ -5,9 +5,11 @@
 // accumulation fused in one pass over the volume (plus a max-|∇f| pass for an automatic
 // |∇f| range and a cheap per-row pre-pass): no gradient volume is stored
 // (docs/PERFORMANCE.md).
+#include <cmath>
 #include <cstdint>
 #include <span>
 
+#include "hist/tail_sketch.hpp"
 #include "volsig/derivatives.hpp"
 #include "volsig/histogram.hpp"
 
@@ -28,5 +30,18 @@ struct FusedHistogramOptions {
 hist::Histogram grid_value_gradient_histogram(const GridGeometry& grid,
                                               std::span<const float> values,
                                               const FusedHistogramOptions& options);
+
+// What the automatic axes above are made of, over the nodes not excluded: the finite
+// values' and |∇f|'s [lo, hi] (lo > hi: none) and, when asked, |∇f|'s sketch for the
+// robust rule. The distributed histograms (src/dist) agree these over the ranks, then
+// count each block with the agreed ranges given and its ghost nodes excluded.
+struct FusedExtents {
+  double value_lo = INFINITY, value_hi = -INFINITY;
+  double gradmag_lo = INFINITY, gradmag_hi = -INFINITY;
+  hist::detail::TailSketch sketch;
+};
+FusedExtents grid_value_gradient_extents(const GridGeometry& grid, std::span<const float> values,
+                                         Gradient gradient, std::span<const std::uint8_t> excluded,
+                                         bool want_sketch);
 
 }  // namespace volsig::deriv

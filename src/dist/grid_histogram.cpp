@@ -19,9 +19,11 @@
 
 #include "dist/agreed.hpp"
 #include "dist/diy_layer.hpp"
+#include "deriv/fused_histogram.hpp"
 #include "dist/unit_histogram.hpp"
 #include "volsig/dist.hpp"
 #include "volsig/error.hpp"
+#include "volsig/huge_pages.hpp"
 #include "volsig/smoothing.hpp"
 #include "volsig/time_stats.hpp"
 
@@ -69,16 +71,20 @@ class BoxReader {
       box.geometry.dims[a] = hi[a] - box.lo[a];
     }
     box.geometry.origin = g.position(box.lo[0], box.lo[1], box.lo[2]);
-    box.values.resize(box.geometry.node_count());
+    resize_on_huge_pages(box.values, box.geometry.node_count());  // first writes fault 512× less
     source_.read(step, box.lo, hi, box.values);
     nodes_read_ += box.values.size();
     if (levels_ > 0) box.values = deriv::smooth_grid(box.geometry, box.values, {.levels = levels_});
     return box;
   }
+  const Index3& dims() const { return source_.geometry.dims; }
+  int ghost() const { return ghost_; }
+
   // The block's own nodes of an array over the box.
   static std::vector<float> core(const Box& box, const layer::Block& b, const std::vector<float>& all) {
     const std::int64_t cx = b.hi[0] - b.lo[0];
-    std::vector<float> out(volume(b));
+    std::vector<float> out;
+    resize_on_huge_pages(out, volume(b));
     float* p = out.data();
     for (std::int64_t k = b.lo[2]; k < b.hi[2]; ++k)
       for (std::int64_t j = b.lo[1]; j < b.hi[1]; ++j, p += cx) {
@@ -101,6 +107,93 @@ std::vector<AxisPlan> axes_of(const stats::HistogramRequest& r) {
   for (const auto& [q, bins, range] : specs)
     if (q) plan.push_back({*q, bins, *range, *q == Quantity::gradmag});
   return plan;
+}
+
+// The fused path of stats::compute_histogram per unit (value × |∇f|, no outlier filter,
+// no percentile): each block's extents by deriv::grid_value_gradient_extents and its counts
+// by deriv::grid_value_gradient_histogram over the agreed ranges, its ghost nodes excluded.
+// No gradient array is made, as in one process; bin for bin the arrays path.
+template <class UnitOf>
+hist::Histogram fused_value_gradient(const std::vector<int>& units, UnitOf&& unit_of, const BoxReader& reader,
+                                     deriv::Gradient gradient, const std::vector<AxisPlan>& plan,
+                                     const Options& options, Report& rep) {
+  using Kind = hist::RangeSpec::Kind;
+  struct Unit {
+    BoxReader::Box box;
+    std::vector<std::uint8_t> ghosts;  // 1 outside the block's own nodes
+    std::uint64_t ghost_count = 0;
+  };
+  const auto make = [&](int u) {
+    const auto [block, step] = unit_of(u);
+    Unit unit{reader.read(*block, step), {}, 0};
+    const GridGeometry& g = unit.box.geometry;
+    unit.ghost_count = g.node_count() - volume(*block);
+    if (unit.ghost_count == 0) return unit;  // the box is the block: no mask
+    unit.ghosts.assign(g.node_count(), 1);
+    for (std::int64_t k = block->lo[2]; k < block->hi[2]; ++k)
+      for (std::int64_t j = block->lo[1]; j < block->hi[1]; ++j) {
+        const std::size_t at = g.index(block->lo[0] - unit.box.lo[0], j - unit.box.lo[1], k - unit.box.lo[2]);
+        std::fill_n(unit.ghosts.begin() + static_cast<std::ptrdiff_t>(at), block->hi[0] - block->lo[0], std::uint8_t{0});
+      }
+    return unit;
+  };
+  // The boxes are kept between the two passes when they fit (with their ghosts and masks).
+  std::uint64_t box_bytes = 0;
+  for (const int u : units) {
+    const layer::Block& b = *unit_of(u).first;
+    std::uint64_t n = 1;
+    for (int a = 0; a < 3; ++a)
+      n *= static_cast<std::uint64_t>(std::min<std::int64_t>(reader.dims()[a], b.hi[a] + reader.ghost()) -
+                                      std::max<std::int64_t>(0, b.lo[a] - reader.ghost()));
+    box_bytes += n * (sizeof(float) + 1);
+  }
+  rep.kept = box_bytes <= detail::keep_limit(options);
+  std::vector<std::optional<Unit>> kept(units.size());
+  const auto for_each_unit = [&](auto&& fn) {
+    ++rep.passes;
+    detail::agreed([&] {
+      for (std::size_t i = 0; i < units.size(); ++i) {
+        if (kept[i]) {
+          fn(*kept[i]);
+          continue;
+        }
+        Unit unit = make(units[i]);
+        fn(unit);
+        if (rep.kept) kept[i] = std::move(unit);
+      }
+    });
+  };
+  std::vector<double> lo(2, INFINITY), hi(2, -INFINITY);
+  std::vector<std::optional<hist::detail::TailSketch>> sketch(2);
+  const bool robust = plan[1].range.kind == Kind::automatic;
+  if (robust) sketch[1].emplace();
+  const auto extent = [](Kind k) { return k == Kind::automatic || k == Kind::exact; };
+  if (extent(plan[0].range.kind) || extent(plan[1].range.kind))
+    for_each_unit([&](const Unit& unit) {
+      const deriv::FusedExtents e =
+          deriv::grid_value_gradient_extents(unit.box.geometry, unit.box.values, gradient, unit.ghosts, robust);
+      lo[0] = std::min(lo[0], e.value_lo);
+      hi[0] = std::max(hi[0], e.value_hi);
+      lo[1] = std::min(lo[1], e.gradmag_lo);
+      hi[1] = std::max(hi[1], e.gradmag_hi);
+      if (robust) sketch[1]->merge(e.sketch);
+    });
+  const std::vector<hist::Axis> axes = detail::agreed_axes(plan, lo, hi, sketch, rep);
+  detail::RankCounts counts(axes);
+  for_each_unit([&](const Unit& unit) {
+    hist::Histogram h = deriv::grid_value_gradient_histogram(
+        unit.box.geometry, unit.box.values,
+        {.gradient = gradient,
+         .bins_value = axes[0].bins,
+         .bins_gradmag = axes[1].bins,
+         .value_range = {.kind = Kind::given, .a = axes[0].min, .b = axes[0].max},
+         .gradmag_range = {.kind = Kind::given, .a = axes[1].min, .b = axes[1].max},
+         .excluded = unit.ghosts});
+    h.excluded -= unit.ghost_count;
+    counts.add(h);
+  });
+  kept.clear();
+  return counts.merged(options, rep);
 }
 
 }  // namespace
@@ -144,6 +237,21 @@ stats::HistogramResult histogram(const GridSource& source, const stats::Histogra
   std::function<Columns(int)> compute;
   std::uint64_t owned = 0;
   stats::HistogramResult out;
+  // The report's totals over the ranks, at the end (collectives: every path calls it once).
+  const auto finish = [&](stats::HistogramResult& result) {
+    std::vector<std::uint64_t> read{nodes_read};
+    layer::all_sum(read);
+    rep.nodes_read = read[0];
+    rep.seconds = std::chrono::duration<double>(Clock::now() - t_start).count();
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    std::vector<double> peak{static_cast<double>(usage.ru_maxrss) * 1024.0};  // ru_maxrss: KiB
+    layer::all_max(peak);
+    rep.peak_rank_bytes = static_cast<std::uint64_t>(peak[0]);
+    if (report) *report = rep;
+    result.timings.histogram = rep.seconds;
+    return result;
+  };
 
   if (r.x == Quantity::cov || r.y == Quantity::cov) {
     // Blocks, every step of each: E, Var and Cv per sample over the steps in order.
@@ -196,6 +304,16 @@ stats::HistogramResult histogram(const GridSource& source, const stats::Histogra
     const bool gradmag = needs_gradmag(r) || filter, d2 = needs_d2(r);
     units = layer::local_units(nblocks * static_cast<int>(steps.size()));
     for (const int u : units) owned += volume(blocks[static_cast<std::size_t>(u % nblocks)]);
+    using Kind = hist::RangeSpec::Kind;
+    if (r.x == Quantity::value && r.y == Quantity::gradmag && !r.z && !filter &&
+        r.range_x.kind != Kind::percentile && r.range_y.kind != Kind::percentile) {
+      out.histogram = fused_value_gradient(
+          units, [&](int u) { return std::pair{&blocks[static_cast<std::size_t>(u % nblocks)], steps[static_cast<std::size_t>(u / nblocks)]}; },
+          reader, gradient, plan, options, rep);
+      out.gradient = deriv::gradient_name(gradient);
+      out.fused = true;
+      return finish(out);
+    }
     compute = [&, steps, gradient, gradmag, d2, filter](int u) {
       const layer::Block& b = blocks[static_cast<std::size_t>(u % nblocks)];
       const BoxReader::Box box = reader.read(b, steps[static_cast<std::size_t>(u / nblocks)]);
@@ -225,20 +343,7 @@ stats::HistogramResult histogram(const GridSource& source, const stats::Histogra
   out.undefined_cov = result.undefined;
   out.outliers = result.outliers;
   if (r.y == Quantity::time && layer::rank() == 0) out.dynamics = hist::classify_dynamics(out.histogram);
-
-  // The report's totals over the ranks.
-  std::vector<std::uint64_t> read{nodes_read};
-  layer::all_sum(read);
-  rep.nodes_read = read[0];
-  rep.seconds = std::chrono::duration<double>(Clock::now() - t_start).count();
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  std::vector<double> peak{static_cast<double>(usage.ru_maxrss) * 1024.0};  // ru_maxrss: KiB
-  layer::all_max(peak);
-  rep.peak_rank_bytes = static_cast<std::uint64_t>(peak[0]);
-  if (report) *report = rep;
-  out.timings.histogram = rep.seconds;
-  return out;
+  return finish(out);
 }
 
 }  // namespace volsig::dist

@@ -21,53 +21,101 @@ namespace {
 
 using Kind = hist::RangeSpec::Kind;
 
-// The histogram as one vector of counts (fixed length, so ranks add them element by
-// element): the bins, the four totals, then the overflow and underflow rows in full.
-std::vector<std::uint64_t> flatten(const hist::Histogram& h, std::size_t cells, std::size_t row) {
-  std::vector<std::uint64_t> v(cells + 4 + 2 * row, 0);
-  std::copy(h.counts.begin(), h.counts.end(), v.begin());
-  v[cells] = h.samples;
-  v[cells + 1] = h.out_of_range;
-  v[cells + 2] = h.nonfinite;
-  v[cells + 3] = h.excluded;
-  std::copy(h.overflow.begin(), h.overflow.end(), v.begin() + static_cast<std::ptrdiff_t>(cells + 4));
-  std::copy(h.underflow.begin(), h.underflow.end(),
-            v.begin() + static_cast<std::ptrdiff_t>(cells + 4 + row));
-  return v;
+}  // namespace
+
+std::uint64_t keep_limit(const Options& options) {
+  if (options.keep_bytes > 0) return options.keep_bytes;
+  return io::available_memory() / 4 / static_cast<std::uint64_t>(std::max(1, layer::local_size()));
 }
 
-hist::Histogram unflatten(const std::vector<hist::Axis>& axes, const std::vector<std::uint64_t>& v,
-                          std::size_t cells, std::size_t row) {
+RankCounts::RankCounts(const std::vector<hist::Axis>& axes) : axes_(axes) {
+  for (std::size_t a = 0; a < axes.size(); ++a) {
+    cells_ *= static_cast<std::size_t>(axes[a].bins);
+    if (a + 1 < axes.size()) row_ *= static_cast<std::size_t>(axes[a].bins);
+  }
+  counts_.assign(cells_ + 4 + 2 * row_, 0);
+}
+
+void RankCounts::add(const hist::Histogram& h) {
+  for (std::size_t i = 0; i < h.counts.size(); ++i) counts_[i] += h.counts[i];
+  counts_[cells_] += h.samples;
+  counts_[cells_ + 1] += h.out_of_range;
+  counts_[cells_ + 2] += h.nonfinite;
+  counts_[cells_ + 3] += h.excluded;
+  for (std::size_t i = 0; i < h.overflow.size(); ++i) counts_[cells_ + 4 + i] += h.overflow[i];
+  for (std::size_t i = 0; i < h.underflow.size(); ++i) counts_[cells_ + 4 + row_ + i] += h.underflow[i];
+}
+
+hist::Histogram RankCounts::merged(const Options& options, Report& rep) {
+  layer::Traffic traffic;
+  const std::vector<std::uint64_t> v = layer::merge_sum(std::move(counts_), options.merge_k, traffic);
+  std::vector<std::uint64_t> bytes{traffic.bytes_sent};
+  layer::all_sum(bytes);
+  rep.reduction_bytes = bytes[0];
+  rep.reduction_rounds = traffic.rounds;
   hist::Histogram h;
-  h.axes = axes;
-  h.counts.assign(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(cells));
-  h.samples = v[cells];
-  h.out_of_range = v[cells + 1];
-  h.nonfinite = v[cells + 2];
-  h.excluded = v[cells + 3];
+  if (layer::rank() != 0) return h;
+  h.axes = axes_;
+  h.counts.assign(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(cells_));
+  h.samples = v[cells_];
+  h.out_of_range = v[cells_ + 1];
+  h.nonfinite = v[cells_ + 2];
+  h.excluded = v[cells_ + 3];
   const auto rows = [&](std::size_t from, std::vector<std::uint64_t>& to) {
     const auto first = v.begin() + static_cast<std::ptrdiff_t>(from);
     // As hist::histogram: a row is kept only when something is in it.
-    if (std::any_of(first, first + static_cast<std::ptrdiff_t>(row), [](std::uint64_t c) { return c != 0; }))
-      to.assign(first, first + static_cast<std::ptrdiff_t>(row));
+    if (std::any_of(first, first + static_cast<std::ptrdiff_t>(row_), [](std::uint64_t c) { return c != 0; }))
+      to.assign(first, first + static_cast<std::ptrdiff_t>(row_));
   };
-  rows(cells + 4, h.overflow);
-  rows(cells + 4 + row, h.underflow);
+  rows(cells_ + 4, h.overflow);
+  rows(cells_ + 4 + row_, h.underflow);
   return h;
 }
 
-}  // namespace
+std::vector<hist::Axis> agreed_axes(const std::vector<AxisPlan>& plan, std::vector<double> lo,
+                                    std::vector<double> hi,
+                                    const std::vector<std::optional<hist::detail::TailSketch>>& sketch,
+                                    Report& rep) {
+  layer::all_min(lo);
+  layer::all_max(hi);
+  rep.all_reduces += 2;
+  rep.all_reduce_bytes += 2 * plan.size() * sizeof(double);
+  std::vector<hist::Axis> axes(plan.size());
+  for (std::size_t a = 0; a < plan.size(); ++a) {
+    const AxisPlan& p = plan[a];
+    switch (p.range.kind) {
+      case Kind::automatic:
+      case Kind::exact: {
+        std::optional<hist::detail::TailSketch> merged;
+        if (sketch[a]) {
+          std::vector<std::uint64_t> counts = sketch[a]->counts();
+          layer::all_sum(counts);
+          ++rep.all_reduces;
+          rep.all_reduce_bytes += counts.size() * sizeof(std::uint64_t);
+          merged = hist::detail::TailSketch::from_counts(std::move(counts));
+        }
+        axes[a] = hist::detail::extent_axis(p.quantity, p.bins, p.range.kind, lo[a], hi[a],
+                                            merged ? &*merged : nullptr, p.from_zero);
+        break;
+      }
+      case Kind::given:
+        if (!(std::isfinite(p.range.a) && std::isfinite(p.range.b) && p.range.a < p.range.b))
+          throw Error("", quantity_name(p.quantity), "a given range needs finite a < b");
+        axes[a] = hist::detail::bounded_axis(p.quantity, p.bins, p.range.a, p.range.b);
+        break;
+      case Kind::percentile:
+        break;
+    }
+  }
+  return axes;
+}
 
 UnitResult histogram_of_units(const std::vector<int>& units, const std::function<Columns(int)>& compute,
                               std::uint64_t owned_samples, const std::vector<AxisPlan>& plan,
                               std::optional<double> outlier_sigmas, const Options& options, Report& rep) {
   // Kept when this rank's columns fit; otherwise each pass computes its units again.
-  const std::uint64_t keep_limit =
-      options.keep_bytes > 0
-          ? options.keep_bytes
-          : io::available_memory() / 4 / static_cast<std::uint64_t>(std::max(1, layer::local_size()));
   const std::size_t columns = plan.size() + (outlier_sigmas ? 1 : 0);
-  rep.kept = owned_samples * columns * sizeof(float) <= keep_limit;
+  rep.kept = owned_samples * columns * sizeof(float) <= keep_limit(options);
   std::vector<std::optional<Columns>> kept(units.size());
   std::uint64_t undefined = 0;
   // Calls fn(columns) for each unit, from the kept columns or computed again; a pass is
@@ -148,7 +196,7 @@ UnitResult histogram_of_units(const std::vector<int>& units, const std::function
 
   // Ranges: min and max of the automatic and exact axes and the robust rule's sketch in one
   // pass; percentiles by exact selection; given ranges as given.
-  std::vector<hist::Axis> axes(plan.size());
+  std::vector<hist::Axis> axes;
   std::vector<double> lo(plan.size(), INFINITY), hi(plan.size(), -INFINITY);
   std::vector<std::optional<hist::detail::TailSketch>> sketch(plan.size());
   bool any_extent = false;
@@ -172,79 +220,44 @@ UnitResult histogram_of_units(const std::vector<int>& units, const std::function
         }
       }
     });
-  layer::all_min(lo);
-  layer::all_max(hi);
-  rep.all_reduces += 2;
-  rep.all_reduce_bytes += 2 * plan.size() * sizeof(double);
+  axes = agreed_axes(plan, lo, hi, sketch, rep);
   for (std::size_t a = 0; a < plan.size(); ++a) {
     const AxisPlan& p = plan[a];
-    switch (p.range.kind) {
-      case Kind::automatic:
-      case Kind::exact: {
-        std::optional<hist::detail::TailSketch> merged;
-        if (sketch[a]) {
-          std::vector<std::uint64_t> counts = sketch[a]->counts();
-          layer::all_sum(counts);
-          ++rep.all_reduces;
-          rep.all_reduce_bytes += counts.size() * sizeof(std::uint64_t);
-          merged = hist::detail::TailSketch::from_counts(std::move(counts));
-        }
-        axes[a] = hist::detail::extent_axis(p.quantity, p.bins, p.range.kind, lo[a], hi[a],
-                                            merged ? &*merged : nullptr, p.from_zero);
-        break;
-      }
-      case Kind::given:
-        if (!(std::isfinite(p.range.a) && std::isfinite(p.range.b) && p.range.a < p.range.b))
-          throw Error("", quantity_name(p.quantity), "a given range needs finite a < b");
-        axes[a] = hist::detail::bounded_axis(p.quantity, p.bins, p.range.a, p.range.b);
-        break;
-      case Kind::percentile: {
-        if (!(p.range.a >= 0 && p.range.b <= 100 && p.range.a < p.range.b))
-          throw Error("", quantity_name(p.quantity), "percentiles need 0 <= lo < hi <= 100");
-        const auto values = [&](auto&& visit) {
-          for_each_unit([&](const Columns& c) {
-            const std::vector<std::uint8_t> mask = excluded(c);
-            for (std::size_t i = 0; i < c.columns[a].size(); ++i)
-              if (std::isfinite(c.columns[a][i]) && (mask.empty() || mask[i] == 0)) visit(c.columns[a][i]);
-          });
-        };
-        SelectTraffic traffic;
-        const auto [min, max] = distributed_percentiles(values, p.range.a, p.range.b, traffic);
-        rep.all_reduces += traffic.all_reduces;
-        rep.all_reduce_bytes += traffic.bytes;
-        axes[a] = hist::detail::bounded_axis(p.quantity, p.bins, min, max);
-        break;
-      }
-    }
+    if (p.range.kind != Kind::percentile) continue;
+    if (!(p.range.a >= 0 && p.range.b <= 100 && p.range.a < p.range.b))
+      throw Error("", quantity_name(p.quantity), "percentiles need 0 <= lo < hi <= 100");
+    const auto values = [&](auto&& visit) {
+      for_each_unit([&](const Columns& c) {
+        const std::vector<std::uint8_t> mask = excluded(c);
+        for (std::size_t i = 0; i < c.columns[a].size(); ++i)
+          if (std::isfinite(c.columns[a][i]) && (mask.empty() || mask[i] == 0)) visit(c.columns[a][i]);
+      });
+    };
+    SelectTraffic traffic;
+    const auto [min, max] = distributed_percentiles(values, p.range.a, p.range.b, traffic);
+    rep.all_reduces += traffic.all_reduces;
+    rep.all_reduce_bytes += traffic.bytes;
+    axes[a] = hist::detail::bounded_axis(p.quantity, p.bins, min, max);
   }
 
   // Counts: per unit, summed on the rank, merged over the ranks.
-  std::size_t cells = 1, row = 1;
-  for (std::size_t a = 0; a < axes.size(); ++a) {
-    cells *= static_cast<std::size_t>(axes[a].bins);
-    if (a + 1 < axes.size()) row *= static_cast<std::size_t>(axes[a].bins);
-  }
-  std::vector<std::uint64_t> mine(cells + 4 + 2 * row, 0);
+  RankCounts counts(axes);
   std::uint64_t dropped = 0;
   for_each_unit([&](const Columns& c) {
     const std::vector<std::span<const float>> spans(c.columns.begin(), c.columns.end());
     const std::vector<std::uint8_t> mask = excluded(c);
     dropped += static_cast<std::uint64_t>(std::count(mask.begin(), mask.end(), std::uint8_t{1}));
-    const std::vector<std::uint64_t> v = flatten(hist::histogram(axes, spans, mask), cells, row);
-    for (std::size_t i = 0; i < v.size(); ++i) mine[i] += v[i];
+    counts.add(hist::histogram(axes, spans, mask));
   });
   kept.clear();
-  layer::Traffic traffic;
-  const std::vector<std::uint64_t> total = layer::merge_sum(std::move(mine), options.merge_k, traffic);
-  std::vector<std::uint64_t> sums{traffic.bytes_sent, undefined, dropped};
+  hist::Histogram total = counts.merged(options, rep);
+  std::vector<std::uint64_t> sums{undefined, dropped};
   layer::all_sum(sums);
-  rep.reduction_bytes = sums[0];
-  rep.reduction_rounds = traffic.rounds;
 
   UnitResult out;
-  out.undefined = sums[1];
-  out.outliers = sums[2];
-  if (layer::rank() == 0) out.histogram = unflatten(axes, total, cells, row);
+  out.undefined = sums[0];
+  out.outliers = sums[1];
+  out.histogram = std::move(total);
   return out;
 }
 

@@ -11,6 +11,7 @@
 #include <optional>
 #include <vector>
 
+#include "hist/tail_sketch.hpp"
 #include "volsig/dist.hpp"
 #include "volsig/histogram.hpp"
 
@@ -34,6 +35,33 @@ struct UnitResult {
   hist::Histogram histogram;    // on rank 0; empty elsewhere
   std::uint64_t undefined = 0;  // over every rank's units (every rank gets it)
   std::uint64_t outliers = 0;   // samples the outlier filter dropped (every rank gets it)
+};
+
+// The bytes a rank may keep between passes: Options::keep_bytes, or a quarter of the
+// available memory shared by the ranks of this machine.
+std::uint64_t keep_limit(const Options& options);
+
+// The axes of `plan` agreed over the ranks from each rank's extents: automatic and exact
+// ranges from lo, hi (finite samples; lo > hi: none) and, for a robust axis, its sketch
+// (summed); given ranges as given. Percentile axes are left for the caller.
+std::vector<hist::Axis> agreed_axes(const std::vector<AxisPlan>& plan, std::vector<double> lo,
+                                    std::vector<double> hi,
+                                    const std::vector<std::optional<hist::detail::TailSketch>>& sketch,
+                                    Report& report);
+
+// A rank's counts over the agreed axes, summed over its units, then merged over the ranks
+// by DIY's merge reduction into rank 0.
+class RankCounts {
+ public:
+  explicit RankCounts(const std::vector<hist::Axis>& axes);
+  void add(const hist::Histogram& h);
+  // The histogram over every rank, on rank 0 (empty elsewhere). A collective.
+  hist::Histogram merged(const Options& options, Report& report);
+
+ private:
+  std::vector<hist::Axis> axes_;
+  std::size_t cells_ = 1, row_ = 1;
+  std::vector<std::uint64_t> counts_;  // the bins, four totals, both edge rows in full
 };
 
 // `units` are this rank's; compute(u) gives unit u's columns (it may be called once per

@@ -11,6 +11,6 @@ add_library(volsig_session STATIC
   linking.cpp
 )
 target_include_directories(volsig_session PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
-  ${PROJECT_SOURCE_DIR}/src/deriv ${NANOFLANN_INCLUDE_DIR})
+  ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/src/deriv ${NANOFLANN_INCLUDE_DIR})
 target_link_libraries(volsig_session PUBLIC volsig_render volsig_tf volsig_stats volsig_io
   PRIVATE Threads::Threads volsig_warnings)

@@ -194,6 +194,7 @@ void expect_serial_counts(const dist::GridSource& source, const Dataset& whole, 
             << " ghost layers)";
         EXPECT_EQ(got.gradient, serial.gradient);
         EXPECT_EQ(got.outliers, serial.outliers);
+        EXPECT_EQ(got.fused, serial.fused);  // the one-pass kernel where one process takes it
       }
     }
   }
