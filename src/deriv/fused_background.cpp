@@ -97,16 +97,17 @@ Split split(const GridView& v, const EndsView& e, std::int64_t j, std::int64_t k
   return {lo, std::max(lo, hi), c.left, c.right};
 }
 
-Background::Background(const GridView& v, const std::uint8_t* mask, bool want_range)
-    : v_(v), mask_(mask), want_range_(want_range), ends_(static_cast<std::size_t>(v.ny * v.nz)) {}
+Background::Background(const GridView& v, const std::uint8_t* mask, bool want_range, const Region& region)
+    : v_(v), mask_(mask), region_(region), want_range_(want_range), ends_(static_cast<std::size_t>(v.ny * v.nz)) {}
 
 void Background::record(std::int64_t k0, std::int64_t k1, Range& range) {
+  const std::int64_t i0 = region_.lo[0], n = region_.hi[0] - region_.lo[0];
   for (std::int64_t k = k0; k < k1; ++k)
     for (std::int64_t j = 0; j < v_.ny; ++j) {
       const std::size_t r = static_cast<std::size_t>(j + v_.ny * k);
       ends_[r] = row_ends(v_.row(j, k), v_.nx);
-      if (want_range_)
-        range.add(v_.row(j, k), mask_ == nullptr ? nullptr : mask_ + r * v_.nx, v_.nx);
+      if (want_range_ && region_.row(j, k))
+        range.add(v_.row(j, k) + i0, mask_ == nullptr ? nullptr : mask_ + r * v_.nx + i0, n);
     }
 }
 

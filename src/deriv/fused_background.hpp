@@ -49,14 +49,23 @@ struct EndsView {
 struct Split {
   std::int64_t lo, hi;
   float left, right;
+  std::int64_t first = 0, last = 0;  // the nodes that count: [first, last), lo and hi within
 };
 Split split(const GridView& v, const EndsView& e, std::int64_t j, std::int64_t k);
 
-// The row ends of the whole grid and the values' range: filled by a pass of its own
-// (fill) or slab by slab by the first pass over the rows (record + finish).
+// The nodes that count: a box [lo, hi) of the grid (all of it by default). The stencils
+// still read the nodes around it; only the box's own are ranged and counted.
+struct Region {
+  std::int64_t lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+  static Region whole(const GridView& v) { return {{0, 0, 0}, {v.nx, v.ny, v.nz}}; }
+  bool row(std::int64_t j, std::int64_t k) const { return j >= lo[1] && j < hi[1] && k >= lo[2] && k < hi[2]; }
+};
+
+// The row ends of the whole grid and the values' range (over the region): filled by a pass
+// of its own (fill) or slab by slab by the first pass over the rows (record + finish).
 class Background {
  public:
-  Background(const GridView& v, const std::uint8_t* mask, bool want_range);
+  Background(const GridView& v, const std::uint8_t* mask, bool want_range, const Region& region);
 
   bool ready() const { return ready_; }
   const Range& values() const { return values_; }
@@ -70,6 +79,7 @@ class Background {
  private:
   GridView v_;
   const std::uint8_t* mask_;
+  Region region_;
   bool want_range_, ready_ = false;
   std::vector<RowEnds> ends_;
   Range values_;

@@ -53,13 +53,14 @@ struct Rows {
 
 constexpr std::int64_t kSlab = 8;  // slices per task when the row ends come along (halo: 2)
 
-// For every row: body(split, values_row, gradmag_row, mask_row, row_buffers) with |∇f|
-// filled in on [split.lo, split.hi) only; mask_row is null without a mask. When the
-// background is not filled yet, each slab computes its own row ends plus a one-slice halo
-// and records its slices, so that the pass does the background's work as well.
+// For every row of the region: body(split, values_row, gradmag_row, mask_row, row_buffers)
+// with |∇f| filled in on [split.lo, split.hi) only, the split clipped to the region's
+// [first, last); mask_row is null without a mask. When the background is not filled yet,
+// each slab computes its own row ends plus a one-slice halo and records its slices, so
+// that the pass does the background's work as well.
 template <class Body>
 void for_each_row(const GridView& v, const detail::GradientStencil& st, Background& bg,
-                  const std::uint8_t* mask, Body&& body) {
+                  const std::uint8_t* mask, const detail::Region& region, Body&& body) {
   tbb::enumerable_thread_specific<Rows> rows([&] { return Rows(v.nx); });
   tbb::enumerable_thread_specific<Range> ranges;
   const bool on_the_fly = !bg.ready();
@@ -79,7 +80,12 @@ void for_each_row(const GridView& v, const detail::GradientStencil& st, Backgrou
     }
     for (std::int64_t k = slab.begin(); k != slab.end(); ++k)
       for (std::int64_t j = 0; j < v.ny; ++j) {
-        const Split sp = split(v, ends, j, k);
+        if (!region.row(j, k)) continue;
+        Split sp = split(v, ends, j, k);
+        sp.first = region.lo[0];
+        sp.last = region.hi[0];
+        sp.lo = std::clamp(sp.lo, sp.first, sp.last);
+        sp.hi = std::clamp(sp.hi, sp.lo, sp.last);
         detail::gradient_row_part(v, st, j, k, sp.lo, sp.hi, r.scratch, r.gx.data(), r.gy.data(),
                                   r.gz.data());
         const auto lo = static_cast<std::size_t>(sp.lo),
@@ -93,14 +99,28 @@ void for_each_row(const GridView& v, const detail::GradientStencil& st, Backgrou
   if (on_the_fly) bg.finish(ranges);
 }
 
+// The region of the options (the whole grid when none), checked against the grid.
+detail::Region region_of(const GridView& v, const std::optional<std::array<Index3, 2>>& box) {
+  if (!box) return detail::Region::whole(v);
+  detail::Region r;
+  const std::int64_t n[3] = {v.nx, v.ny, v.nz};
+  for (int a = 0; a < 3; ++a) {
+    r.lo[a] = (*box)[0][a];
+    r.hi[a] = (*box)[1][a];
+    if (!(0 <= r.lo[a] && r.lo[a] < r.hi[a] && r.hi[a] <= n[a]))
+      throw Error("", "region", "the region is not a box inside the grid");
+  }
+  return r;
+}
+
 // The extent of |∇f| over the finite, non-excluded samples, and, when `sketch` is given,
 // their sketch for the robust rule: the background contributes 0 for each non-excluded
 // node. Exact in any order (min/max and integer counts), so independent of the thread count.
 Range gradmag_range(const GridView& v, const detail::GradientStencil& st, Background& bg,
-                    const std::uint8_t* mask, hist::detail::TailSketch* sketch) {
+                    const std::uint8_t* mask, const detail::Region& region, hist::detail::TailSketch* sketch) {
   tbb::enumerable_thread_specific<Range> part;
   tbb::enumerable_thread_specific<hist::detail::TailSketch> sketches;
-  for_each_row(v, st, bg, mask,
+  for_each_row(v, st, bg, mask, region,
                [&](const Split& sp, const float*, const float* gm, const std::uint8_t* m, Rows&) {
                  Range& p = part.local();
                  p.add(gm + sp.lo, m == nullptr ? nullptr : m + sp.lo, sp.hi - sp.lo);
@@ -109,7 +129,7 @@ Range gradmag_range(const GridView& v, const detail::GradientStencil& st, Backgr
                    for (std::int64_t i = a; i < b; ++i) n += m == nullptr || m[i] == 0;
                    return n;
                  };
-                 const std::uint64_t background = kept(0, sp.lo) + kept(sp.hi, v.nx);
+                 const std::uint64_t background = kept(sp.first, sp.lo) + kept(sp.hi, sp.last);
                  if (background > 0) p.merge({0.0f, 0.0f});
                  if (sketch == nullptr) return;
                  hist::detail::TailSketch& s = sketches.local();
@@ -209,19 +229,20 @@ hist::Histogram grid_value_gradient_histogram(const GridGeometry& grid,
   const detail::GradientStencil st = detail::make_gradient_stencil(options.gradient, grid.spacing);
   const GridView v{values.data(), grid.dims[0], grid.dims[1], grid.dims[2]};
   const std::uint8_t* mask = options.excluded.empty() ? nullptr : options.excluded.data();
+  const detail::Region region = region_of(v, options.region);
 
   // Axes: automatic ranges from the passes above, through make_axis so that a degenerate
   // range is widened exactly as the non-fused path does; |∇f| from [0, max].
   using Kind = hist::RangeSpec::Kind;
   const bool auto_value = options.value_range.kind == Kind::automatic;
-  Background bg(v, mask, auto_value);
+  Background bg(v, mask, auto_value, region);
   hist::Histogram h;
   h.axes.resize(2);
   const Kind grad_kind = options.gradmag_range.kind;
   if (grad_kind == Kind::automatic || grad_kind == Kind::exact) {
     std::optional<hist::detail::TailSketch> sketch;
     if (grad_kind == Kind::automatic) sketch.emplace();
-    const Range g = gradmag_range(v, st, bg, mask, sketch ? &*sketch : nullptr);  // fills the
+    const Range g = gradmag_range(v, st, bg, mask, region, sketch ? &*sketch : nullptr);  // fills the
                                                                                 // background
     h.axes[1] = hist::detail::extent_axis(Quantity::gradmag, options.bins_gradmag, grad_kind, g.lo,
                                           g.hi, sketch ? &*sketch : nullptr, true);
@@ -242,7 +263,7 @@ hist::Histogram grid_value_gradient_histogram(const GridGeometry& grid,
   tbb::enumerable_thread_specific<Counts> counts(
       [&] { return Counts{.small = std::vector<std::uint32_t>(nbins)}; });
   for_each_row(
-      v, st, bg, mask,
+      v, st, bg, mask, region,
       [&](const Split& sp, const float* f, const float* gm, const std::uint8_t* m, Rows& r) {
         Counts& c = counts.local();
         if (c.pending + row > std::numeric_limits<std::uint32_t>::max()) c.fold();
@@ -275,8 +296,8 @@ hist::Histogram grid_value_gradient_histogram(const GridGeometry& grid,
             cnt[static_cast<std::size_t>(bx) + bins_x * static_cast<std::size_t>(zero_bin)] +=
                 static_cast<std::uint32_t>(kept);
         };
-        background(0, sp.lo, sp.left);
-        background(sp.hi, v.nx, sp.right);
+        background(sp.first, sp.lo, sp.left);
+        background(sp.hi, sp.last, sp.right);
         // Runs of equal (value, |∇f|) pairs share their bin; counted in a register, added once.
         float run_f = std::numeric_limits<float>::quiet_NaN(), run_g = run_f;
         std::ptrdiff_t run_bin = kOut;
@@ -341,22 +362,22 @@ hist::Histogram grid_value_gradient_histogram(const GridGeometry& grid,
     keep_row(0, h.overflow);
     keep_row(bins_x, h.underflow);
   }
-  h.samples = values.size() - h.out_of_range - h.nonfinite - h.excluded;
+  std::uint64_t counted = 1;
+  for (int a = 0; a < 3; ++a) counted *= static_cast<std::uint64_t>(region.hi[a] - region.lo[a]);
+  h.samples = counted - h.out_of_range - h.nonfinite - h.excluded;
   return h;
 }
 
 FusedExtents grid_value_gradient_extents(const GridGeometry& grid, std::span<const float> values,
-                                         Gradient gradient, std::span<const std::uint8_t> excluded,
+                                         Gradient gradient, const std::optional<std::array<Index3, 2>>& box,
                                          bool want_sketch) {
   detail::check_grid(grid, values.size());
-  if (!excluded.empty() && excluded.size() != values.size())
-    throw Error("", "excluded", "exclusion mask length differs from the node count");
   const detail::GradientStencil st = detail::make_gradient_stencil(gradient, grid.spacing);
   const GridView v{values.data(), grid.dims[0], grid.dims[1], grid.dims[2]};
-  const std::uint8_t* mask = excluded.empty() ? nullptr : excluded.data();
-  Background bg(v, mask, true);
+  const detail::Region region = region_of(v, box);
+  Background bg(v, nullptr, true, region);
   FusedExtents e;
-  const Range g = gradmag_range(v, st, bg, mask, want_sketch ? &e.sketch : nullptr);  // fills bg
+  const Range g = gradmag_range(v, st, bg, nullptr, region, want_sketch ? &e.sketch : nullptr);  // fills bg
   if (g.lo <= g.hi) e.gradmag_lo = g.lo, e.gradmag_hi = g.hi;
   if (bg.values().lo <= bg.values().hi) e.value_lo = bg.values().lo, e.value_hi = bg.values().hi;
   return e;

@@ -6,7 +6,9 @@
 // |∇f| range and a cheap per-row pre-pass): no gradient volume is stored
 // (docs/PERFORMANCE.md).
 #include <cmath>
+#include <array>
 #include <cstdint>
+#include <optional>
 #include <span>
 
 #include "hist/tail_sketch.hpp"
@@ -23,6 +25,9 @@ struct FusedHistogramOptions {
                                   // percentile ranges are not supported here (they need
                                   // the whole |∇f| array: use grid_derivatives)
   std::span<const std::uint8_t> excluded = {};  // optional per-sample mask
+  // Only the nodes of the box [region_lo, region_hi) are ranged and counted (a block's own
+  // nodes within its ghost layers, which the stencils still read); empty: every node.
+  std::optional<std::array<Index3, 2>> region;
 };
 // Bin for bin the counts of grid_derivatives + hist::histogram over the same axes. Nodes
 // whose 3×3×3 neighbourhood is one constant (background) skip the stencil. Throws
@@ -31,17 +36,17 @@ hist::Histogram grid_value_gradient_histogram(const GridGeometry& grid,
                                               std::span<const float> values,
                                               const FusedHistogramOptions& options);
 
-// What the automatic axes above are made of, over the nodes not excluded: the finite
+// What the automatic axes above are made of, over the region's nodes: the finite
 // values' and |∇f|'s [lo, hi] (lo > hi: none) and, when asked, |∇f|'s sketch for the
 // robust rule. The distributed histograms (src/dist) agree these over the ranks, then
-// count each block with the agreed ranges given and its ghost nodes excluded.
+// count each block's own nodes with the agreed ranges given.
 struct FusedExtents {
   double value_lo = INFINITY, value_hi = -INFINITY;
   double gradmag_lo = INFINITY, gradmag_hi = -INFINITY;
   hist::detail::TailSketch sketch;
 };
 FusedExtents grid_value_gradient_extents(const GridGeometry& grid, std::span<const float> values,
-                                         Gradient gradient, std::span<const std::uint8_t> excluded,
+                                         Gradient gradient, const std::optional<std::array<Index3, 2>>& region,
                                          bool want_sketch);
 
 }  // namespace volsig::deriv

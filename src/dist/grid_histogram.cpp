@@ -111,7 +111,8 @@ std::vector<AxisPlan> axes_of(const stats::HistogramRequest& r) {
 
 // The fused path of stats::compute_histogram per unit (value × |∇f|, no outlier filter,
 // no percentile): each block's extents by deriv::grid_value_gradient_extents and its counts
-// by deriv::grid_value_gradient_histogram over the agreed ranges, its ghost nodes excluded.
+// by deriv::grid_value_gradient_histogram over the agreed ranges, both over the block's own
+// nodes of its box (the stencils read the ghost layers around them).
 // No gradient array is made, as in one process; bin for bin the arrays path.
 template <class UnitOf>
 hist::Histogram fused_value_gradient(const std::vector<int>& units, UnitOf&& unit_of, const BoxReader& reader,
@@ -120,24 +121,18 @@ hist::Histogram fused_value_gradient(const std::vector<int>& units, UnitOf&& uni
   using Kind = hist::RangeSpec::Kind;
   struct Unit {
     BoxReader::Box box;
-    std::vector<std::uint8_t> ghosts;  // 1 outside the block's own nodes
-    std::uint64_t ghost_count = 0;
+    std::array<Index3, 2> own;  // the block's own nodes, in the box's indices
   };
   const auto make = [&](int u) {
     const auto [block, step] = unit_of(u);
-    Unit unit{reader.read(*block, step), {}, 0};
-    const GridGeometry& g = unit.box.geometry;
-    unit.ghost_count = g.node_count() - volume(*block);
-    if (unit.ghost_count == 0) return unit;  // the box is the block: no mask
-    unit.ghosts.assign(g.node_count(), 1);
-    for (std::int64_t k = block->lo[2]; k < block->hi[2]; ++k)
-      for (std::int64_t j = block->lo[1]; j < block->hi[1]; ++j) {
-        const std::size_t at = g.index(block->lo[0] - unit.box.lo[0], j - unit.box.lo[1], k - unit.box.lo[2]);
-        std::fill_n(unit.ghosts.begin() + static_cast<std::ptrdiff_t>(at), block->hi[0] - block->lo[0], std::uint8_t{0});
-      }
+    Unit unit{reader.read(*block, step), {}};
+    for (int a = 0; a < 3; ++a) {
+      unit.own[0][a] = block->lo[a] - unit.box.lo[a];
+      unit.own[1][a] = block->hi[a] - unit.box.lo[a];
+    }
     return unit;
   };
-  // The boxes are kept between the two passes when they fit (with their ghosts and masks).
+  // The boxes are kept between the two passes when they fit (with their ghost layers).
   std::uint64_t box_bytes = 0;
   for (const int u : units) {
     const layer::Block& b = *unit_of(u).first;
@@ -145,7 +140,7 @@ hist::Histogram fused_value_gradient(const std::vector<int>& units, UnitOf&& uni
     for (int a = 0; a < 3; ++a)
       n *= static_cast<std::uint64_t>(std::min<std::int64_t>(reader.dims()[a], b.hi[a] + reader.ghost()) -
                                       std::max<std::int64_t>(0, b.lo[a] - reader.ghost()));
-    box_bytes += n * (sizeof(float) + 1);
+    box_bytes += n * sizeof(float);
   }
   rep.kept = box_bytes <= detail::keep_limit(options);
   std::vector<std::optional<Unit>> kept(units.size());
@@ -171,7 +166,7 @@ hist::Histogram fused_value_gradient(const std::vector<int>& units, UnitOf&& uni
   if (extent(plan[0].range.kind) || extent(plan[1].range.kind))
     for_each_unit([&](const Unit& unit) {
       const deriv::FusedExtents e =
-          deriv::grid_value_gradient_extents(unit.box.geometry, unit.box.values, gradient, unit.ghosts, robust);
+          deriv::grid_value_gradient_extents(unit.box.geometry, unit.box.values, gradient, unit.own, robust);
       lo[0] = std::min(lo[0], e.value_lo);
       hi[0] = std::max(hi[0], e.value_hi);
       lo[1] = std::min(lo[1], e.gradmag_lo);
@@ -188,8 +183,7 @@ hist::Histogram fused_value_gradient(const std::vector<int>& units, UnitOf&& uni
          .bins_gradmag = axes[1].bins,
          .value_range = {.kind = Kind::given, .a = axes[0].min, .b = axes[0].max},
          .gradmag_range = {.kind = Kind::given, .a = axes[1].min, .b = axes[1].max},
-         .excluded = unit.ghosts});
-    h.excluded -= unit.ghost_count;
+         .region = unit.own});
     counts.add(h);
   });
   kept.clear();

@@ -100,6 +100,40 @@ TEST(FusedHistogram, MatchesNonFusedPathOnBackgroundWithMaskAndCutRanges) {
   }
 }
 
+// A region (a block's own nodes within its ghost layers, the distributed histograms' use):
+// the counts and the automatic axes of the arrays path over the region's nodes alone, the
+// stencils reading the nodes around it; the extents are those axes' ends.
+TEST(FusedHistogram, ARegionCountsItsOwnNodesAsTheArrayPathDoes) {
+  Dataset ds = synth::sphere_grid({}, 40);
+  auto& v = ds.steps[0].values.own();
+  const auto& g = ds.grid();
+  v[g.index(20, 21, 22)] = std::numeric_limits<float>::quiet_NaN();
+  const std::array<Index3, 2> region{Index3{3, 12, 5}, Index3{29, 40, 23}};
+  std::vector<std::uint8_t> outside(v.size(), 1);
+  for (std::int64_t k = region[0][2]; k < region[1][2]; ++k)
+    for (std::int64_t j = region[0][1]; j < region[1][1]; ++j)
+      for (std::int64_t i = region[0][0]; i < region[1][0]; ++i) outside[g.index(i, j, k)] = 0;
+  for (const Gradient e : {Gradient::prewitt, Gradient::central, Gradient::ls26}) {
+    const auto a = deriv::grid_value_gradient_histogram(g, v, {.gradient = e, .region = region});
+    // The arrays path with everything outside the region masked: the same counts and axes,
+    // but for the masked nodes counted as excluded.
+    const auto d = deriv::grid_derivatives(g, v, {.gradient = e, .second = deriv::SecondDerivative::none});
+    const std::vector<hist::Axis> axes{hist::make_axis(Quantity::value, a.axes[0].bins, {}, v, outside),
+                                       hist::make_gradient_axis(a.axes[1].bins, {}, d.gradmag, outside)};
+    EXPECT_EQ(a.axes[0].min, axes[0].min);
+    EXPECT_EQ(a.axes[0].max, axes[0].max);
+    EXPECT_EQ(a.axes[1].max, axes[1].max);
+    hist::Histogram b = hist::histogram(axes, {v, d.gradmag}, outside);
+    b.excluded = 0;
+    expect_same(a, b, "region");
+    EXPECT_GT(a.nonfinite, 0u);  // the NaN and the gradients that read it are in the region
+    const deriv::FusedExtents x = deriv::grid_value_gradient_extents(g, v, e, region, false);
+    EXPECT_EQ(x.value_lo, axes[0].exact_min);
+    EXPECT_EQ(x.value_hi, axes[0].exact_max);
+    EXPECT_EQ(x.gradmag_hi, axes[1].exact_max);
+  }
+}
+
 // Values exactly on the bin edges and one float either side: the fused path's float bin
 // rule must agree with hist::histogram's double one everywhere.
 TEST(FusedHistogram, BinEdgesAgreeWithTheHistogramRule) {
