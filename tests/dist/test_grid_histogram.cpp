@@ -73,15 +73,23 @@ void write_be_short(const Dataset& d, const fs::path& p) {
   write_text(p, bytes);
 }
 
-std::vector<std::pair<std::string, stats::HistogramRequest>> requests() {
+// Named requests with the given bins, each edited from the defaults.
+struct RequestList {
+  int bins_x, bins_y;
   std::vector<std::pair<std::string, stats::HistogramRequest>> out;
-  const auto add = [&](std::string name, auto&& edit) {
+  template <class Edit>
+  void add(std::string name, Edit&& edit) {
     stats::HistogramRequest r;
-    r.bins_x = 37;
-    r.bins_y = 19;
+    r.bins_x = bins_x;
+    r.bins_y = bins_y;
     edit(r);
     out.emplace_back(std::move(name), r);
-  };
+  }
+};
+
+std::vector<std::pair<std::string, stats::HistogramRequest>> requests() {
+  RequestList list{37, 19};
+  const auto add = [&](std::string name, auto&& edit) { list.add(std::move(name), edit); };
   add("value x gradmag (the fused path)", [](auto&) {});
   for (const auto& g : deriv::gradient_registry())
     if (g.for_grids) add("gradient " + std::string(g.name), [&](auto& r) { r.estimator.gradient = g.id; });
@@ -134,7 +142,7 @@ std::vector<std::pair<std::string, stats::HistogramRequest>> requests() {
     r.estimator.outlier_sigmas = 1.5;
     r.range_y = {.kind = hist::RangeSpec::Kind::percentile, .a = 1, .b = 99};
   });
-  return out;
+  return list.out;
 }
 
 // The first difference between two histograms, or "" when they are the same bit for bit.
@@ -240,14 +248,8 @@ TEST(DistributedGridHistogram, TheSphereMadeBoxByBoxIsTheSynthSphere) {
 }
 
 std::vector<std::pair<std::string, stats::HistogramRequest>> series_requests() {
-  std::vector<std::pair<std::string, stats::HistogramRequest>> out;
-  const auto add = [&](std::string name, auto&& edit) {
-    stats::HistogramRequest r;
-    r.bins_x = 41;
-    r.bins_y = 23;
-    edit(r);
-    out.emplace_back(std::move(name), r);
-  };
+  RequestList list{41, 23};
+  const auto add = [&](std::string name, auto&& edit) { list.add(std::move(name), edit); };
   add("1D cov", [](auto& r) {
     r.x = Quantity::cov;
     r.y.reset();
@@ -269,7 +271,7 @@ std::vector<std::pair<std::string, stats::HistogramRequest>> series_requests() {
     r.time_step = 3;
     r.y = Quantity::d2;
   });
-  return out;
+  return list.out;
 }
 
 void expect_serial_series_counts(const dist::GridSource& source, const Dataset& whole) {

@@ -67,6 +67,20 @@ struct Layout {
   std::string data;           // the data file's bytes (or what follows the blank line)
 };
 
+// Raw data in a detached file: plain, after line and byte skips, and at the file's end
+// ("byte skip: -1"); `floats` little-endian, `shorts` big-endian.
+std::vector<Layout> detached_raw_layouts(const std::string& head, const std::string& floats,
+                                         const std::string& shorts) {
+  return {
+      {"detached.nhdr", head + "type: float\nencoding: raw\nendian: little\ndata file: detached.raw\n",
+       "detached.raw", floats},
+      {"skips.nhdr", head + "type: short\nencoding: raw\nendian: big\nline skip: 2\nbyte skip: 5\ndata file: skips.raw\n",
+       "skips.raw", "first line\nsecond\n12345" + shorts},
+      {"tail.nhdr", head + "type: float\nencoding: raw\nendian: little\nbyte skip: -1\ndata file: tail.raw\n",
+       "tail.raw", std::string(37, '#') + floats},
+  };
+}
+
 TEST(NrrdData, EveryLayoutReadsAsTeemReadsIt) {
   TempDir dir;
   std::vector<float> f(4 * 3 * 2);
@@ -75,24 +89,19 @@ TEST(NrrdData, EveryLayoutReadsAsTeemReadsIt) {
   for (std::size_t i = 0; i < s.size(); ++i) s[i] = static_cast<std::int16_t>(1000 - 97 * static_cast<int>(i));
   std::vector<double> d(f.begin(), f.end());
   const std::string head = "NRRD0004\ndimension: 3\nsizes: 4 3 2\n";
-  const std::vector<Layout> layouts{
+  std::vector<Layout> layouts{
       {"raw_le_float.nrrd", head + "type: float\nencoding: raw\nendian: little\n", "", bytes_of(f, false)},
       {"raw_be_short.nrrd", head + "type: short\nencoding: raw\nendian: big\n", "", bytes_of(s, true)},
       {"gzip_float.nrrd", head + "type: float\nencoding: gzip\nendian: little\n", "", gzip(bytes_of(f, false))},
       {"gzip_be_double.nrrd", head + "type: double\nencoding: gz\nendian: big\n", "", gzip(bytes_of(d, true))},
       {"crlf.nrrd", "NRRD0004\r\ndimension: 3\r\nsizes: 4 3 2\r\ntype: short\r\nencoding: raw\r\nendian: little\r\n",
        "", bytes_of(s, false)},
-      {"detached.nhdr", head + "type: float\nencoding: raw\nendian: little\ndata file: detached.raw\n",
-       "detached.raw", bytes_of(f, false)},
-      {"skips.nhdr", head + "type: short\nencoding: raw\nendian: big\nline skip: 2\nbyte skip: 5\ndata file: skips.raw\n",
-       "skips.raw", "first line\nsecond\n12345" + bytes_of(s, true)},
-      {"tail.nhdr", head + "type: float\nencoding: raw\nendian: little\nbyte skip: -1\ndata file: tail.raw\n",
-       "tail.raw", std::string(37, '#') + bytes_of(f, false)},
       {"detached_gz.nhdr", head + "type: short\nencoding: gzip\nendian: little\ndata file: sub/detached_gz.raw.gz\n",
        "sub/detached_gz.raw.gz", gzip(bytes_of(s, false))},
       {"gzip_line_skip.nhdr", head + "type: float\nencoding: gzip\nendian: little\nline skip: 1\ndata file: gls.gz\n",
        "gls.gz", "a text line\n" + gzip(bytes_of(f, false))},
   };
+  for (Layout& l : detached_raw_layouts(head, bytes_of(f, false), bytes_of(s, true))) layouts.push_back(std::move(l));
   for (const Layout& l : layouts) {
     SCOPED_TRACE(l.name);
     const fs::path header = dir / l.name;
@@ -164,19 +173,14 @@ TEST(NrrdData, BoxesOfEveryRawLayoutAreTeemsValuesOfTheBox) {
   std::vector<std::uint8_t> u(count);
   for (std::size_t i = 0; i < count; ++i) u[i] = static_cast<std::uint8_t>((i * 37) % 251);
   const std::string head = "NRRD0004\ndimension: 3\nsizes: 7 5 4\n";
-  const std::vector<Layout> layouts{
+  std::vector<Layout> layouts{
       {"le_float.nrrd", head + "type: float\nencoding: raw\nendian: little\n", "", bytes_of(f, false)},
       {"be_float.nrrd", head + "type: float\nencoding: raw\nendian: big\n", "", bytes_of(f, true)},
       {"be_short.nrrd", head + "type: short\nencoding: raw\nendian: big\n", "", bytes_of(s, true)},
       {"be_double.nrrd", head + "type: double\nencoding: raw\nendian: big\n", "", bytes_of(d, true)},
       {"uchar.nrrd", head + "type: uchar\nencoding: raw\n", "", bytes_of(u, false)},
-      {"detached.nhdr", head + "type: float\nencoding: raw\nendian: little\ndata file: detached.raw\n",
-       "detached.raw", bytes_of(f, false)},
-      {"skips.nhdr", head + "type: short\nencoding: raw\nendian: big\nline skip: 2\nbyte skip: 5\ndata file: skips.raw\n",
-       "skips.raw", "first line\nsecond\n12345" + bytes_of(s, true)},
-      {"tail.nhdr", head + "type: float\nencoding: raw\nendian: little\nbyte skip: -1\ndata file: tail.raw\n",
-       "tail.raw", std::string(37, '#') + bytes_of(f, false)},
   };
+  for (Layout& l : detached_raw_layouts(head, bytes_of(f, false), bytes_of(s, true))) layouts.push_back(std::move(l));
   const std::vector<std::pair<Index3, Index3>> boxes{
       {{0, 0, 0}, {7, 5, 4}}, {{0, 0, 1}, {7, 5, 3}}, {{0, 1, 0}, {7, 4, 4}},
       {{2, 1, 1}, {5, 3, 4}}, {{6, 4, 3}, {7, 5, 4}}, {{0, 2, 2}, {1, 5, 3}}};
