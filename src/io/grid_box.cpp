@@ -120,6 +120,25 @@ void read_grid_box(const GridLayout& layout, const Index3& lo, const Index3& hi,
     read_run(first(0, lo[2]), count);
   } else if (lo[0] == 0 && hi[0] == n[0]) {
     for (std::int64_t k = lo[2]; k < hi[2]; ++k) read_run(first(lo[1], k), row * rows);
+  } else if (static_cast<std::uint64_t>(n[0]) <= 4 * row) {
+    // Rows part of x: one read per group of rows, over the whole rows between them (at most
+    // 4× the box's bytes), then the box's part of each; a pread per short row costs more.
+    const auto nx = static_cast<std::uint64_t>(n[0]);
+    const std::uint64_t group = std::max<std::uint64_t>(1, kPiece / nx);
+    std::vector<float> rows_buffer;
+    for (std::int64_t k = lo[2]; k < hi[2]; ++k)
+      for (std::int64_t j = lo[1]; j < hi[1];) {
+        const std::int64_t rows_here = std::min<std::int64_t>(static_cast<std::int64_t>(group), hi[1] - j);
+        const std::uint64_t span = (static_cast<std::uint64_t>(rows_here) - 1) * nx + row;
+        rows_buffer.resize(static_cast<std::size_t>(span));
+        float* const box_out = to;
+        to = rows_buffer.data();
+        read_run(first(j, k), span);
+        to = box_out;
+        for (std::int64_t r = 0; r < rows_here; ++r, to += row)
+          std::copy_n(rows_buffer.data() + static_cast<std::size_t>(r) * nx, row, to);
+        j += rows_here;
+      }
   } else {
     for (std::int64_t k = lo[2]; k < hi[2]; ++k)
       for (std::int64_t j = lo[1]; j < hi[1]; ++j) read_run(first(j, k), row);
