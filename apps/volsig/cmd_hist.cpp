@@ -257,14 +257,14 @@ void register_hist(CLI::App& app, const GlobalOptions& global) {
       nlohmann::json j = summary(res, read_s, write_s);
       if (distributed) j["distributed"] = *distributed;
       std::cout << j.dump(2) << "\n";
-    }
-    else if (!global.quiet)
+    } else if (!global.quiet) {
       std::cerr << "volsig: wrote " << st->output << " (" << res.histogram.samples << " samples"
                 << clipped_note(res.histogram)
                 << (res.outliers ? ", " + std::to_string(res.outliers) + " outliers dropped" : "")
                 << (res.widened ? ", " + std::to_string(res.widened) + " fits on the mesh's ring" : "")
                 << (res.degenerate ? ", " + std::to_string(res.degenerate) + " degenerate neighbourhoods" : "")
                 << ")\n";
+    }
   });
 }
 

@@ -81,7 +81,6 @@ void finalise() {
   g_initialised = false;
 }
 
-bool initialised() { return g_initialised; }
 int rank() { return g_initialised ? world().rank() : 0; }
 int size() { return g_initialised ? world().size() : 1; }
 
@@ -99,16 +98,9 @@ int local_size() {
 #endif
 }
 
-void abort(int code) {
-#ifndef DIY_NO_MPI
-  if (g_initialised) MPI_Abort(MPI_COMM_WORLD, code);
-#endif
-  std::exit(code);
-}
-
-
 namespace {
 
+// The blocks that ContiguousAssigner gives rank `me` of `ranks`.
 std::vector<Block> decomposed(const std::array<std::int64_t, 3>& dims, int blocks, int ranks, int me) {
   diy::ContiguousAssigner assigner(ranks, blocks);
   diy::RegularDecomposer<diy::DiscreteBounds> decomposer(3, domain_of(dims), blocks);
@@ -129,10 +121,6 @@ std::vector<Block> decomposed(const std::array<std::int64_t, 3>& dims, int block
 }
 
 }  // namespace
-
-std::vector<Block> local_blocks(const std::array<std::int64_t, 3>& dims, int blocks) {
-  return decomposed(dims, blocks, size(), rank());
-}
 
 std::vector<Block> all_blocks(const std::array<std::int64_t, 3>& dims, int blocks) {
   return decomposed(dims, blocks, 1, 0);  // one rank holds them all

@@ -25,11 +25,9 @@ bool built_with_mpi();
 // at the end, MPI_Finalize. Calls without MPI, or a second initialise, do nothing.
 void initialise(int* argc, char*** argv);
 void finalise();
-bool initialised();
 int rank();         // 0 when not initialised
 int size();         // 1 when not initialised
 int local_size();   // ranks on this machine (shared memory), 1 when not initialised
-void abort(int code);
 
 // One block of a regular decomposition: its core [lo, hi) in nodes, x fastest.
 struct Block {
@@ -37,12 +35,10 @@ struct Block {
   std::array<std::int64_t, 3> lo{0, 0, 0}, hi{0, 0, 0};
 };
 // DIY's regular decomposition of dims nodes into `blocks` blocks (RegularDecomposer, as
-// even as the factors of `blocks` allow), with their owners (ContiguousAssigner): the
-// blocks of this rank, in gid order.
-std::vector<Block> local_blocks(const std::array<std::int64_t, 3>& dims, int blocks);
-// Every block of that decomposition, in gid order.
+// even as the factors of `blocks` allow): every block, in gid order.
 std::vector<Block> all_blocks(const std::array<std::int64_t, 3>& dims, int blocks);
-// The gids of `count` units that ContiguousAssigner gives this rank ((step, block) pairs).
+// The gids of `count` units that ContiguousAssigner gives this rank (blocks, or
+// (step, block) pairs).
 std::vector<int> local_units(int count);
 
 // All-reduces over the ranks, in place (exact: min, max and integer sums).
