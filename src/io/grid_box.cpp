@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Boxes of uncompressed grid files (io::grid_layout, io::read_grid_box): the header parsed
 // as read() parses it, then only the bytes of the box read with pread at their offsets.
-// Rows that are whole in x (and slabs whole in x and y) are one contiguous run each.
+// Slabs whole in x (the whole box, where x and y are whole) are one contiguous run each.
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -113,7 +113,7 @@ void read_grid_box(const GridLayout& layout, const Index3& lo, const Index3& hi,
     return static_cast<std::uint64_t>(layout.geometry.index(lo[0], j, k));
   };
   // The longest runs of consecutive nodes: the whole box where x and y are whole, slabs
-  // where x is, else rows.
+  // where x is, else groups of rows (or single rows, where the groups would read too much).
   const auto row = static_cast<std::uint64_t>(hi[0] - lo[0]);
   const auto rows = static_cast<std::uint64_t>(hi[1] - lo[1]);
   if (lo[0] == 0 && hi[0] == n[0] && lo[1] == 0 && hi[1] == n[1]) {
