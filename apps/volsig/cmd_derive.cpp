@@ -6,6 +6,7 @@
 
 #include "cli_common.hpp"
 #include "stats_options.hpp"
+#include "volsig/dist.hpp"
 #include "volsig/error.hpp"
 #include "volsig/request_options.hpp"
 #include "volsig/session.hpp"
@@ -45,6 +46,7 @@ void register_derive(CLI::App& app, const GlobalOptions& global) {
     std::size_t time = 0;
     std::string output;
     bool json = false;
+    int blocks = 0;
   };
   auto st = std::make_shared<State>();
   CLI::App* cmd = app.add_subcommand(
@@ -55,11 +57,38 @@ void register_derive(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("--time", st->time, registry::summary("step") + " (default 0)");
   cmd->add_option("-o,--output", st->output, "Output .vti or .vtu")->required();
   cmd->add_flag("--json", st->json, "Print a JSON summary");
+  cmd->add_option("--blocks", st->blocks, "Under mpirun: blocks of the grid's decomposition (default one per rank)")
+      ->check(CLI::PositiveNumber);
   cmd->callback([st, &global] {
     const auto ext = std::filesystem::path(st->output).extension();
     if (ext != ".vti" && ext != ".vtu")
       throw Error("", "--output", "expected a .vti or .vtu file, which hold several arrays");
     const stats::DeriveRequest r{.estimator = to_estimator(st->stats), .time_step = st->time};
+    if (dist::launched_by_mpi()) {
+      // Every rank writes its blocks' rows into the one .vti (docs/DISTRIBUTED.md).
+      std::vector<std::filesystem::path> files(st->inputs.begin(), st->inputs.end());
+      if (files.size() == 1 && st->inputs[0].find('%') != std::string::npos && !std::filesystem::exists(files[0]))
+        files = io::expand_pattern(st->inputs[0]);
+      const dist::GridSource source = dist::file_source(files, to_read_options(st->in));
+      dist::Report report;
+      dist::derive(source, r, st->output, {.blocks = st->blocks}, &report);
+      if (dist::rank() != 0) return;
+      if (st->json)
+        std::cout << nlohmann::json{{"gradient", deriv::gradient_name(r.estimator.gradient_for(Dataset{.geometry = source.geometry}))},
+                                    {"samples", source.geometry.node_count()},
+                                    {"distributed",
+                                     {{"ranks", report.ranks},
+                                      {"blocks", report.blocks},
+                                      {"ghost_layers", report.ghost_layers},
+                                      {"access", source.access},
+                                      {"nodes_read", report.nodes_read},
+                                      {"seconds", report.seconds}}}}
+                         .dump(2)
+                  << "\n";
+      else if (!global.quiet)
+        std::cerr << "volsig: wrote " << st->output << " (" << report.ranks << " ranks, " << report.blocks << " blocks)\n";
+      return;
+    }
     auto t0 = std::chrono::steady_clock::now();
     const auto session = Session::open(read_input(st->inputs, st->in, global.quiet));
     const Dataset& data = session->dataset();

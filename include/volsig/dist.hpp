@@ -113,4 +113,12 @@ struct Report {
 stats::HistogramResult histogram(const GridSource& source, const stats::HistogramRequest& request,
                                  const Options& options = {}, Report* report = nullptr);
 
+// `volsig derive` over the ranks: f (after smoothing), ∇f, |∇f| and f'' of one step, each
+// rank writing its blocks' rows of every array at their offsets into one .vti (VTK XML
+// image, raw appended data, the arrays in the serial command's order). The file is written
+// under a temporary name and renamed when every rank is done. The values are the
+// single-process ones bit for bit. Errors are agreed, as for the histograms.
+void derive(const GridSource& source, const stats::DeriveRequest& request, const std::filesystem::path& output,
+            const Options& options = {}, Report* report = nullptr);
+
 }  // namespace volsig::dist

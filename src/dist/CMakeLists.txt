@@ -21,6 +21,7 @@ add_library(volsig_dist STATIC
   grid_source.cpp
   unit_histogram.cpp
   grid_histogram.cpp
+  grid_derive.cpp
 )
 target_include_directories(volsig_dist PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(volsig_dist PUBLIC volsig_stats volsig_io volsig_synth

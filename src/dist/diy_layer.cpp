@@ -153,6 +153,17 @@ void all_sum(std::vector<std::uint64_t>& v) {
   v = std::move(out);
 }
 
+void broadcast(std::string& text) {
+  if (!g_initialised) return;
+  std::vector<char> bytes(text.begin(), text.end());
+  diy::mpi::broadcast(world(), bytes, 0);
+  text.assign(bytes.begin(), bytes.end());
+}
+
+void barrier() {
+  if (g_initialised) world().barrier();
+}
+
 std::string first_error(const std::string& mine) {
   if (!g_initialised) return mine;
   // The lowest failing rank, then its message by broadcast.

@@ -45,6 +45,10 @@ std::vector<int> local_units(int count);
 void all_min(std::vector<double>& v);
 void all_max(std::vector<double>& v);
 void all_sum(std::vector<std::uint64_t>& v);
+// Rank 0's `text` on every rank.
+void broadcast(std::string& text);
+// Every rank waits here for the others.
+void barrier();
 // Whether any rank's `mine` is non-empty; then every rank gets the message of the lowest
 // such rank (so that every rank throws the same error and none waits in a collective).
 std::string first_error(const std::string& mine);

@@ -37,11 +37,17 @@ if(VOLSIG_MPI)
   set_tests_properties(Distributed.WithoutGhostLayersTheCountsDiffer PROPERTIES TIMEOUT 600
     ENVIRONMENT "${VOLSIG_MPI_ENV};VOLSIG_TEST_GHOST_LAYERS=0"
     PASS_REGULAR_EXPRESSION "distributed counts differ from the serial ones" PROCESSORS 2)
+  add_test(NAME Distributed.WithoutGhostLayersTheDerivativesDiffer
+    COMMAND ${VOLSIG_MPIEXEC} --oversubscribe -np 3 $<TARGET_FILE:volsig_dist_tests> --gtest_filter=*Derive*
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Distributed.WithoutGhostLayersTheDerivativesDiffer PROPERTIES TIMEOUT 600
+    ENVIRONMENT "${VOLSIG_MPI_ENV};VOLSIG_TEST_GHOST_LAYERS=0"
+    PASS_REGULAR_EXPRESSION "distributed .* differs? from the serial" PROCESSORS 2)
 endif()
 
 # The CLI under mpirun, started from an ordinary test process.
 if(VOLSIG_MPI)
-  volsig_add_test(volsig_dist_cli_tests LIBS nlohmann_json::nlohmann_json SOURCES test_hist_under_mpirun.cpp)
+  volsig_add_test(volsig_dist_cli_tests LIBS volsig_io nlohmann_json::nlohmann_json SOURCES test_cli_under_mpirun.cpp)
   target_compile_definitions(volsig_dist_cli_tests PRIVATE VOLSIG_MPIEXEC="${VOLSIG_MPIEXEC}")
   add_dependencies(volsig_dist_cli_tests volsig_cli)
 endif()

@@ -11,6 +11,8 @@
 #include <cstring>
 #include <sstream>
 
+#include <unistd.h>
+
 #include "support/test_support.hpp"
 #include "volsig/dist.hpp"
 #include "volsig/error.hpp"
@@ -353,6 +355,85 @@ TEST(DistributedGridHistogram, GhostLayersFollowTheStencils) {
   EXPECT_EQ(dist::ghost_layers(r), 2 + 2 * 3);  // the Gaussian's cut-off is 3 samples
   r.y.reset();
   EXPECT_EQ(dist::ghost_layers(r), 0 + 2 * 3);
+}
+
+// VTK reads a .vti into raw float32 files, one per array, and prints its geometry.
+constexpr const char* kDumpVti = R"(
+import sys
+from vtkmodules.vtkIOXML import vtkXMLImageDataReader
+from vtkmodules.util.numpy_support import vtk_to_numpy
+r = vtkXMLImageDataReader()
+r.SetFileName(sys.argv[1])
+r.Update()
+img = r.GetOutput()
+pd = img.GetPointData()
+for i in range(pd.GetNumberOfArrays()):
+    a = pd.GetArray(i)
+    vtk_to_numpy(a).astype('float32').tofile(sys.argv[2] + '/' + a.GetName() + '.f32')
+m = img.GetDirectionMatrix()
+print(' '.join(repr(v) for v in list(img.GetOrigin()) + list(img.GetSpacing()) + [m.GetElement(i // 3, i % 3) for i in range(9)]))
+)";
+
+std::vector<float> floats_in(const fs::path& p) {
+  const std::string bytes = read_text(p);
+  std::vector<float> v(bytes.size() / sizeof(float));
+  std::memcpy(v.data(), bytes.data(), v.size() * sizeof(float));
+  return v;
+}
+
+// `derive` over the ranks: the .vti every rank wrote its blocks into, read by VTK, holds the
+// single-process arrays (stats::derive) bit for bit, and the grid's geometry.
+TEST(DistributedDerive, VtkReadsTheSerialArraysBitForBit) {
+  VOLSIG_REQUIRE_PYTHON_VTK();
+  TempDir dir;
+  const Dataset d = field();
+  io::write(d, dir / "f.nrrd", {.compress = false});
+  const Dataset whole = io::read(dir / "f.nrrd");
+  const dist::GridSource source = dist::file_source(dir / "f.nrrd");
+  // One output for every rank: a folder named after the launcher's process, the ranks' parent.
+  const fs::path shared = fs::temp_directory_path() / ("volsig-dist-derive-" + std::to_string(::getppid()));
+  fs::create_directories(shared);
+  std::vector<stats::DeriveRequest> requests(3);
+  requests[1].estimator.gradient = deriv::Gradient::central;
+  requests[1].estimator.second = deriv::SecondDerivative::twice;
+  requests[1].estimator.smooth_levels = 1;
+  requests[2].estimator.second = deriv::SecondDerivative::none;
+  for (std::size_t q = 0; q < requests.size(); ++q) {
+    SCOPED_TRACE("request " + std::to_string(q));
+    const fs::path out = shared / ("d" + std::to_string(q) + ".vti");
+    dist::derive(source, requests[q], out, options(2 * dist::ranks() + 1));
+    if (dist::rank() != 0) continue;
+    const stats::DeriveResult serial = stats::derive(whole, requests[q]);
+    const RunResult py = run_python(kDumpVti, {out.string(), dir.path().string()});
+    ASSERT_EQ(py.exit_code, 0) << py.err;
+    const GridGeometry& g = whole.grid();  // as the NRRD gave it (spacings from its directions)
+    std::istringstream geometry(py.out);
+    for (const double expected : {g.origin[0], g.origin[1], g.origin[2], g.spacing[0], g.spacing[1], g.spacing[2]}) {
+      double v = 0;
+      geometry >> v;
+      EXPECT_EQ(v, expected);
+    }
+    for (const double expected : g.direction) {
+      double v = 0;
+      geometry >> v;
+      EXPECT_EQ(v, expected);
+    }
+    const auto same_bits = [](const std::vector<float>& a, const std::vector<float>& b) {
+      return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
+    };
+    const deriv::Derivatives& dv = serial.derivatives;
+    EXPECT_TRUE(same_bits(floats_in(dir / "rippled.f32"), serial.values)) << "distributed values differ from the serial ones";
+    EXPECT_TRUE(same_bits(floats_in(dir / "gradmag.f32"), dv.gradmag)) << "distributed |∇f| differs from the serial one";
+    std::vector<float> tuples;
+    for (std::size_t i = 0; i < dv.gx.size(); ++i) tuples.insert(tuples.end(), {dv.gx[i], dv.gy[i], dv.gz[i]});
+    EXPECT_TRUE(same_bits(floats_in(dir / "gradient.f32"), tuples)) << "distributed gradients differ from the serial ones";
+    EXPECT_EQ(fs::exists(dir / "d2.f32"), !dv.d2.empty());
+    if (!dv.d2.empty()) {
+      EXPECT_TRUE(same_bits(floats_in(dir / "d2.f32"), dv.d2)) << "distributed f'' differs from the serial one";
+    }
+    fs::remove(dir / "d2.f32");
+  }
+  if (dist::rank() == 0) fs::remove_all(shared);
 }
 
 }  // namespace

@@ -1,10 +1,14 @@
 // SPDX-License-Identifier: MIT
-// `mpirun -np N volsig hist` as a user runs it: the counts file byte for byte the serial
-// command's, on a NRRD read by offset and on the sphere made box by box; the report of what
-// was read and sent; the other commands refused under several ranks; errors said once.
+// `mpirun -np N volsig hist` and `derive` as a user runs them: the counts file byte for byte
+// the serial command's, on a NRRD read by offset and on the sphere made box by box; the
+// report of what was read and sent; derive's arrays the serial command's; the other
+// commands refused under several ranks; errors said once.
 #include <nlohmann/json.hpp>
 
 #include <cstdlib>
+#include <cstring>
+
+#include "volsig/io.hpp"
 
 #include "support/test_support.hpp"
 
@@ -17,7 +21,7 @@ std::vector<std::string> mpirun(int np, std::vector<std::string> args) {
   return argv;
 }
 
-class HistUnderMpirun : public ::testing::Test {
+class CliUnderMpirun : public ::testing::Test {
  protected:
   void SetUp() override {
     // CI runs as root, where OpenMPI wants to be told that this is intended.
@@ -29,7 +33,7 @@ class HistUnderMpirun : public ::testing::Test {
   }
 };
 
-TEST_F(HistUnderMpirun, CountsAreTheSerialCommandsByteForByte) {
+TEST_F(CliUnderMpirun, CountsAreTheSerialCommandsByteForByte) {
   TempDir dir;
   const std::string f = (dir / "s.nrrd").string();
   ASSERT_EQ(run_cli({"synth", "sphere", "--grid", "45", "-o", (dir / "z.nrrd").string(), "-q"}).exit_code, 0);
@@ -58,7 +62,7 @@ TEST_F(HistUnderMpirun, CountsAreTheSerialCommandsByteForByte) {
   }
 }
 
-TEST_F(HistUnderMpirun, TheSphereMadeBoxByBoxIsSynthsSphere) {
+TEST_F(CliUnderMpirun, TheSphereMadeBoxByBoxIsSynthsSphere) {
   TempDir dir;
   ASSERT_EQ(run_cli({"synth", "sphere", "--grid", "40", "-o", (dir / "s.nrrd").string(), "-q"}).exit_code, 0);
   ASSERT_EQ(run_cli({"hist", (dir / "s.nrrd").string(), "-o", (dir / "a.png").string(), "--counts",
@@ -69,7 +73,26 @@ TEST_F(HistUnderMpirun, TheSphereMadeBoxByBoxIsSynthsSphere) {
   EXPECT_EQ(read_text(dir / "a.nrrd"), read_text(dir / "b.nrrd"));
 }
 
-TEST_F(HistUnderMpirun, OtherCommandsAndBadInputAreOneLineFromRankZero) {
+// `mpirun volsig derive`: the .vti's arrays, read back, are the serial command's.
+TEST_F(CliUnderMpirun, DeriveWritesTheSerialArrays) {
+  TempDir dir;
+  const std::string f = (dir / "s.nrrd").string();
+  ASSERT_EQ(run_cli({"synth", "sphere", "--grid", "33", "-o", (dir / "z.nrrd").string(), "-q"}).exit_code, 0);
+  ASSERT_EQ(run_cli({"convert", (dir / "z.nrrd").string(), "-o", f, "--no-compress", "-q"}).exit_code, 0);
+  ASSERT_EQ(run_cli({"derive", f, "-o", (dir / "a.vti").string(), "--smooth", "1", "-q"}).exit_code, 0);
+  const RunResult r = run(mpirun(3, {"derive", f, "-o", (dir / "b.vti").string(), "--smooth", "1", "--blocks", "5", "-q"}));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const std::string array : {"sphere", "gradmag", "d2"}) {
+    SCOPED_TRACE(array);
+    io::ReadOptions o;
+    o.array = array;
+    const Dataset a = io::read(dir / "a.vti", o), b = io::read(dir / "b.vti", o);
+    ASSERT_EQ(a.steps[0].values.size(), b.steps[0].values.size());
+    EXPECT_EQ(std::memcmp(a.steps[0].values.data(), b.steps[0].values.data(), a.steps[0].values.size() * 4), 0);
+  }
+}
+
+TEST_F(CliUnderMpirun, OtherCommandsAndBadInputAreOneLineFromRankZero) {
   TempDir dir;
   const RunResult render = run(mpirun(2, {"info", "synth:sphere:9"}));
   EXPECT_NE(render.exit_code, 0);
