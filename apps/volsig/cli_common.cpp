@@ -73,6 +73,12 @@ Dataset read_input(const std::vector<std::string>& inputs, const InputOptions& i
   return io::read_inputs(inputs, options);
 }
 
+std::vector<std::filesystem::path> input_files(const std::vector<std::string>& inputs) {
+  if (inputs.size() == 1 && inputs[0].find('%') != std::string::npos && !std::filesystem::exists(inputs[0]))
+    return io::expand_pattern(inputs[0]);
+  return {inputs.begin(), inputs.end()};
+}
+
 Progress::Progress(std::string label, bool quiet) : label_(std::move(label)) {
   if (quiet || !::isatty(2)) return;
   thread_ = std::thread([this] {

@@ -27,6 +27,10 @@ struct InputOptions {
 void add_input_options(CLI::App* cmd, InputOptions& in);
 io::ReadOptions to_read_options(const InputOptions& in);
 
+// The files the inputs name, as read_input takes them: one file, a printf pattern of a
+// series ("step_%03d.vti", expanded), or several files (for the distributed readers).
+std::vector<std::filesystem::path> input_files(const std::vector<std::string>& inputs);
+
 // Reads a file, a file pattern ("step_%03d.vti") or several files as one series.
 Dataset read_input(const std::vector<std::string>& inputs, const InputOptions& in,
                    bool quiet);

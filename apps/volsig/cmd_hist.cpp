@@ -173,13 +173,6 @@ std::optional<std::int64_t> synthetic_sphere(const std::vector<std::string>& inp
   return v;
 }
 
-// The files of a series as read_input takes them: one file, a printf pattern, or a list.
-std::vector<std::filesystem::path> input_files(const std::vector<std::string>& inputs) {
-  if (inputs.size() == 1 && inputs[0].find('%') != std::string::npos && !std::filesystem::exists(inputs[0]))
-    return io::expand_pattern(inputs[0]);
-  return {inputs.begin(), inputs.end()};
-}
-
 nlohmann::json distributed_summary(const dist::Report& r, const dist::GridSource& source) {
   return {{"ranks", r.ranks},
           {"blocks", r.blocks},

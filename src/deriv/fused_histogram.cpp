@@ -377,7 +377,8 @@ FusedExtents grid_value_gradient_extents(const GridGeometry& grid, std::span<con
   const detail::Region region = region_of(v, box);
   Background bg(v, nullptr, true, region);
   FusedExtents e;
-  const Range g = gradmag_range(v, st, bg, nullptr, region, want_sketch ? &e.sketch : nullptr);  // fills bg
+  if (want_sketch) e.sketch.emplace();
+  const Range g = gradmag_range(v, st, bg, nullptr, region, e.sketch ? &*e.sketch : nullptr);  // fills bg
   if (g.lo <= g.hi) e.gradmag_lo = g.lo, e.gradmag_hi = g.hi;
   if (bg.values().lo <= bg.values().hi) e.value_lo = bg.values().lo, e.value_hi = bg.values().hi;
   return e;

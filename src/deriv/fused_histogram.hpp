@@ -43,7 +43,7 @@ hist::Histogram grid_value_gradient_histogram(const GridGeometry& grid,
 struct FusedExtents {
   double value_lo = INFINITY, value_hi = -INFINITY;
   double gradmag_lo = INFINITY, gradmag_hi = -INFINITY;
-  hist::detail::TailSketch sketch;
+  std::optional<hist::detail::TailSketch> sketch;  // when asked for
 };
 FusedExtents grid_value_gradient_extents(const GridGeometry& grid, std::span<const float> values,
                                          Gradient gradient, const std::optional<std::array<Index3, 2>>& region,

@@ -19,6 +19,7 @@ endif()
 add_library(volsig_dist STATIC
   world.cpp
   grid_source.cpp
+  box_reader.cpp
   unit_histogram.cpp
   grid_histogram.cpp
   grid_derive.cpp

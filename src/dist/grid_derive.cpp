@@ -9,7 +9,6 @@
 
 #include <bit>
 #include <cerrno>
-#include <cmath>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -18,12 +17,11 @@
 #include <vector>
 
 #include "dist/agreed.hpp"
+#include "dist/box_reader.hpp"
 #include "dist/diy_layer.hpp"
 #include "volsig/atomic_file.hpp"
 #include "volsig/dist.hpp"
 #include "volsig/error.hpp"
-#include "volsig/huge_pages.hpp"
-#include "volsig/smoothing.hpp"
 
 namespace volsig::dist {
 
@@ -112,12 +110,9 @@ void derive(const GridSource& source, const stats::DeriveRequest& r, const std::
     r.estimator.validate(shape);
     if (r.time_step >= source.steps)
       throw Error("", "derive/time_step", "expected a step below " + std::to_string(source.steps));
-    rep.blocks = options.blocks > 0 ? options.blocks : rep.ranks;
-    if (options.blocks < 0 || static_cast<std::uint64_t>(rep.blocks) > source.geometry.node_count())
-      throw Error("", "blocks", "expected 1 to " + std::to_string(source.geometry.node_count()) + " blocks");
-    const int smoothing = static_cast<int>(std::floor(deriv::GridSmoothing{}.cutoff)) *
-                          std::max(0, r.estimator.smooth_levels);
-    rep.ghost_layers = options.ghost_layers >= 0 ? options.ghost_layers : smoothing + (d2 ? 2 : 1);
+    rep.blocks = detail::checked_blocks(options, source.geometry.node_count(), rep.ranks);
+    rep.ghost_layers = options.ghost_layers >= 0 ? options.ghost_layers
+                                                 : detail::stencil_ghost_layers(r.estimator.smooth_levels, true, d2);
     blocks = layer::all_blocks(source.geometry.dims, rep.blocks);
   });
 
@@ -165,6 +160,7 @@ void derive(const GridSource& source, const stats::DeriveRequest& r, const std::
 
   // Every rank writes its blocks' rows of every array.
   std::uint64_t nodes_read = 0;
+  const detail::BoxReader reader(source, rep.ghost_layers, r.estimator.smooth_levels, nodes_read);
   const std::vector<int> units = layer::local_units(rep.blocks);
   detail::agreed([&] {
     const int fd = ::open(temporary.c_str(), O_WRONLY | O_CLOEXEC);
@@ -172,34 +168,21 @@ void derive(const GridSource& source, const stats::DeriveRequest& r, const std::
     try {
       for (const int u : units) {
         const layer::Block& b = blocks[static_cast<std::size_t>(u)];
-        Index3 lo{}, hi{};
-        GridGeometry box = g;
-        for (int a = 0; a < 3; ++a) {
-          lo[a] = std::max<std::int64_t>(0, b.lo[a] - rep.ghost_layers);
-          hi[a] = std::min<std::int64_t>(g.dims[a], b.hi[a] + rep.ghost_layers);
-          box.dims[a] = hi[a] - lo[a];
-        }
-        box.origin = g.position(lo[0], lo[1], lo[2]);
-        std::vector<float> values;
-        resize_on_huge_pages(values, box.node_count());
-        source.read(r.time_step, lo, hi, values);
-        nodes_read += values.size();
-        if (r.estimator.smooth_levels > 0)
-          values = deriv::smooth_grid(box, values, {.levels = r.estimator.smooth_levels});
+        const detail::BoxReader::Box box = reader.read(b, r.time_step);
         const deriv::Derivatives dv =
-            deriv::grid_derivatives(box, values, {.gradient = gradient, .second = r.estimator.second});
+            deriv::grid_derivatives(box.geometry, box.values, {.gradient = gradient, .second = r.estimator.second});
         const std::int64_t row = b.hi[0] - b.lo[0];
         std::vector<float> tuples(static_cast<std::size_t>(3 * row));
         for (std::int64_t k = b.lo[2]; k < b.hi[2]; ++k)
           for (std::int64_t j = b.lo[1]; j < b.hi[1]; ++j) {
-            const std::size_t from = box.index(b.lo[0] - lo[0], j - lo[1], k - lo[2]);
+            const std::size_t from = box.geometry.index(b.lo[0] - box.lo[0], j - box.lo[1], k - box.lo[2]);
             const std::uint64_t node = g.index(b.lo[0], j, k);
             const auto put = [&](const ArrayAt& a, const float* p) {
               pwrite_all(fd, p, static_cast<std::uint64_t>(row * a.components) * 4,
                          data_start + a.offset + 8 + node * static_cast<std::uint64_t>(a.components) * 4,
                          output.string());
             };
-            put(arrays[0], values.data() + from);
+            put(arrays[0], box.values.data() + from);
             put(arrays[1], dv.gradmag.data() + from);
             if (d2) put(arrays[2], dv.d2.data() + from);
             for (std::int64_t i = 0; i < row; ++i) {

@@ -18,13 +18,12 @@
 #include <vector>
 
 #include "dist/agreed.hpp"
+#include "dist/box_reader.hpp"
 #include "dist/diy_layer.hpp"
 #include "deriv/fused_histogram.hpp"
 #include "dist/unit_histogram.hpp"
 #include "volsig/dist.hpp"
 #include "volsig/error.hpp"
-#include "volsig/huge_pages.hpp"
-#include "volsig/smoothing.hpp"
 #include "volsig/time_stats.hpp"
 
 namespace volsig::dist {
@@ -33,7 +32,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 using detail::AxisPlan;
+using detail::BoxReader;
 using detail::Columns;
+using detail::volume;
 
 bool needs_d2(const stats::HistogramRequest& r) {
   return r.x == Quantity::d2 || r.y == Quantity::d2 || r.z == Quantity::d2;
@@ -44,61 +45,6 @@ bool needs_gradmag(const stats::HistogramRequest& r) {
 bool over_time(const stats::HistogramRequest& r) {
   return r.x == Quantity::cov || r.y == Quantity::cov || r.y == Quantity::time;
 }
-
-std::uint64_t volume(const layer::Block& b) {
-  return static_cast<std::uint64_t>((b.hi[0] - b.lo[0]) * (b.hi[1] - b.lo[1]) * (b.hi[2] - b.lo[2]));
-}
-
-// A block's samples with `ghost` layers (clipped at the grid), smoothed as the request asks.
-class BoxReader {
- public:
-  BoxReader(const GridSource& source, int ghost, int smooth_levels, std::uint64_t& nodes_read)
-      : source_(source), ghost_(ghost), levels_(smooth_levels), nodes_read_(nodes_read) {}
-
-  struct Box {
-    GridGeometry geometry;  // the box with its ghosts, as a grid of its own
-    Index3 lo;              // its first node in the whole grid
-    std::vector<float> values;
-  };
-  Box read(const layer::Block& b, std::size_t step) const {
-    const GridGeometry& g = source_.geometry;
-    Box box;
-    Index3 hi{};
-    box.geometry = g;
-    for (int a = 0; a < 3; ++a) {
-      box.lo[a] = std::max<std::int64_t>(0, b.lo[a] - ghost_);
-      hi[a] = std::min<std::int64_t>(g.dims[a], b.hi[a] + ghost_);
-      box.geometry.dims[a] = hi[a] - box.lo[a];
-    }
-    box.geometry.origin = g.position(box.lo[0], box.lo[1], box.lo[2]);
-    resize_on_huge_pages(box.values, box.geometry.node_count());  // first writes fault 512× less
-    source_.read(step, box.lo, hi, box.values);
-    nodes_read_ += box.values.size();
-    if (levels_ > 0) box.values = deriv::smooth_grid(box.geometry, box.values, {.levels = levels_});
-    return box;
-  }
-  const Index3& dims() const { return source_.geometry.dims; }
-  int ghost() const { return ghost_; }
-
-  // The block's own nodes of an array over the box.
-  static std::vector<float> core(const Box& box, const layer::Block& b, const std::vector<float>& all) {
-    const std::int64_t cx = b.hi[0] - b.lo[0];
-    std::vector<float> out;
-    resize_on_huge_pages(out, volume(b));
-    float* p = out.data();
-    for (std::int64_t k = b.lo[2]; k < b.hi[2]; ++k)
-      for (std::int64_t j = b.lo[1]; j < b.hi[1]; ++j, p += cx) {
-        const float* from = all.data() + box.geometry.index(b.lo[0] - box.lo[0], j - box.lo[1], k - box.lo[2]);
-        std::copy(from, from + cx, p);
-      }
-    return out;
-  }
-
- private:
-  const GridSource& source_;
-  int ghost_, levels_;
-  std::uint64_t& nodes_read_;
-};
 
 std::vector<AxisPlan> axes_of(const stats::HistogramRequest& r) {
   std::vector<AxisPlan> plan;
@@ -134,30 +80,10 @@ hist::Histogram fused_value_gradient(const std::vector<int>& units, UnitOf&& uni
   };
   // The boxes are kept between the two passes when they fit (with their ghost layers).
   std::uint64_t box_bytes = 0;
-  for (const int u : units) {
-    const layer::Block& b = *unit_of(u).first;
-    std::uint64_t n = 1;
-    for (int a = 0; a < 3; ++a)
-      n *= static_cast<std::uint64_t>(std::min<std::int64_t>(reader.dims()[a], b.hi[a] + reader.ghost()) -
-                                      std::max<std::int64_t>(0, b.lo[a] - reader.ghost()));
-    box_bytes += n * sizeof(float);
-  }
+  for (const int u : units) box_bytes += reader.box_nodes(*unit_of(u).first) * sizeof(float);
   rep.kept = box_bytes <= detail::keep_limit(options);
-  std::vector<std::optional<Unit>> kept(units.size());
-  const auto for_each_unit = [&](auto&& fn) {
-    ++rep.passes;
-    detail::agreed([&] {
-      for (std::size_t i = 0; i < units.size(); ++i) {
-        if (kept[i]) {
-          fn(*kept[i]);
-          continue;
-        }
-        Unit unit = make(units[i]);
-        fn(unit);
-        if (rep.kept) kept[i] = std::move(unit);
-      }
-    });
-  };
+  detail::UnitPasses<Unit, decltype(make)> passes(units, make, rep.kept, rep);
+  const auto for_each_unit = [&](auto&& fn) { passes.each(fn); };
   std::vector<double> lo(2, INFINITY), hi(2, -INFINITY);
   std::vector<std::optional<hist::detail::TailSketch>> sketch(2);
   const bool robust = plan[1].range.kind == Kind::automatic;
@@ -171,7 +97,7 @@ hist::Histogram fused_value_gradient(const std::vector<int>& units, UnitOf&& uni
       hi[0] = std::max(hi[0], e.value_hi);
       lo[1] = std::min(lo[1], e.gradmag_lo);
       hi[1] = std::max(hi[1], e.gradmag_hi);
-      if (robust) sketch[1]->merge(e.sketch);
+      if (robust) sketch[1]->merge(*e.sketch);
     });
   const std::vector<hist::Axis> axes = detail::agreed_axes(plan, lo, hi, sketch, rep);
   detail::RankCounts counts(axes);
@@ -186,17 +112,16 @@ hist::Histogram fused_value_gradient(const std::vector<int>& units, UnitOf&& uni
          .region = unit.own});
     counts.add(h);
   });
-  kept.clear();
+  passes.release();
   return counts.merged(options, rep);
 }
 
 }  // namespace
 
 int ghost_layers(const stats::HistogramRequest& r) {
-  const int smoothing = static_cast<int>(std::floor(deriv::GridSmoothing{}.cutoff)) *
-                        std::max(0, r.estimator.smooth_levels);
-  if (over_time(r)) return smoothing;
-  return smoothing + (needs_d2(r) ? 2 : needs_gradmag(r) ? 1 : 0);
+  const int levels = r.estimator.smooth_levels;
+  if (over_time(r)) return detail::stencil_ghost_layers(levels, false, false);
+  return detail::stencil_ghost_layers(levels, needs_gradmag(r), needs_d2(r));
 }
 
 stats::HistogramResult histogram(const GridSource& source, const stats::HistogramRequest& r,
@@ -214,11 +139,7 @@ stats::HistogramResult histogram(const GridSource& source, const stats::Histogra
     r.validate(shape);
     if (r.y == Quantity::time && source.steps > static_cast<std::size_t>(hist::kMaxBins))
       throw Error("", "time", "at most " + std::to_string(hist::kMaxBins) + " steps fit a time histogram");
-    const std::uint64_t nodes = source.geometry.node_count();
-    rep.blocks = options.blocks > 0 ? options.blocks : rep.ranks;
-    if (options.blocks < 0 || static_cast<std::uint64_t>(rep.blocks) > nodes)
-      throw Error("", "blocks", "expected 1 to " + std::to_string(nodes) + " blocks (one node at least each)");
-    if (options.merge_k < 2) throw Error("", "merge_k", "expected a reduction arity of 2 or more");
+    rep.blocks = detail::checked_blocks(options, source.geometry.node_count(), rep.ranks);
     rep.ghost_layers = options.ghost_layers >= 0 ? options.ghost_layers : ghost_layers(r);
     blocks = layer::all_blocks(source.geometry.dims, rep.blocks);
   });

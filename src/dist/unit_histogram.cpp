@@ -116,27 +116,13 @@ UnitResult histogram_of_units(const std::vector<int>& units, const std::function
   // Kept when this rank's columns fit; otherwise each pass computes its units again.
   const std::size_t columns = plan.size() + (outlier_sigmas ? 1 : 0);
   rep.kept = owned_samples * columns * sizeof(float) <= keep_limit(options);
-  std::vector<std::optional<Columns>> kept(units.size());
-  std::uint64_t undefined = 0;
-  // Calls fn(columns) for each unit, from the kept columns or computed again; a pass is
-  // agreed: a unit that fails (a read) fails the pass on every rank.
+  UnitPasses<Columns, const std::function<Columns(int)>&> passes(units, compute, rep.kept, rep);
+  std::uint64_t undefined = 0;  // over the last pass
   const auto for_each_unit = [&](auto&& fn) {
-    ++rep.passes;
     undefined = 0;
-    agreed([&] {
-      for (std::size_t i = 0; i < units.size(); ++i) {
-        if (!kept[i]) {
-          Columns c = compute(units[i]);
-          if (!rep.kept) {
-            undefined += c.undefined;
-            fn(c);
-            continue;
-          }
-          kept[i] = std::move(c);
-        }
-        undefined += kept[i]->undefined;
-        fn(*kept[i]);
-      }
+    passes.each([&](const Columns& c) {
+      undefined += c.undefined;
+      fn(c);
     });
   };
 
@@ -249,7 +235,7 @@ UnitResult histogram_of_units(const std::vector<int>& units, const std::function
     dropped += static_cast<std::uint64_t>(std::count(mask.begin(), mask.end(), std::uint8_t{1}));
     counts.add(hist::histogram(axes, spans, mask));
   });
-  kept.clear();
+  passes.release();
   hist::Histogram total = counts.merged(options, rep);
   std::vector<std::uint64_t> sums{undefined, dropped};
   layer::all_sum(sums);

@@ -9,8 +9,10 @@
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <utility>
 #include <vector>
 
+#include "dist/agreed.hpp"
 #include "hist/tail_sketch.hpp"
 #include "volsig/dist.hpp"
 #include "volsig/histogram.hpp"
@@ -35,6 +37,40 @@ struct UnitResult {
   hist::Histogram histogram;    // on rank 0; empty elsewhere
   std::uint64_t undefined = 0;  // over every rank's units (every rank gets it)
   std::uint64_t outliers = 0;   // samples the outlier filter dropped (every rank gets it)
+};
+
+// Passes over a rank's units. Each pass calls fn(data) for every unit, with the data kept
+// since the first pass where `keep`, else made again by make(unit). A pass is agreed: a
+// unit that fails (a read) fails the pass on every rank.
+template <class Data, class Make>
+class UnitPasses {
+ public:
+  UnitPasses(const std::vector<int>& units, Make make, bool keep, Report& report)
+      : units_(units), make_(std::move(make)), keep_(keep), report_(report), kept_(units.size()) {}
+
+  template <class Fn>
+  void each(Fn&& fn) {
+    ++report_.passes;
+    agreed([&] {
+      for (std::size_t i = 0; i < units_.size(); ++i) {
+        if (kept_[i]) {
+          fn(*kept_[i]);
+          continue;
+        }
+        Data d = make_(units_[i]);
+        fn(d);
+        if (keep_) kept_[i] = std::move(d);
+      }
+    });
+  }
+  void release() { kept_.clear(); }
+
+ private:
+  const std::vector<int>& units_;
+  Make make_;
+  bool keep_;
+  Report& report_;
+  std::vector<std::optional<Data>> kept_;
 };
 
 // The bytes a rank may keep between passes: Options::keep_bytes, or a quarter of the

@@ -92,20 +92,18 @@ void read_grid_box(const GridLayout& layout, const Index3& lo, const Index3& hi,
   std::vector<unsigned char> native;
   ScalarStats ignored;
   float* to = out.data();
-  // `nodes` consecutive nodes from `node` on, into `to`.
-  const auto read_run = [&](std::uint64_t node, std::uint64_t nodes) {
+  // `nodes` consecutive nodes from `node` on, into `dst`.
+  const auto read_run = [&](std::uint64_t node, std::uint64_t nodes, float* dst) {
     const std::uint64_t at = layout.offset + node * size;
     if (direct) {
-      pread_all(fd.get(), to, nodes * size, at, file);
-      to += nodes;
+      pread_all(fd.get(), dst, nodes * size, at, file);
       return;
     }
     native.resize(static_cast<std::size_t>(std::min(nodes, kPiece) * size));
     for (std::uint64_t done = 0; done < nodes;) {
       const std::uint64_t piece = std::min(kPiece, nodes - done);
       pread_all(fd.get(), native.data(), piece * size, at + done * size, file);
-      detail::convert_chunk(native.data(), layout.type, static_cast<std::size_t>(piece), layout.swap, to, ignored);
-      to += piece;
+      detail::convert_chunk(native.data(), layout.type, static_cast<std::size_t>(piece), layout.swap, dst + done, ignored);
       done += piece;
     }
   };
@@ -117,31 +115,28 @@ void read_grid_box(const GridLayout& layout, const Index3& lo, const Index3& hi,
   const auto row = static_cast<std::uint64_t>(hi[0] - lo[0]);
   const auto rows = static_cast<std::uint64_t>(hi[1] - lo[1]);
   if (lo[0] == 0 && hi[0] == n[0] && lo[1] == 0 && hi[1] == n[1]) {
-    read_run(first(0, lo[2]), count);
+    read_run(first(0, lo[2]), count, to);
   } else if (lo[0] == 0 && hi[0] == n[0]) {
-    for (std::int64_t k = lo[2]; k < hi[2]; ++k) read_run(first(lo[1], k), row * rows);
+    for (std::int64_t k = lo[2]; k < hi[2]; ++k, to += row * rows) read_run(first(lo[1], k), row * rows, to);
   } else if (static_cast<std::uint64_t>(n[0]) <= 4 * row) {
     // Rows part of x: one read per group of rows, over the whole rows between them (at most
     // 4× the box's bytes), then the box's part of each; a pread per short row costs more.
     const auto nx = static_cast<std::uint64_t>(n[0]);
     const std::uint64_t group = std::max<std::uint64_t>(1, kPiece / nx);
-    std::vector<float> rows_buffer;
+    std::vector<float> span_buffer;
     for (std::int64_t k = lo[2]; k < hi[2]; ++k)
       for (std::int64_t j = lo[1]; j < hi[1];) {
         const std::int64_t rows_here = std::min<std::int64_t>(static_cast<std::int64_t>(group), hi[1] - j);
         const std::uint64_t span = (static_cast<std::uint64_t>(rows_here) - 1) * nx + row;
-        rows_buffer.resize(static_cast<std::size_t>(span));
-        float* const box_out = to;
-        to = rows_buffer.data();
-        read_run(first(j, k), span);
-        to = box_out;
+        span_buffer.resize(static_cast<std::size_t>(span));
+        read_run(first(j, k), span, span_buffer.data());
         for (std::int64_t r = 0; r < rows_here; ++r, to += row)
-          std::copy_n(rows_buffer.data() + static_cast<std::size_t>(r) * nx, row, to);
+          std::copy_n(span_buffer.data() + static_cast<std::size_t>(r) * nx, row, to);
         j += rows_here;
       }
   } else {
     for (std::int64_t k = lo[2]; k < hi[2]; ++k)
-      for (std::int64_t j = lo[1]; j < hi[1]; ++j) read_run(first(j, k), row);
+      for (std::int64_t j = lo[1]; j < hi[1]; ++j, to += row) read_run(first(j, k), row, to);
   }
 }
 
