@@ -79,6 +79,26 @@ std::vector<std::filesystem::path> input_files(const std::vector<std::string>& i
   return {inputs.begin(), inputs.end()};
 }
 
+std::optional<std::int64_t> synthetic_sphere(const std::vector<std::string>& inputs) {
+  static const std::string prefix = "synth:sphere:";
+  if (inputs.size() != 1 || inputs[0].rfind(prefix, 0) != 0) return std::nullopt;
+  const std::string n = inputs[0].substr(prefix.size());
+  std::size_t used = 0;
+  long long v = 0;
+  try {
+    v = std::stoll(n, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != n.size() || v < 2) throw Error("", "FILE", "expected synth:sphere:N with N ≥ 2, got '" + inputs[0] + "'");
+  return v;
+}
+
+dist::GridSource distributed_source(const std::vector<std::string>& inputs, const InputOptions& in) {
+  if (const auto n = synthetic_sphere(inputs)) return dist::sphere_source({}, *n);
+  return dist::file_source(input_files(inputs), to_read_options(in));
+}
+
 Progress::Progress(std::string label, bool quiet) : label_(std::move(label)) {
   if (quiet || !::isatty(2)) return;
   thread_ = std::thread([this] {

@@ -6,9 +6,11 @@
 
 #include <atomic>
 #include <chrono>
+#include <optional>
 #include <string>
 #include <thread>
 
+#include "volsig/dist.hpp"
 #include "volsig/io.hpp"
 
 namespace volsig::cli {
@@ -30,6 +32,12 @@ io::ReadOptions to_read_options(const InputOptions& in);
 // The files the inputs name, as read_input takes them: one file, a printf pattern of a
 // series ("step_%03d.vti", expanded), or several files (for the distributed readers).
 std::vector<std::filesystem::path> input_files(const std::vector<std::string>& inputs);
+
+// "synth:sphere:N": the blurred sphere on an N³ grid, made where it is used (under mpirun
+// box by box, so that no process holds it whole); nullopt for other inputs.
+std::optional<std::int64_t> synthetic_sphere(const std::vector<std::string>& inputs);
+// The inputs as a distributed run reads them: the synthetic sphere, or the files.
+dist::GridSource distributed_source(const std::vector<std::string>& inputs, const InputOptions& in);
 
 // Reads a file, a file pattern ("step_%03d.vti") or several files as one series.
 Dataset read_input(const std::vector<std::string>& inputs, const InputOptions& in,

@@ -156,23 +156,6 @@ std::string clipped_note(const hist::Histogram& h) {
   return note;
 }
 
-// "synth:sphere:N": the blurred sphere on an N³ grid, made where it is used (under mpirun
-// box by box, so that no process holds it whole).
-std::optional<std::int64_t> synthetic_sphere(const std::vector<std::string>& inputs) {
-  static const std::string prefix = "synth:sphere:";
-  if (inputs.size() != 1 || inputs[0].rfind(prefix, 0) != 0) return std::nullopt;
-  const std::string n = inputs[0].substr(prefix.size());
-  std::size_t used = 0;
-  long long v = 0;
-  try {
-    v = std::stoll(n, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != n.size() || v < 2) throw Error("", "FILE", "expected synth:sphere:N with N ≥ 2, got '" + inputs[0] + "'");
-  return v;
-}
-
 nlohmann::json distributed_summary(const dist::Report& r, const dist::GridSource& source) {
   return {{"ranks", r.ranks},
           {"blocks", r.blocks},
@@ -227,8 +210,7 @@ void register_hist(CLI::App& app, const GlobalOptions& global) {
     const auto sphere_n = synthetic_sphere(st->inputs);
     if (dist::launched_by_mpi()) {
       // Every rank reads its blocks; rank 0 writes what the serial command writes.
-      const dist::GridSource source = sphere_n ? dist::sphere_source({}, *sphere_n)
-                                               : dist::file_source(input_files(st->inputs), to_read_options(st->in));
+      const dist::GridSource source = distributed_source(st->inputs, st->in);
       dist::Report report;
       res = dist::histogram(source, request, {.blocks = st->blocks}, &report);
       if (dist::rank() != 0) return;

@@ -16,6 +16,7 @@
 #include "volsig/request_options.hpp"
 #include "volsig/scene.hpp"
 #include "volsig/session.hpp"
+#include "volsig/tf/bake.hpp"
 #include "volsig/tf/histogram.hpp"
 
 namespace volsig::cli {
@@ -130,13 +131,51 @@ struct RenderState {
   ViewOptions view;
   std::optional<double> time;
   std::string output;
+  int blocks = 0;
 };
+
+// Under mpirun: every rank renders its blocks of the grid, rank 0 writes the composited
+// image (docs/DISTRIBUTED.md).
+void run_distributed_render(const RenderState& st, const RenderRequest& request, const tf::Document& doc,
+                            bool quiet) {
+  if (st.time) throw Error("", "--time", "under mpirun choose the series' step with --step");
+  if (request.highlight) throw Error("", "--highlight", "the highlight does not run distributed");
+  if (st.view.subsample != 1) throw Error("", "--subsample", "a distributed render traces every pixel");
+  const dist::GridSource source = distributed_source(st.inputs, st.data.in);
+  tf::BakeRequest bake;
+  bake.node = request.node.empty() ? doc.output : request.node;
+  if (request.table_size > 0)
+    bake.size.assign(static_cast<std::size_t>(doc.space_of(bake.node).dims()), request.table_size);
+  if (!tf::reduction_spaces(doc, bake.node).empty())
+    throw Error(st.view.tf_file, "tf/nodes",
+                "the document reduces a TF by its histogram, which a distributed render does not compute");
+  const tf::Table table = tf::bake(doc, bake);
+  render::RenderOptions o;
+  o.camera = request.camera;
+  o.step = request.step_length;
+  o.lighting.enabled = request.shading;
+  o.jitter = request.jitter;
+  o.threads = request.threads;
+  const dist::GridRequest r{.step = st.data.step.value_or(0),
+                            .needs = render::needs_for(table, request.shading),
+                            .estimator = base_request(st.data).estimator};
+  dist::Report report;
+  const RgbaFloatImage image = dist::render(source, table, o, r, {.blocks = st.blocks}, &report);
+  if (dist::rank() != 0) return;
+  const Rgb8Image img = render::to_picture(image, parse_colour(st.view.background, "--background"));
+  picture::write_png(img, st.output);
+  std::ostringstream what;
+  what << img.width << "x" << img.height << ", grid, " << report.ranks << " ranks, " << report.blocks << " blocks, "
+       << std::fixed << std::setprecision(3) << report.seconds << " s";
+  report_written(st.output, what.str(), quiet);
+}
 
 void run_render(const RenderState& st, bool quiet) {
   if (std::filesystem::path(st.output).extension() != ".png")
     throw Error("", "--output", "expected a .png file, got '" + st.output + "'");
   RenderRequest request = render_request(st.view);
   const tf::Document doc = load_tf(st.view.tf_file);
+  if (dist::launched_by_mpi()) return run_distributed_render(st, request, doc, quiet);
   const auto session = open_session(st.inputs, st.data, doc, quiet);
   const Dataset& data = session->dataset();
   request.time = st.time;
@@ -196,6 +235,8 @@ void register_render(CLI::App& app, const GlobalOptions& global) {
     add_view_options(cmd, st->view);
     cmd->add_option("--time", st->time, registry::summary("time"));
     cmd->add_option("-o,--output", st->output, "Image (.png)")->required();
+    cmd->add_option("--blocks", st->blocks, "Under mpirun: blocks of the grid's decomposition (default one per rank)")
+        ->check(CLI::PositiveNumber);
     cmd->callback([st, &global] { run_render(*st, global.quiet); });
   }
   {

@@ -61,14 +61,15 @@ int main(int argc, char** argv) {
   volsig::cli::register_render(app, global);
   volsig::cli::register_methods(app, global);
   volsig::cli::register_serve(app, global);
-  // Only hist and derive run distributed: under mpirun with several ranks the other
-  // commands would each do the whole work once per rank.
+  // Only hist, derive and render run distributed: under mpirun with several ranks the
+  // other commands would each do the whole work once per rank.
   for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; }))
-    if (sub->get_name() != "hist" && sub->get_name() != "derive")
+    if (sub->get_name() != "hist" && sub->get_name() != "derive" && sub->get_name() != "render")
       sub->preparse_callback([name = sub->get_name()](std::size_t) {
         if (volsig::dist::ranks() > 1)
           throw volsig::Error("", "", "volsig " + name +
-                                          " does not run distributed; run it without mpirun (volsig hist and derive do)");
+                                          " does not run distributed; run it without mpirun (volsig hist, derive "
+                                          "and render do)");
       });
 
   try {

@@ -18,6 +18,7 @@
 
 #include "volsig/geometry.hpp"
 #include "volsig/io.hpp"
+#include "volsig/render.hpp"
 #include "volsig/statistics.hpp"
 #include "volsig/synth.hpp"
 
@@ -120,5 +121,30 @@ stats::HistogramResult histogram(const GridSource& source, const stats::Histogra
 // single-process ones bit for bit. Errors are agreed, as for the histograms.
 void derive(const GridSource& source, const stats::DeriveRequest& request, const std::filesystem::path& output,
             const Options& options = {}, Report* report = nullptr);
+
+// What a distributed render draws: the step, the channels its table (and shading) need
+// (render::needs_for), and the estimator that makes them, as render::make_channels takes.
+struct GridRequest {
+  std::size_t step = 0;
+  render::ChannelNeeds needs;
+  stats::EstimatorOptions estimator;
+};
+
+// `volsig render` over the ranks, for grids. Every rank reads its blocks' boxes (the ghost
+// layers of the channels' stencils, plus the two nodes that sampling reads past a block's
+// own cells), makes the render channels there as render::make_channels does, and ray-casts
+// each block as a piece of the whole image (render::GridPiece). The blocks' images are
+// composited sort-last by DIY's swap reduction (groups of up to options.merge_k blocks),
+// each pixel front to back in the order its ray meets the blocks. Rank 0 gets the image;
+// the other ranks an empty one.
+//
+// The image is the single-process GridRenderer's up to the compositing's float rounding
+// when rays are not stopped early (options.termination ≥ 1). With early termination at
+// A ≥ t a pixel may differ by up to 1 − t per channel: a block does not know the opacity
+// in front of it, so it never stops where the single process would. A piece skips no empty
+// space (its image is the same; it costs the time). Errors are agreed, as for the
+// histograms; options.subsample must be 1.
+RgbaFloatImage render(const GridSource& source, const tf::Table& table, const render::RenderOptions& options,
+                      const GridRequest& request, const Options& o = {}, Report* report = nullptr);
 
 }  // namespace volsig::dist

@@ -31,6 +31,10 @@ struct GridGeometry {
   // Axis-aligned bounds [xmin,xmax, ymin,ymax, zmin,zmax] of the node positions.
   std::array<double, 6> bounds() const;
   bool axis_aligned() const;  // direction is the identity
+  // The linear map from world offsets (a point minus origin) to index coordinates:
+  // (direction · diag(spacing))⁻¹, row-major. Throws volsig::Error naming "direction" when
+  // the direction matrix is singular.
+  std::array<double, 9> world_to_index() const;
 };
 
 // n³ nodes spanning [lo, hi]³ (spacing (hi − lo)/(n − 1)): the synthetic fields' grids.

@@ -106,12 +106,28 @@ class Renderer {
   virtual bool grid() const = 0;                      // false: a tetrahedral mesh
 };
 
+// A box of a larger grid, for a distributed render (dist::render): a rank holds only its
+// blocks' boxes and renders each as a piece of the whole grid's image. The piece's rays,
+// sample positions and bounds are the whole render's, and it composites only the samples
+// whose midpoint lies on the ray's span through its own cells, so that its image composited
+// front to back with the others' gives the whole grid's image up to the compositing's
+// rounding (docs/DISTRIBUTED.md).
+struct GridPiece {
+  GridGeometry whole;                       // the whole grid
+  Index3 box_lo{0, 0, 0};                   // the box's first node in the whole grid
+  Index3 own_lo{0, 0, 0}, own_hi{0, 0, 0};  // its own cells: index coordinates [own_lo, own_hi]
+};
+
 // Trilinear sampling of the channels on a regular grid (axis-aligned or rotated by the
 // direction matrix). Construction precomputes the macro-cells (min/max of every channel
 // per 8³ block of cells).
 class GridRenderer final : public Renderer {
  public:
   GridRenderer(const GridGeometry& grid, SampleChannels channels);
+  // A piece: `box` is the channels' grid, the box of the whole grid from piece.box_lo. It
+  // must hold one node around the own cells (where the whole grid has it): a sample on a
+  // face may round across it. Pieces skip no empty space.
+  GridRenderer(const GridPiece& piece, const GridGeometry& box, SampleChannels channels);
   ~GridRenderer() override;
   GridRenderer(GridRenderer&&) noexcept;
   RgbaFloatImage render(const tf::Table& table, const RenderOptions& options,

@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: MIT
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
+#include "volsig/error.hpp"
 #include "volsig/geometry.hpp"
 
 namespace volsig {
@@ -25,6 +27,19 @@ GridGeometry cube_grid(std::int64_t n, double lo, double hi) {
 
 bool GridGeometry::axis_aligned() const {
   return direction == std::array<double, 9>{1, 0, 0, 0, 1, 0, 0, 0, 1};
+}
+
+std::array<double, 9> GridGeometry::world_to_index() const {
+  std::array<double, 9> m = direction;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) m[3 * r + c] *= spacing[c];
+  const double a = m[0], b = m[1], c = m[2], d = m[3], e = m[4], f = m[5], g = m[6], h = m[7], i = m[8];
+  const double det = a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g);
+  if (!(std::abs(det) > 1e-300) || !std::isfinite(det))
+    throw Error("", "direction", "the grid's direction matrix is singular");
+  return {(e * i - f * h) / det, (c * h - b * i) / det, (b * f - c * e) / det,
+          (f * g - d * i) / det, (a * i - c * g) / det, (c * d - a * f) / det,
+          (d * h - e * g) / det, (b * g - a * h) / det, (a * e - b * d) / det};
 }
 
 namespace {

@@ -23,7 +23,8 @@ add_library(volsig_dist STATIC
   unit_histogram.cpp
   grid_histogram.cpp
   grid_derive.cpp
+  grid_render.cpp
 )
 target_include_directories(volsig_dist PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(volsig_dist PUBLIC volsig_stats volsig_io volsig_synth
+target_link_libraries(volsig_dist PUBLIC volsig_stats volsig_io volsig_synth volsig_render
   PRIVATE volsig_dist_layer volsig_warnings)

@@ -9,6 +9,7 @@
 // Without MPI at build time (VOLSIG_MPI off) DIY runs in its one-process mode: one rank,
 // the same blocks and reductions.
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <utility>
@@ -63,5 +64,22 @@ struct Traffic {
 // merge reduction (RegularMergePartners over one block per rank); the total ends on rank 0,
 // which gets it back (the other ranks get an empty vector).
 std::vector<std::uint64_t> merge_sum(std::vector<std::uint64_t> mine, int k, Traffic& traffic);
+
+// Sort-last compositing (docs/DISTRIBUTED.md): one image per block of
+// all_blocks(dims, blocks), `mine` holding this rank's, each premultiplied RGBA floats
+// pixel after pixel, the block's share of the whole image. DIY's swap reduction
+// (RegularSwapPartners, groups of up to k blocks adjacent along one axis, contiguous): in
+// each round every block of a group takes one part of the group's pixels from all of them
+// and composites it front to back ("over"), in the order the pixel's ray meets the group's
+// boxes, which are disjoint slabs along the round's axis: first the box holding the ray's
+// origin or nearest to it. `origins` holds each pixel's ray origin in the grid's index space
+// (3 per pixel). Rank 0 gets the whole image; the others an empty vector. One process
+// without MPI composites its blocks in the same groups.
+struct BlockImage {
+  int gid = 0;
+  std::vector<float> rgba;
+};
+std::vector<float> composite_over(const std::array<std::int64_t, 3>& dims, int blocks, std::vector<BlockImage> mine,
+                                  std::size_t pixels, const double* origins, int k, Traffic& traffic);
 
 }  // namespace volsig::dist::layer

@@ -63,14 +63,25 @@ struct GridRay {
   bool avx2 = false;  // the CPU has AVX2 and FMA
   const std::uint8_t* empty = nullptr;  // per macro-cell, or null: no skipping
   std::array<std::int64_t, 3> macro_dims{0, 0, 0};
+  // A piece of a larger grid (render.hpp's GridPiece): `dims` stay the whole grid's, so the
+  // rays, the sample positions and the cell clamp are the whole render's, while the nodes
+  // are the piece's box (box_lo, box_dims) and only the samples whose midpoint lies on the
+  // ray's span through the piece's own cells [own_lo, own_hi] are composited.
+  bool piece = false;
+  Index3 box_lo{0, 0, 0}, box_dims{0, 0, 0};
+  std::array<double, 3> own_lo{0, 0, 0}, own_hi{0, 0, 0};
 
   static constexpr I4 lit_rgb_mask{-1, -1, -1, 0};
-  // Set by finish() from dims.
-  std::size_t sy = 0, sz = 0;
+  // Set by finish() from dims (and the piece's box).
+  std::size_t sy = 0, sz = 0, base_offset = 0;
   I4 last_cell4{0, 0, 0, 0};
   void finish() {
-    sy = static_cast<std::size_t>(dims[0]);
-    sz = sy * static_cast<std::size_t>(dims[1]);
+    const Index3 nodes = piece ? box_dims : dims;
+    sy = static_cast<std::size_t>(nodes[0]);
+    sz = sy * static_cast<std::size_t>(nodes[1]);
+    base_offset = piece ? static_cast<std::size_t>(box_lo[0]) + sy * static_cast<std::size_t>(box_lo[1]) +
+                              sz * static_cast<std::size_t>(box_lo[2])
+                        : 0;
     for (int a = 0; a < 3; ++a) last_cell4[a] = static_cast<int>(dims[a] - 2);
   }
 
@@ -92,7 +103,7 @@ struct GridRay {
     c.i = {i[0], i[1], i[2]};
     c.fx = f[0], c.fy = f[1], c.fz = f[2];
     c.base = static_cast<std::size_t>(i[0]) + sy * static_cast<std::size_t>(i[1]) +
-             sz * static_cast<std::size_t>(i[2]);
+             sz * static_cast<std::size_t>(i[2]) - base_offset;
     return c;
   }
   template <class T>
@@ -278,6 +289,26 @@ struct GridRay {
       t1 = std::min(t1, tb);
     }
     if (!(t1 > t0)) return {0, 0, 0, 0};
+    // A piece's span of the ray [p0, p1), by the same slab arithmetic: a plane shared by two
+    // pieces gives both the same crossing, so the pieces split the whole render's samples
+    // (by their midpoints) without overlap or gap. On an axis the ray runs along, the piece
+    // holds the ray on its lower face and, at the grid's last node only, on its upper one.
+    double p0 = 0, p1 = std::numeric_limits<double>::infinity();
+    if (piece) {
+      for (int a = 0; a < 3; ++a) {
+        if (d[a] == 0) {
+          const bool last = own_hi[a] == static_cast<double>(dims[a] - 1);
+          if (o[a] < own_lo[a] || o[a] > own_hi[a] || (o[a] == own_hi[a] && !last)) return {0, 0, 0, 0};
+          continue;
+        }
+        double ta = (own_lo[a] - o[a]) * inv_d[a], tb = (own_hi[a] - o[a]) * inv_d[a];
+        if (ta > tb) std::swap(ta, tb);
+        p0 = std::max(p0, ta);
+        p1 = std::min(p1, tb);
+      }
+      if (!(p1 > p0)) return {0, 0, 0, 0};
+    }
+    const auto mine = [&](double t) { return !piece || (t >= p0 && t < p1); };
     ++counts.rays;
 
     // The jitter's partial step, then the midpoints of N full steps from ts, then the last
@@ -299,7 +330,7 @@ struct GridRay {
     std::size_t samples = 0, skipped = 0;
     // A partial step of length r at its midpoint t, α corrected for its own length r/Δs₀.
     const auto partial = [&](double t, double r) {
-      if (!(r > 1e-6 * step)) return false;
+      if (!(r > 1e-6 * step) || !mine(t)) return false;
       const Cell cell = cell_at(V4{static_cast<float>(o[0] + t * d[0]), static_cast<float>(o[1] + t * d[1]),
                                    static_cast<float>(o[2] + t * d[2]), 0.0f});
       if (empty != nullptr && is_empty(cell)) {
@@ -334,7 +365,11 @@ struct GridRay {
       return f <= 0 ? std::int64_t{0} : f >= static_cast<double>(full) ? full : static_cast<std::int64_t>(f);
     };
     bool done = false;
-    if (empty == nullptr) {
+    if (piece) {
+      // The piece's full steps; the same first_at at both ends of every piece.
+      k = first_at(p0);
+      done = run(std::isinf(p1) ? full : first_at(p1));
+    } else if (empty == nullptr) {
       done = run(full);
     } else {
       // Macro-cells along the ray (a 3D DDA in index space, Amanatides–Woo): the samples of

@@ -23,6 +23,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 
 #include "grid_ray.hpp"
@@ -34,7 +35,9 @@
 namespace volsig::render {
 
 struct GridRenderer::Impl {
-  GridGeometry grid;
+  GridGeometry grid;  // the whole grid (a piece's too)
+  std::optional<GridPiece> piece;
+  Index3 box_dims{0, 0, 0};  // a piece's box
   SampleChannels channels;
   std::array<double, 9> to_index{};  // (direction · diag(spacing))⁻¹, row-major
   detail::MacroGrid macro;
@@ -43,26 +46,13 @@ struct GridRenderer::Impl {
 
 namespace {
 
-std::array<double, 9> inverse(const std::array<double, 9>& m) {
-  const double a = m[0], b = m[1], c = m[2], d = m[3], e = m[4], f = m[5], g = m[6], h = m[7],
-               i = m[8];
-  const double det = a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g);
-  if (!(std::abs(det) > 1e-300) || !std::isfinite(det))
-    throw Error("", "direction", "the grid's direction matrix is singular");
-  return {(e * i - f * h) / det, (c * h - b * i) / det, (b * f - c * e) / det,
-          (f * g - d * i) / det, (a * i - c * g) / det, (c * d - a * f) / det,
-          (d * h - e * g) / det, (b * g - a * h) / det, (a * e - b * d) / det};
-}
-
-void check_channels(const GridGeometry& g, const SampleChannels& c) {
+void check_grid(const GridGeometry& g) {
   for (int a = 0; a < 3; ++a)
     if (g.dims[a] < 2)
       throw Error("", "dims", "rendering a grid needs at least 2 nodes per axis, not " +
                                   std::to_string(g.dims[a]));
   for (int a = 0; a < 3; ++a)
     if (!(g.spacing[a] > 0)) throw Error("", "spacing", "must be > 0");
-  const std::size_t n = g.node_count();
-  detail::check_channels(c, n, "nodes");
 }
 
 detail::AxisMap axis_map(const tf::SpaceAxis& a) {
@@ -106,13 +96,31 @@ std::vector<detail::V4> interleave(const SampleChannels& c) {
 
 GridRenderer::GridRenderer(const GridGeometry& grid, SampleChannels channels)
     : impl_(std::make_unique<Impl>()) {
-  check_channels(grid, channels);
+  check_grid(grid);
+  detail::check_channels(channels, grid.node_count(), "nodes");
   impl_->grid = grid;
-  std::array<double, 9> m = grid.direction;
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) m[3 * r + c] *= grid.spacing[c];
-  impl_->to_index = inverse(m);
+  impl_->to_index = grid.world_to_index();
   impl_->macro = detail::build_macro_grid(grid.dims, channels);
+  impl_->node = interleave(channels);
+  impl_->channels = std::move(channels);
+}
+
+GridRenderer::GridRenderer(const GridPiece& piece, const GridGeometry& box, SampleChannels channels)
+    : impl_(std::make_unique<Impl>()) {
+  const GridGeometry& g = piece.whole;
+  check_grid(g);
+  for (int a = 0; a < 3; ++a) {
+    const std::int64_t need_lo = std::max<std::int64_t>(0, piece.own_lo[a] - 1);
+    const std::int64_t need_hi = std::min<std::int64_t>(g.dims[a] - 1, piece.own_hi[a] + 1);
+    if (piece.own_lo[a] < 0 || piece.own_hi[a] < piece.own_lo[a] || piece.own_hi[a] > g.dims[a] - 1 ||
+        piece.box_lo[a] > need_lo || piece.box_lo[a] + box.dims[a] - 1 < need_hi)
+      throw Error("", "piece", "a piece's box must hold its own cells and one node around them");
+  }
+  detail::check_channels(channels, box.node_count(), "nodes");
+  impl_->grid = g;
+  impl_->piece = piece;
+  impl_->box_dims = box.dims;
+  impl_->to_index = g.world_to_index();
   impl_->node = interleave(channels);
   impl_->channels = std::move(channels);
 }
@@ -140,6 +148,15 @@ RgbaFloatImage GridRenderer::render(const tf::Table& table, const RenderOptions&
   k.dims = impl_->grid.dims;
   k.origin = impl_->grid.origin;
   k.to_index = impl_->to_index;
+  if (impl_->piece) {
+    k.piece = true;
+    k.box_lo = impl_->piece->box_lo;
+    k.box_dims = impl_->box_dims;
+    for (int a = 0; a < 3; ++a) {
+      k.own_lo[a] = static_cast<double>(impl_->piece->own_lo[a]);
+      k.own_hi[a] = static_cast<double>(impl_->piece->own_hi[a]);
+    }
+  }
   k.finish();
 #if VOLSIG_GRID_AVX2
   k.avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
@@ -168,7 +185,7 @@ RgbaFloatImage GridRenderer::render(const tf::Table& table, const RenderOptions&
   k.termination = options.termination >= 1 ? std::numeric_limits<float>::infinity()
                                            : static_cast<float>(options.termination);
   std::vector<std::uint8_t> empty;
-  if (options.empty_space_skipping) {
+  if (options.empty_space_skipping && !impl_->piece) {
     empty = detail::classify_empty(impl_->macro, table);
     k.empty = empty.data();
     k.macro_dims = impl_->macro.dims;

@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: MIT
 # The distributed tests run as one process (no launcher: one rank) and under mpirun with
 # 1, 2, 3, 4 and 8 ranks (oversubscribed on small machines; CI runs as root).
-add_executable(volsig_dist_tests test_main.cpp test_grid_histogram.cpp)
+add_executable(volsig_dist_tests test_main.cpp test_grid_histogram.cpp test_grid_render.cpp)
 target_link_libraries(volsig_dist_tests PRIVATE volsig_dist volsig_test_support GTest::gtest
   volsig_warnings)
 if(VOLSIG_MPI)
@@ -43,11 +43,21 @@ if(VOLSIG_MPI)
   set_tests_properties(Distributed.WithoutGhostLayersTheDerivativesDiffer PROPERTIES TIMEOUT 600
     ENVIRONMENT "${VOLSIG_MPI_ENV};VOLSIG_TEST_GHOST_LAYERS=0"
     PASS_REGULAR_EXPRESSION "distributed .* differs? from the serial" PROCESSORS 2)
+  # The render's: with the sampling's two layers but not the gradient stencil's, the shading
+  # at the blocks' faces must change the image.
+  add_test(NAME Distributed.WithoutTheStencilsGhostLayersTheImagesDiffer
+    COMMAND ${VOLSIG_MPIEXEC} --oversubscribe -np 3 $<TARGET_FILE:volsig_dist_tests>
+      --gtest_filter=*TheImageIsTheSerialOne*
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Distributed.WithoutTheStencilsGhostLayersTheImagesDiffer PROPERTIES TIMEOUT 600
+    ENVIRONMENT "${VOLSIG_MPI_ENV};VOLSIG_TEST_GHOST_LAYERS=2"
+    PASS_REGULAR_EXPRESSION "the distributed image differs from the serial one" PROCESSORS 2)
 endif()
 
 # The CLI under mpirun, started from an ordinary test process.
 if(VOLSIG_MPI)
-  volsig_add_test(volsig_dist_cli_tests LIBS volsig_io nlohmann_json::nlohmann_json SOURCES test_cli_under_mpirun.cpp)
+  volsig_add_test(volsig_dist_cli_tests LIBS volsig_io nlohmann_json::nlohmann_json PNG::PNG
+    SOURCES test_cli_under_mpirun.cpp ${PROJECT_SOURCE_DIR}/tests/server/png_decode.cpp)
   target_compile_definitions(volsig_dist_cli_tests PRIVATE VOLSIG_MPIEXEC="${VOLSIG_MPIEXEC}")
   add_dependencies(volsig_dist_cli_tests volsig_cli)
 endif()

@@ -1,15 +1,18 @@
 // SPDX-License-Identifier: MIT
-// `mpirun -np N volsig hist` and `derive` as a user runs them: the counts file byte for byte
+// `mpirun -np N volsig hist`, `derive` and `render` as a user runs them: the counts file byte for byte
 // the serial command's, on a NRRD read by offset and on the sphere made box by box; the
-// report of what was read and sent; derive's arrays the serial command's; the other
+// report of what was read and sent; derive's arrays the serial command's; render's picture
+// the serial command's within early termination's 1 %; the other
 // commands refused under several ranks; errors said once.
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 
 #include "volsig/io.hpp"
 
+#include "server/png_decode.hpp"
 #include "support/test_support.hpp"
 
 namespace volsig::test {
@@ -90,6 +93,35 @@ TEST_F(CliUnderMpirun, DeriveWritesTheSerialArrays) {
     ASSERT_EQ(a.steps[0].values.size(), b.steps[0].values.size());
     EXPECT_EQ(std::memcmp(a.steps[0].values.data(), b.steps[0].values.data(), a.steps[0].values.size() * 4), 0);
   }
+}
+
+// `mpirun volsig render`: the picture of the sphere made box by box is the serial command's
+// picture of the same sphere read from a file, within what early termination allows (rays
+// stop at A ≥ 0.99 in one process; a block cannot know the opacity in front of it: 1 % of
+// 255) plus the 8-bit rounding.
+TEST_F(CliUnderMpirun, RenderDrawsTheSerialPicture) {
+  TempDir dir;
+  const std::string f = (dir / "s.nrrd").string(), doc = (dir / "tf.json").string();
+  ASSERT_EQ(run_cli({"synth", "sphere", "--grid", "40", "-o", f, "-q"}).exit_code, 0);
+  ASSERT_EQ(run_cli({"tf", "auto", f, "-o", doc, "-q"}).exit_code, 0);
+  const std::vector<std::string> view{"--tf", doc, "--size", "64x56", "--azimuth", "35", "--elevation", "25", "-q"};
+  std::vector<std::string> serial{"render", f, "-o", (dir / "a.png").string()};
+  serial.insert(serial.end(), view.begin(), view.end());
+  ASSERT_EQ(run_cli(serial).exit_code, 0);
+  std::vector<std::string> args{"render", "synth:sphere:40", "-o", (dir / "b.png").string(), "--blocks", "5"};
+  args.insert(args.end(), view.begin(), view.end());
+  const RunResult r = run(mpirun(3, args));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const DecodedImage a = decode_png(read_text(dir / "a.png")), b = decode_png(read_text(dir / "b.png"));
+  ASSERT_EQ(a.rgba.size(), b.rgba.size());
+  int largest = 0;
+  std::size_t drawn = 0;
+  for (std::size_t i = 0; i < a.rgba.size(); ++i) {
+    largest = std::max(largest, std::abs(int(a.rgba[i]) - int(b.rgba[i])));
+    if (i % 4 != 3 && a.rgba[i] > 20) ++drawn;
+  }
+  EXPECT_GT(drawn, 500u) << "the picture must show the sphere";
+  EXPECT_LE(largest, 4);
 }
 
 TEST_F(CliUnderMpirun, OtherCommandsAndBadInputAreOneLineFromRankZero) {
