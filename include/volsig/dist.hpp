@@ -141,9 +141,8 @@ struct GridRequest {
 // The image is the single-process GridRenderer's up to the compositing's float rounding
 // when rays are not stopped early (options.termination ≥ 1). With early termination at
 // A ≥ t a pixel may differ by up to 1 − t per channel: a block does not know the opacity
-// in front of it, so it never stops where the single process would. A piece skips no empty
-// space (its image is the same; it costs the time). Errors are agreed, as for the
-// histograms; options.subsample must be 1.
+// in front of it, so it never stops where the single process would. Errors are agreed, as
+// for the histograms; options.subsample must be 1.
 RgbaFloatImage render(const GridSource& source, const tf::Table& table, const render::RenderOptions& options,
                       const GridRequest& request, const Options& o = {}, Report* report = nullptr);
 

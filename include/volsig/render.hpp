@@ -126,7 +126,7 @@ class GridRenderer final : public Renderer {
   GridRenderer(const GridGeometry& grid, SampleChannels channels);
   // A piece: `box` is the channels' grid, the box of the whole grid from piece.box_lo. It
   // must hold one node around the own cells (where the whole grid has it): a sample on a
-  // face may round across it. Pieces skip no empty space.
+  // face may round across it.
   GridRenderer(const GridPiece& piece, const GridGeometry& box, SampleChannels channels);
   ~GridRenderer() override;
   GridRenderer(GridRenderer&&) noexcept;

@@ -9,8 +9,6 @@
 //   run over the steps in order, as hist::time_statistics does);
 // - the time histogram: (step, block) pairs, each one row's share, the time axis one bin per
 //   step.
-#include <sys/resource.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -20,6 +18,7 @@
 #include "dist/agreed.hpp"
 #include "dist/box_reader.hpp"
 #include "dist/diy_layer.hpp"
+#include "dist/peak_memory.hpp"
 #include "deriv/fused_histogram.hpp"
 #include "dist/unit_histogram.hpp"
 #include "volsig/dist.hpp"
@@ -158,11 +157,7 @@ stats::HistogramResult histogram(const GridSource& source, const stats::Histogra
     layer::all_sum(read);
     rep.nodes_read = read[0];
     rep.seconds = std::chrono::duration<double>(Clock::now() - t_start).count();
-    rusage usage{};
-    getrusage(RUSAGE_SELF, &usage);
-    std::vector<double> peak{static_cast<double>(usage.ru_maxrss) * 1024.0};  // ru_maxrss: KiB
-    layer::all_max(peak);
-    rep.peak_rank_bytes = static_cast<std::uint64_t>(peak[0]);
+    rep.peak_rank_bytes = detail::largest_peak_memory();
     if (report) *report = rep;
     result.timings.histogram = rep.seconds;
     return result;

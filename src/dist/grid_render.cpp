@@ -13,6 +13,7 @@
 #include "dist/agreed.hpp"
 #include "dist/box_reader.hpp"
 #include "dist/diy_layer.hpp"
+#include "dist/peak_memory.hpp"
 #include "volsig/derivatives.hpp"
 #include "volsig/dist.hpp"
 #include "volsig/error.hpp"
@@ -148,6 +149,7 @@ RgbaFloatImage render(const GridSource& source, const tf::Table& table, const re
   rep.reduction_rounds = traffic.rounds;
   rep.passes = 1;
   rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  rep.peak_rank_bytes = detail::largest_peak_memory();
   if (report) *report = rep;
 
   RgbaFloatImage img;

@@ -62,7 +62,7 @@ struct GridRay {
   float termination = 1;
   bool avx2 = false;  // the CPU has AVX2 and FMA
   const std::uint8_t* empty = nullptr;  // per macro-cell, or null: no skipping
-  std::array<std::int64_t, 3> macro_dims{0, 0, 0};
+  std::array<std::int64_t, 3> macro_dims{0, 0, 0}, macro_first{0, 0, 0};  // a piece's macro-cells
   // A piece of a larger grid (render.hpp's GridPiece): `dims` stay the whole grid's, so the
   // rays, the sample positions and the cell clamp are the whole render's, while the nodes
   // are the piece's box (box_lo, box_dims) and only the samples whose midpoint lies on the
@@ -194,11 +194,13 @@ struct GridRay {
     return use ? lit : c;
   }
 
+  // A piece's sample rounded across its face is held in its nearest own macro-cell.
   [[gnu::always_inline]] bool is_empty(const Cell& c) const {
-    const auto m = static_cast<std::size_t>(
-        (c.i[0] >> kMacroShift) +
-        macro_dims[0] * ((c.i[1] >> kMacroShift) + macro_dims[1] * (c.i[2] >> kMacroShift)));
-    return empty[m] != 0;
+    std::int64_t at[3];
+    for (int a = 0; a < 3; ++a)
+      at[a] = std::clamp<std::int64_t>(c.i[a] >> kMacroShift, macro_first[a], macro_first[a] + macro_dims[a] - 1) -
+              macro_first[a];
+    return empty[static_cast<std::size_t>(at[0] + macro_dims[0] * (at[1] + macro_dims[1] * at[2]))] != 0;
   }
 
   // Sample and classify at p: (α'·c, α') shaded, or α' = 0. kValueLane: the table's first
@@ -365,23 +367,30 @@ struct GridRay {
       return f <= 0 ? std::int64_t{0} : f >= static_cast<double>(full) ? full : static_cast<std::int64_t>(f);
     };
     bool done = false;
+    // The full steps this trace composites: all of them, or a piece's (the same first_at
+    // at both ends of every piece).
+    std::int64_t k_end = full;
     if (piece) {
-      // The piece's full steps; the same first_at at both ends of every piece.
       k = first_at(p0);
-      done = run(std::isinf(p1) ? full : first_at(p1));
-    } else if (empty == nullptr) {
-      done = run(full);
+      k_end = first_at(p1);
+    }
+    if (empty == nullptr) {
+      done = run(k_end);
     } else {
       // Macro-cells along the ray (a 3D DDA in index space, Amanatides–Woo): the samples of
       // an empty one are skipped, since α = 0 wherever its channel ranges map (a sample
       // rounded across a shared face takes values within float rounding of that face,
       // which classify_empty's one-entry margin covers). The same sample positions as
       // without skipping.
+      // A piece walks its own macro-cells, from where its span of the ray begins.
+      const double t_start = piece ? std::max(t0, p0) : t0, t_stop = piece ? std::min(t1, p1) : t1;
       std::int64_t m[3], move[3];
       double next[3], span[3];
       for (int a = 0; a < 3; ++a) {
-        const double x = std::clamp(o[a] + t0 * d[a], 0.0, static_cast<double>(dims[a] - 1));
-        m[a] = std::min(static_cast<std::int64_t>(x) >> kMacroShift, macro_dims[a] - 1);
+        const double x = std::clamp(o[a] + t_start * d[a], piece ? own_lo[a] : 0.0,
+                                    piece ? own_hi[a] : static_cast<double>(dims[a] - 1));
+        m[a] = std::clamp(static_cast<std::int64_t>(x) >> kMacroShift, macro_first[a],
+                          macro_first[a] + macro_dims[a] - 1);
         move[a] = d[a] > 0 ? 1 : -1;
         if (d[a] == 0) {
           next[a] = span[a] = std::numeric_limits<double>::infinity();
@@ -391,10 +400,12 @@ struct GridRay {
         next[a] = (bound - o[a]) * inv_d[a];
         span[a] = std::abs(kMacroCells * inv_d[a]);
       }
-      while (k < full) {
+      while (k < k_end) {
         const int a = next[0] < next[1] ? (next[0] < next[2] ? 0 : 2) : (next[1] < next[2] ? 1 : 2);
-        const std::int64_t end = next[a] >= t1 ? full : first_at(next[a]);
-        const auto cell = static_cast<std::size_t>(m[0] + macro_dims[0] * (m[1] + macro_dims[1] * m[2]));
+        const std::int64_t end = next[a] >= t_stop ? k_end : std::min(k_end, first_at(next[a]));
+        const auto cell = static_cast<std::size_t>(
+            (m[0] - macro_first[0]) +
+            macro_dims[0] * ((m[1] - macro_first[1]) + macro_dims[1] * (m[2] - macro_first[2])));
         if (empty[cell] != 0) {
           if (end > k) ++skipped;
           k = std::max(k, end);
@@ -402,10 +413,10 @@ struct GridRay {
           done = true;
           break;
         }
-        if (next[a] >= t1) break;
+        if (next[a] >= t_stop) break;
         // Rounding may put the last boundary just before t1: stay in the last macro-cell.
         const std::int64_t to = m[a] + move[a];
-        if (to < 0 || to >= macro_dims[a]) {
+        if (to < macro_first[a] || to >= macro_first[a] + macro_dims[a]) {
           next[a] = std::numeric_limits<double>::infinity();
         } else {
           m[a] = to;

@@ -120,6 +120,7 @@ GridRenderer::GridRenderer(const GridPiece& piece, const GridGeometry& box, Samp
   impl_->grid = g;
   impl_->piece = piece;
   impl_->box_dims = box.dims;
+  impl_->macro = detail::build_macro_grid(piece, box.dims, channels);
   impl_->to_index = g.world_to_index();
   impl_->node = interleave(channels);
   impl_->channels = std::move(channels);
@@ -185,10 +186,11 @@ RgbaFloatImage GridRenderer::render(const tf::Table& table, const RenderOptions&
   k.termination = options.termination >= 1 ? std::numeric_limits<float>::infinity()
                                            : static_cast<float>(options.termination);
   std::vector<std::uint8_t> empty;
-  if (options.empty_space_skipping && !impl_->piece) {
+  if (options.empty_space_skipping) {
     empty = detail::classify_empty(impl_->macro, table);
     k.empty = empty.data();
     k.macro_dims = impl_->macro.dims;
+    k.macro_first = impl_->macro.first;
   }
 
   tbb::enumerable_thread_specific<detail::RayCounts> counts;

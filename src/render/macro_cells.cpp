@@ -15,20 +15,30 @@ namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
-// Min/max of one channel over the nodes of every macro-cell in z-slab kz.
-void reduce_slab(const Index3& n, const MacroGrid& m, const FloatBuffer& v,
+// Where the channels' nodes lie: the whole grid's dims, and the box of it they hold.
+struct NodeBox {
+  Index3 whole, lo, dims;
+};
+
+// Min/max of one channel over the nodes of every macro-cell in z-slab kz (within the box).
+void reduce_slab(const NodeBox& n, const MacroGrid& m, const FloatBuffer& v,
                  std::int64_t kz, std::vector<float>& lo, std::vector<float>& hi) {
+  std::array<std::int64_t, 3> from{}, to{};
+  const auto range = [&](int a, std::int64_t cell) {
+    const std::int64_t first = (m.first[a] + cell) << kMacroShift;
+    from[a] = std::max(first, n.lo[a]) - n.lo[a];
+    to[a] = std::min({first + kMacroCells, n.whole[a] - 1, n.lo[a] + n.dims[a] - 1}) - n.lo[a];
+  };
+  range(2, kz);
   for (std::int64_t jy = 0; jy < m.dims[1]; ++jy)
     for (std::int64_t ix = 0; ix < m.dims[0]; ++ix) {
       float mn = kInf, mx = -kInf;
-      const std::int64_t i0 = ix << kMacroShift, j0 = jy << kMacroShift, k0 = kz << kMacroShift;
-      const std::int64_t i1 = std::min(i0 + kMacroCells, n[0] - 1);
-      const std::int64_t j1 = std::min(j0 + kMacroCells, n[1] - 1);
-      const std::int64_t k1 = std::min(k0 + kMacroCells, n[2] - 1);
-      for (std::int64_t k = k0; k <= k1; ++k)
-        for (std::int64_t j = j0; j <= j1; ++j) {
-          const float* row = v.data() + static_cast<std::size_t>(n[0] * (j + n[1] * k));
-          for (std::int64_t i = i0; i <= i1; ++i) {
+      range(0, ix);
+      range(1, jy);
+      for (std::int64_t k = from[2]; k <= to[2]; ++k)
+        for (std::int64_t j = from[1]; j <= to[1]; ++j) {
+          const float* row = v.data() + static_cast<std::size_t>(n.dims[0] * (j + n.dims[1] * k));
+          for (std::int64_t i = from[0]; i <= to[0]; ++i) {
             const float x = row[i];
             if (x != x) mn = -kInf;  // NaN: looked up as the first entry
             mn = std::min(mn, x);
@@ -59,9 +69,9 @@ std::array<int, 2> entry_range(const tf::SpaceAxis& a, float lo, float hi) {
 
 }  // namespace
 
-MacroGrid build_macro_grid(const Index3& n, const SampleChannels& ch) {
-  MacroGrid m;
-  for (int a = 0; a < 3; ++a) m.dims[a] = (n[a] - 2) / kMacroCells + 1;  // n − 1 cells
+namespace {
+
+void reduce(const NodeBox& n, const SampleChannels& ch, MacroGrid& m) {
   const FloatBuffer* src[4] = {&ch.value, &ch.gradmag, &ch.d2, &ch.cov};
   for (int q = 0; q < 4; ++q) {
     if (src[q]->empty()) continue;
@@ -71,6 +81,26 @@ MacroGrid build_macro_grid(const Index3& n, const SampleChannels& ch) {
       reduce_slab(n, m, *src[q], kz, m.lo[q], m.hi[q]);
     });
   }
+}
+
+}  // namespace
+
+MacroGrid build_macro_grid(const Index3& n, const SampleChannels& ch) {
+  MacroGrid m;
+  for (int a = 0; a < 3; ++a) m.dims[a] = (n[a] - 2) / kMacroCells + 1;  // n − 1 cells
+  reduce({n, {0, 0, 0}, n}, ch, m);
+  return m;
+}
+
+MacroGrid build_macro_grid(const GridPiece& piece, const Index3& box_dims, const SampleChannels& ch) {
+  MacroGrid m;
+  for (int a = 0; a < 3; ++a) {
+    // The macro-cells of the own cells own_lo … own_hi − 1 (at least one).
+    const std::int64_t last_cell = std::max(piece.own_lo[a], piece.own_hi[a] - 1);
+    m.first[a] = piece.own_lo[a] >> kMacroShift;
+    m.dims[a] = (last_cell >> kMacroShift) - m.first[a] + 1;
+  }
+  reduce({piece.whole.dims, piece.box_lo, box_dims}, ch, m);
   return m;
 }
 

@@ -21,6 +21,7 @@ inline constexpr int kMacroCells = 1 << kMacroShift;
 
 struct MacroGrid {
   std::array<std::int64_t, 3> dims{0, 0, 0};  // macro-cells per axis
+  std::array<std::int64_t, 3> first{0, 0, 0};  // a piece's: its first macro-cell in the whole grid's
   // Per tf::Quantity (value, gradmag, d2, cov): min and max over the nodes of each
   // macro-cell (its 9³ nodes, shared faces included), macro-cell x fastest; empty when
   // the channel is. A NaN node makes the min −∞ (the table clamps NaN to its first entry).
@@ -31,6 +32,10 @@ struct MacroGrid {
 };
 // Node grid dims (each ≥ 2).
 MacroGrid build_macro_grid(const Index3& dims, const SampleChannels& channels);
+// A piece's (render.hpp's GridPiece): the whole grid's macro-cells that hold its own cells
+// [own_lo, own_hi], each ranged over its nodes within the piece's box (the nodes the
+// piece's samples in it read).
+MacroGrid build_macro_grid(const GridPiece& piece, const Index3& box_dims, const SampleChannels& channels);
 
 // 1 where the macro-cell is empty for `table`: α = 0 at every table entry that the
 // multilinear lookup can touch for channel values in the cell's ranges (one more entry on

@@ -72,7 +72,8 @@ tf::Table ramp_1d(tf::Quantity q, double lo, double hi, double peak, double widt
   for (int i = 0; i < bins; ++i) {
     const double x = lo + (i + 0.5) / bins * (hi - lo), u = (i + 0.5) / bins;
     const double a = opacity * std::exp(-std::pow((x - peak) / width, 2));
-    t.at(i) = tf::Rgba{float(u), float(1 - u), 0.5f, float(a)};
+    // Zero away from the peak: macro-cells there are skipped.
+    t.at(i) = tf::Rgba{float(u), float(1 - u), 0.5f, a > 0.01 * opacity ? float(a) : 0.0f};
   }
   return t;
 }
@@ -132,12 +133,15 @@ void expect_serial_images(const dist::GridSource& source, const Dataset& whole, 
     SCOPED_TRACE(c.name);
     dist::GridRequest request{.step = step, .needs = render::needs_for(c.table, c.shading), .estimator = c.estimator};
     const render::GridRenderer serial(whole.grid(), render::make_channels(whole, step, request.needs, c.estimator));
+    std::size_t skipped = 0;
     for (const int camera : {0, 1, 2}) {
       for (const double termination : {2.0, 0.99}) {
         render::RenderOptions o = view(camera, termination);
         o.lighting.enabled = c.shading;
-        const RgbaFloatImage expected = serial.render(c.table, o);
+        render::RenderStats stats;
+        const RgbaFloatImage expected = serial.render(c.table, o, &stats);
         ASSERT_GT(max_opacity(expected), 0.5) << "the picture must show something to compare";
+        skipped += stats.skipped;
         for (const int blocks : {ranks, 2 * ranks + 1, 12}) {
           dist::Options opts;
           opts.blocks = blocks;
@@ -164,6 +168,7 @@ void expect_serial_images(const dist::GridSource& source, const Dataset& whole, 
         }
       }
     }
+    EXPECT_GT(skipped, 0u) << "empty space skipping must take part";
   }
 }
 
@@ -185,7 +190,7 @@ TEST(DistributedGridRender, TheImageIsTheSerialOneUpToCompositingRounding) {
   cases.push_back({"value, shaded", ramp_1d(tf::Quantity::value, 0, 1, 0.5, 0.12, 0.6), true, {}});
   cases.push_back({"value, unshaded", ramp_1d(tf::Quantity::value, 0, 1, 0.5, 0.12, 0.6), false, {}});
   cases.push_back({"value x gradmag, central, shaded", value_gradmag(gmax), true, central});
-  cases.push_back({"d2, smoothed, unshaded", ramp_1d(tf::Quantity::d2, -d2max, d2max, 0.3 * d2max, 0.2 * d2max, 0.4),
+  cases.push_back({"d2, smoothed, unshaded", ramp_1d(tf::Quantity::d2, -d2max, d2max, 0.5 * d2max, 0.15 * d2max, 0.4),
                    false, smoothed});
   expect_serial_images(memory_source(d), d, cases, 0);
 }
@@ -194,7 +199,7 @@ TEST(DistributedGridRender, CoVOfThePulseIsTheSerialImage) {
   const synth::Pulse pulse{.grid = 23, .steps = 6};
   const Dataset d = synth::pulse_series(pulse);
   std::vector<Case> cases;
-  cases.push_back({"cov, shaded", ramp_1d(tf::Quantity::cov, 0, 1.5, 0.6, 0.3, 0.5), true, {}});
+  cases.push_back({"cov, shaded", ramp_1d(tf::Quantity::cov, 0, 1.5, 0.6, 0.2, 0.5), true, {}});
   expect_serial_images(dist::pulse_source(pulse), d, cases, 3);
 }
 
