@@ -94,9 +94,18 @@ std::optional<std::int64_t> synthetic_sphere(const std::vector<std::string>& inp
   return v;
 }
 
-dist::GridSource distributed_source(const std::vector<std::string>& inputs, const InputOptions& in) {
+std::variant<dist::GridSource, dist::MeshSource> distributed_source(const std::vector<std::string>& inputs,
+                                                                    const InputOptions& in) {
   if (const auto n = synthetic_sphere(inputs)) return dist::sphere_source({}, *n);
-  return dist::file_source(input_files(inputs), to_read_options(in));
+  return dist::open_source(input_files(inputs), to_read_options(in));
+}
+
+dist::GridSource distributed_grid(const std::vector<std::string>& inputs, const InputOptions& in,
+                                  const std::string& command) {
+  auto source = distributed_source(inputs, in);
+  if (auto* grid = std::get_if<dist::GridSource>(&source)) return std::move(*grid);
+  throw Error(std::get<dist::MeshSource>(source).name, "",
+              "volsig " + command + " runs distributed on grids; this file holds a tetrahedral mesh");
 }
 
 Progress::Progress(std::string label, bool quiet) : label_(std::move(label)) {

@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <variant>
 
 #include "volsig/dist.hpp"
 #include "volsig/io.hpp"
@@ -36,8 +37,13 @@ std::vector<std::filesystem::path> input_files(const std::vector<std::string>& i
 // "synth:sphere:N": the blurred sphere on an N³ grid, made where it is used (under mpirun
 // box by box, so that no process holds it whole); nullopt for other inputs.
 std::optional<std::int64_t> synthetic_sphere(const std::vector<std::string>& inputs);
-// The inputs as a distributed run reads them: the synthetic sphere, or the files.
-dist::GridSource distributed_source(const std::vector<std::string>& inputs, const InputOptions& in);
+// The inputs as a distributed run reads them: the synthetic sphere, the files of a grid
+// (a series), or a mesh file.
+std::variant<dist::GridSource, dist::MeshSource> distributed_source(const std::vector<std::string>& inputs,
+                                                                    const InputOptions& in);
+// The same for a command that runs distributed on grids only (Error for a mesh).
+dist::GridSource distributed_grid(const std::vector<std::string>& inputs, const InputOptions& in,
+                                  const std::string& command);
 
 // Reads a file, a file pattern ("step_%03d.vti") or several files as one series.
 Dataset read_input(const std::vector<std::string>& inputs, const InputOptions& in,

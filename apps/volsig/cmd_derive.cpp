@@ -66,7 +66,7 @@ void register_derive(CLI::App& app, const GlobalOptions& global) {
     const stats::DeriveRequest r{.estimator = to_estimator(st->stats), .time_step = st->time};
     if (dist::launched_by_mpi()) {
       // Every rank writes its blocks' rows into the one .vti (docs/DISTRIBUTED.md).
-      const dist::GridSource source = distributed_source(st->inputs, st->in);
+      const dist::GridSource source = distributed_grid(st->inputs, st->in, "derive");
       dist::Report report;
       dist::derive(source, r, st->output, {.blocks = st->blocks}, &report);
       if (dist::rank() != 0) return;

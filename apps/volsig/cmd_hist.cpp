@@ -156,6 +156,25 @@ std::string clipped_note(const hist::Histogram& h) {
   return note;
 }
 
+nlohmann::json distributed_summary(const dist::Report& r, const dist::MeshSource& source) {
+  return {{"ranks", r.ranks},
+          {"blocks", r.blocks},
+          {"access", source.access},
+          {"kd_rounds", r.kd_rounds},
+          {"points_with_ghosts", r.nodes_read},
+          {"ghost_points", r.ghost_points},
+          {"ghost_cells", r.ghost_cells},
+          {"ghost_bytes", r.ghost_bytes},
+          {"ill_conditioned", r.ill_conditioned},
+          {"passes", r.passes},
+          {"reduction_rounds", r.reduction_rounds},
+          {"reduction_bytes", r.reduction_bytes},
+          {"all_reduces", r.all_reduces},
+          {"all_reduce_bytes", r.all_reduce_bytes},
+          {"seconds", r.seconds},
+          {"peak_rank_bytes", r.peak_rank_bytes}};
+}
+
 nlohmann::json distributed_summary(const dist::Report& r, const dist::GridSource& source) {
   return {{"ranks", r.ranks},
           {"blocks", r.blocks},
@@ -210,11 +229,12 @@ void register_hist(CLI::App& app, const GlobalOptions& global) {
     const auto sphere_n = synthetic_sphere(st->inputs);
     if (dist::launched_by_mpi()) {
       // Every rank reads its blocks; rank 0 writes what the serial command writes.
-      const dist::GridSource source = distributed_source(st->inputs, st->in);
+      const auto source = distributed_source(st->inputs, st->in);
       dist::Report report;
-      res = dist::histogram(source, request, {.blocks = st->blocks}, &report);
+      res = std::visit([&](const auto& s) { return dist::histogram(s, request, {.blocks = st->blocks}, &report); },
+                       source);
       if (dist::rank() != 0) return;
-      distributed = distributed_summary(report, source);
+      distributed = std::visit([&](const auto& s) { return distributed_summary(report, s); }, source);
     } else {
       const auto session = Session::open(sphere_n ? synth::sphere_grid({}, *sphere_n)
                                                   : read_input(st->inputs, st->in, global.quiet));

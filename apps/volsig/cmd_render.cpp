@@ -141,7 +141,7 @@ void run_distributed_render(const RenderState& st, const RenderRequest& request,
   if (st.time) throw Error("", "--time", "under mpirun choose the series' step with --step");
   if (request.highlight) throw Error("", "--highlight", "the highlight does not run distributed");
   if (st.view.subsample != 1) throw Error("", "--subsample", "a distributed render traces every pixel");
-  const dist::GridSource source = distributed_source(st.inputs, st.data.in);
+  const dist::GridSource source = distributed_grid(st.inputs, st.data.in, "render");
   tf::BakeRequest bake;
   bake.node = request.node.empty() ? doc.output : request.node;
   if (request.table_size > 0)

@@ -4,6 +4,7 @@
 // directional derivative along ∇f), on regular grids and on tetrahedral meshes.
 // All multi-threaded (oneTBB) and deterministic for any thread count.
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <span>
 #include <string>
@@ -71,6 +72,9 @@ Derivatives grid_derivatives(const GridGeometry& grid, std::span<const float> va
 struct MeshDerivativeOptions {
   Gradient gradient = Gradient::knn_wls;
   SecondDerivative second = SecondDerivative::hessian;
+  // Not empty: Derivatives::degenerate and widened count these samples only (a distributed
+  // block's own points among its ghosts).
+  std::span<const std::uint32_t> counted{};
 };
 // `neighbours` come from knn_neighbours / ring_neighbours over mesh.points.
 Derivatives mesh_derivatives(const TetMesh& mesh, std::span<const float> values,

@@ -15,6 +15,8 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <variant>
+#include <vector>
 
 #include "volsig/geometry.hpp"
 #include "volsig/io.hpp"
@@ -72,11 +74,43 @@ GridSource file_source(const std::vector<std::filesystem::path>& steps, const io
 GridSource sphere_source(const synth::BlurredSphere& sphere, std::int64_t n);
 GridSource pulse_source(const synth::Pulse& pulse);
 
+// A rank's share of a tetrahedral mesh: a run of its points (by index) with their values at
+// one step, and a run of its tets (by index, in the mesh's point indices).
+struct MeshShare {
+  std::uint64_t first_point = 0;  // the points are [first_point, first_point + points.size())
+  std::vector<Vec3> points;
+  std::vector<float> values;
+  std::vector<Tet> tets;
+};
+// Where the ranks get a mesh: share(rank, ranks, step) gives rank `rank` of `ranks` the
+// points [⌊rank·n/ranks⌋, ⌊(rank+1)·n/ranks⌋) and the tets likewise.
+struct MeshSource {
+  std::uint64_t points = 0, tets = 0;
+  std::size_t steps = 1;
+  std::string name;
+  std::function<MeshShare(int rank, int ranks, std::size_t step)> share;
+  std::string access;  // "whole file" (each rank decodes the file once and keeps its share) or "memory"
+};
+// A mesh file (.vtu, .vtk, …, what io::read reads): each rank decodes the whole file once
+// (the mesh readers have no partial reads) and keeps its share. Throws volsig::Error for a
+// grid.
+MeshSource mesh_file_source(const std::filesystem::path& path, const io::ReadOptions& options = {});
+// A file as the source it is, a grid's (file_source) or a mesh's (mesh_file_source),
+// decoded once; several files are a grid series.
+std::variant<GridSource, MeshSource> open_source(const std::vector<std::filesystem::path>& files,
+                                                 const io::ReadOptions& options = {});
+// A mesh held in memory (tests, generated data), shared by the ranks' shares.
+MeshSource mesh_source(std::shared_ptr<const Dataset> mesh);
+// The first point of rank `rank`'s share of n points.
+std::uint64_t share_start(std::uint64_t n, int rank, int ranks);
+
 struct Options {
   int blocks = 0;        // blocks of the decomposition of the grid; 0 = one per rank (a
                          // series' steps are (step, block) pairs where steps are pooled)
   int ghost_layers = -1; // -1: what the request's stencils need (ghost_layers()); a smaller
-                         // number gives wrong results near block faces (the tests' control)
+                         // number gives wrong results near block faces (the tests' control).
+                         // Meshes: 0 gathers no ghosts, 1 the ghost points but no cells
+                         // (the controls of the mesh tests)
   int merge_k = 2;       // arity of the merge reduction (k-ary tree)
   // Blocks' arrays kept between the range pass and the counting pass when they fit in this
   // many bytes per rank (0: a quarter of the available memory, shared by the ranks of the
@@ -102,6 +136,11 @@ struct Report {
   int all_reduces = 0;
   double seconds = 0;                  // wall time on rank 0
   std::uint64_t peak_rank_bytes = 0;   // the largest peak resident memory of any rank
+  // Meshes: the ghosts the blocks gathered (points, cells and the bytes sent for them, all
+  // ranks), the own points whose k-NN fit was ill-conditioned (their rings' cells were
+  // gathered), and the k-d tree's rounds.
+  std::uint64_t ghost_points = 0, ghost_cells = 0, ghost_bytes = 0, ill_conditioned = 0;
+  int kd_rounds = 0;
 };
 
 // The histogram of stats::compute_histogram over a grid source, with every rank taking
@@ -112,6 +151,20 @@ struct Report {
 // process). Errors are agreed: every rank throws the same volsig::Error, so none is left
 // waiting.
 stats::HistogramResult histogram(const GridSource& source, const stats::HistogramRequest& request,
+                                 const Options& options = {}, Report* report = nullptr);
+
+// The histogram of stats::compute_histogram over a tetrahedral mesh, with every rank taking
+// part (docs/DISTRIBUTED.md): DIY's k-d tree cuts the points into blocks (a power of two,
+// at least Options::blocks and the ranks); each block gathers the ghost points within the
+// k-th neighbour radius of its own points from the others, so that every own point's k
+// nearest neighbours are present and its LS / WLS fit is the single process's; where a
+// fit is ill-conditioned the tets around the point and its 1-ring are gathered too (ghost
+// cells), so that the widened 1-ring / 2-ring fits are the single process's. The counts,
+// ranges, degenerate and widened totals are the single-process ones bit for bit. Value,
+// |∇f| and f'' (the Hessian path) of one step, 1D, 2D and the volume, every range kind and
+// the outlier filter; the k-NN neighbourhood only, without smoothing (Error otherwise).
+// Without MPI there is one block.
+stats::HistogramResult histogram(const MeshSource& source, const stats::HistogramRequest& request,
                                  const Options& options = {}, Report* report = nullptr);
 
 // `volsig derive` over the ranks: f (after smoothing), ∇f, |∇f| and f'' of one step, each

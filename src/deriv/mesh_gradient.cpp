@@ -230,6 +230,13 @@ Derivatives derivatives(const TetMesh& mesh, std::span<const float> values,
   // A sample counts once however many of its fits needed the pseudo-inverse.
   d.degenerate = static_cast<std::size_t>(
       std::count_if(flags.begin(), flags.end(), [](std::uint8_t f) { return f != 0; }));
+  if (!options.counted.empty()) {
+    d.degenerate = d.widened = 0;
+    for (const std::uint32_t i : options.counted) {
+      d.degenerate += flags.at(i) != 0 ? 1 : 0;
+      d.widened += !wide.level.empty() && wide.level[i] > 0 ? 1 : 0;
+    }
+  }
   return d;
 }
 

@@ -24,6 +24,9 @@ add_library(volsig_dist STATIC
   grid_histogram.cpp
   grid_derive.cpp
   grid_render.cpp
+  mesh_source.cpp
+  mesh_blocks.cpp
+  mesh_histogram.cpp
 )
 target_include_directories(volsig_dist PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(volsig_dist PUBLIC volsig_stats volsig_io volsig_synth volsig_render

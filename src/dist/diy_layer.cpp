@@ -11,6 +11,7 @@
 #include VTK_DIY2(diy/reduce.hpp)
 #include VTK_DIY2(diy/partners/merge.hpp)
 #include VTK_DIY2(diy/partners/swap.hpp)
+#include VTK_DIY2(diy/algorithms.hpp)
 // clang-format on
 
 #include <algorithm>
@@ -436,6 +437,95 @@ std::vector<float> composite_over(const std::array<std::int64_t, 3>& dims, int b
     }
   }
   return image;
+}
+
+std::vector<PointBlock> kd_decompose(std::vector<PointRecord> mine, int blocks, const std::array<double, 6>& domain,
+                                     Traffic& traffic) {
+  if (!g_initialised || blocks == 1) {  // one block holds every point (DIY's tree needs two)
+    PointBlock only;
+    only.points = std::move(mine);
+    return {std::move(only)};
+  }
+  diy::ContiguousAssigner assigner(size(), blocks);
+  diy::ContinuousBounds bounds(3);
+  for (int a = 0; a < 3; ++a) {
+    bounds.min[a] = static_cast<float>(domain[2 * a]);
+    bounds.max[a] = static_cast<float>(domain[2 * a + 1]);
+  }
+  diy::Master master(
+      world(), 1, -1, [] { return static_cast<void*>(new PointBlock); },
+      [](void* b) { delete static_cast<PointBlock*>(b); });
+  std::vector<int> gids;
+  assigner.local_gids(rank(), gids);
+  for (std::size_t i = 0; i < gids.size(); ++i) {
+    auto* b = new PointBlock;
+    b->gid = gids[i];
+    if (i == 0) b->points = std::move(mine);  // the rank's share starts in its first block
+    master.add(gids[i], b, new diy::RegularContinuousLink(3, bounds, bounds));
+  }
+  diy::kdtree(master, assigner, 3, bounds, &PointBlock::points, 1024);
+  traffic.rounds = 0;
+  for (int b = 1; b < blocks; b *= 2) ++traffic.rounds;
+  std::vector<PointBlock> out;
+  master.foreach([&](PointBlock* b, const diy::Master::ProxyWithLink&) { out.push_back(std::move(*b)); });
+  std::sort(out.begin(), out.end(), [](const PointBlock& a, const PointBlock& b) { return a.gid < b.gid; });
+  return out;
+}
+
+namespace {
+struct PayloadBlock {
+  std::vector<Payload> received;
+};
+}  // namespace
+
+std::vector<std::vector<Payload>> exchange(int units, std::vector<std::vector<std::pair<int, Payload>>> outgoing,
+                                           Traffic& traffic) {
+  const std::vector<int> mine = local_units(units);
+  std::vector<std::vector<Payload>> in(mine.size());
+  if (!g_initialised) {  // one rank holds every unit
+    for (std::size_t from = 0; from < outgoing.size(); ++from)
+      for (auto& [to, bytes] : outgoing[from]) in[static_cast<std::size_t>(to)].push_back(std::move(bytes));
+    return in;
+  }
+  diy::ContiguousAssigner assigner(size(), units);
+  diy::Master master(
+      world(), 1, -1, [] { return static_cast<void*>(new PayloadBlock); },
+      [](void* b) { delete static_cast<PayloadBlock*>(b); });
+  for (const int gid : mine) master.add(gid, new PayloadBlock, new diy::Link);
+  const int me = rank();
+  master.foreach([&](PayloadBlock*, const diy::Master::ProxyWithLink& cp) {
+    const std::size_t i = static_cast<std::size_t>(master.lid(cp.gid()));
+    for (auto& [to, bytes] : outgoing[i]) {
+      const diy::BlockID target{to, assigner.rank(to)};
+      if (target.proc != me) {
+        traffic.bytes_sent += bytes.size();
+        ++traffic.messages;
+      }
+      cp.enqueue(target, bytes);
+    }
+  });
+  master.exchange(true);
+  master.foreach([&](PayloadBlock* b, const diy::Master::ProxyWithLink& cp) {
+    std::vector<int> from;
+    cp.incoming(from);
+    std::sort(from.begin(), from.end());
+    for (const int g : from)
+      while (cp.incoming(g)) {
+        Payload bytes;
+        cp.dequeue(g, bytes);
+        b->received.push_back(std::move(bytes));
+      }
+  });
+  for (std::size_t i = 0; i < mine.size(); ++i)
+    in[i] = std::move(static_cast<PayloadBlock*>(master.block(static_cast<int>(master.lid(mine[i]))))->received);
+  return in;
+}
+
+std::vector<Payload> all_gather(const Payload& mine) {
+  if (!g_initialised) return {mine};
+  std::vector<Payload> out;
+  diy::mpi::all_gather(world(), mine, out);
+  return out;
 }
 
 }  // namespace volsig::dist::layer

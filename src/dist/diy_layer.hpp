@@ -82,4 +82,33 @@ struct BlockImage {
 std::vector<float> composite_over(const std::array<std::int64_t, 3>& dims, int blocks, std::vector<BlockImage> mine,
                                   std::size_t pixels, const double* origins, int k, Traffic& traffic);
 
+// A mesh point as the distributed statistics move it between ranks.
+struct PointRecord {
+  double x[3];
+  std::uint64_t index;  // in the whole mesh
+  float value;
+  std::uint32_t pad;
+  double operator[](int a) const { return x[a]; }
+};
+struct PointBlock {
+  int gid = 0;
+  std::vector<PointRecord> points;
+};
+// DIY's k-d tree decomposition (diy::kdtree, histogram splits) of every rank's points into
+// `blocks` blocks (a power of two, at least the ranks), ContiguousAssigner's blocks on each
+// rank; `domain` (xmin, xmax, ymin, ymax, zmin, zmax) holds every point. Returns this rank's
+// blocks in gid order, each with its points. Without MPI `blocks` must be 1.
+std::vector<PointBlock> kd_decompose(std::vector<PointRecord> mine, int blocks, const std::array<double, 6>& domain,
+                                     Traffic& traffic);
+
+// Payloads between the units of ContiguousAssigner(ranks, units): outgoing[i] holds this
+// rank's i-th unit's (target unit, bytes), in local_units(units) order. Returns, for each of
+// this rank's units, the payloads sent to it (in the senders' unit order). Without MPI one
+// rank holds every unit.
+using Payload = std::vector<char>;
+std::vector<std::vector<Payload>> exchange(int units, std::vector<std::vector<std::pair<int, Payload>>> outgoing,
+                                           Traffic& traffic);
+// Every rank's `mine`, in rank order, on every rank.
+std::vector<Payload> all_gather(const Payload& mine);
+
 }  // namespace volsig::dist::layer

@@ -5,6 +5,7 @@
 
 #include <memory>
 
+#include "dist/decoded_mesh.hpp"
 #include "volsig/dist.hpp"
 #include "volsig/error.hpp"
 
@@ -43,6 +44,7 @@ struct FileSteps {
   GridGeometry geometry;
   std::string field, access;
   std::vector<Reader> steps;
+  std::shared_ptr<const Dataset> mesh;  // the file held a mesh, decoded
 };
 
 FileSteps open_file(const std::filesystem::path& path, const io::ReadOptions& options) {
@@ -57,8 +59,10 @@ FileSteps open_file(const std::filesystem::path& path, const io::ReadOptions& op
     return f;
   }
   auto data = std::make_shared<const Dataset>(io::read(path, options));
-  if (!data->structured())
-    throw Error(path.string(), "", "distributed statistics need a grid; this file holds a tetrahedral mesh");
+  if (!data->structured()) {
+    f.mesh = std::move(data);
+    return f;
+  }
   f.geometry = data->grid();
   f.field = data->steps[0].name;
   f.access = "whole file";
@@ -86,11 +90,24 @@ GridSource from_steps(std::string name, const FileSteps& first, std::vector<Read
   return s;
 }
 
+void expect_grid(const FileSteps& f, const std::filesystem::path& path) {
+  if (f.mesh) throw Error(path.string(), "", "expected a grid; this file holds a tetrahedral mesh");
+}
+
 }  // namespace
 
 GridSource file_source(const std::filesystem::path& path, const io::ReadOptions& options) {
   const FileSteps f = open_file(path, options);
+  expect_grid(f, path);
   return from_steps(path.string(), f, f.steps);
+}
+
+std::variant<GridSource, MeshSource> open_source(const std::vector<std::filesystem::path>& files,
+                                                 const io::ReadOptions& options) {
+  if (files.size() != 1) return file_source(files, options);
+  FileSteps f = open_file(files[0], options);
+  if (f.mesh) return detail::decoded_mesh_source(std::move(f.mesh), files[0], options);
+  return from_steps(files[0].string(), f, f.steps);
 }
 
 GridSource file_source(const std::vector<std::filesystem::path>& files, const io::ReadOptions& options) {
@@ -100,6 +117,7 @@ GridSource file_source(const std::vector<std::filesystem::path>& files, const io
   FileSteps first;
   for (std::size_t i = 0; i < files.size(); ++i) {
     FileSteps f = open_file(files[i], options);
+    expect_grid(f, files[i]);
     if (f.steps.size() != 1)
       throw Error(files[i].string(), "", "a step of a series must hold one step, this file holds " +
                                              std::to_string(f.steps.size()));

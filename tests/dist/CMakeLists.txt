@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: MIT
 # The distributed tests run as one process (no launcher: one rank) and under mpirun with
 # 1, 2, 3, 4 and 8 ranks (oversubscribed on small machines; CI runs as root).
-add_executable(volsig_dist_tests test_main.cpp test_grid_histogram.cpp test_grid_render.cpp)
+add_executable(volsig_dist_tests test_main.cpp test_grid_histogram.cpp test_grid_render.cpp test_mesh_histogram.cpp)
 target_link_libraries(volsig_dist_tests PRIVATE volsig_dist volsig_test_support GTest::gtest
   volsig_warnings)
 if(VOLSIG_MPI)
@@ -43,6 +43,22 @@ if(VOLSIG_MPI)
   set_tests_properties(Distributed.WithoutGhostLayersTheDerivativesDiffer PROPERTIES TIMEOUT 600
     ENVIRONMENT "${VOLSIG_MPI_ENV};VOLSIG_TEST_GHOST_LAYERS=0"
     PASS_REGULAR_EXPRESSION "distributed .* differs? from the serial" PROCESSORS 2)
+  # The meshes': without the ghost points the counts change; without the ghost cells the
+  # widened fits do.
+  add_test(NAME Distributed.WithoutGhostPointsTheMeshCountsDiffer
+    COMMAND ${VOLSIG_MPIEXEC} --oversubscribe -np 3 $<TARGET_FILE:volsig_dist_tests>
+      --gtest_filter=DistributedMeshHistogram.TheSphereMesh*
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Distributed.WithoutGhostPointsTheMeshCountsDiffer PROPERTIES TIMEOUT 600
+    ENVIRONMENT "${VOLSIG_MPI_ENV};VOLSIG_TEST_GHOST_LAYERS=0"
+    PASS_REGULAR_EXPRESSION "distributed mesh counts differ from the serial ones" PROCESSORS 2)
+  add_test(NAME Distributed.WithoutGhostCellsTheWidenedFitsDiffer
+    COMMAND ${VOLSIG_MPIEXEC} --oversubscribe -np 3 $<TARGET_FILE:volsig_dist_tests>
+      --gtest_filter=DistributedMeshHistogram.StretchedCells*
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Distributed.WithoutGhostCellsTheWidenedFitsDiffer PROPERTIES TIMEOUT 600
+    ENVIRONMENT "${VOLSIG_MPI_ENV};VOLSIG_TEST_GHOST_LAYERS=1"
+    PASS_REGULAR_EXPRESSION "distributed mesh fits differ from the serial ones" PROCESSORS 2)
   # The render's: with the sampling's two layers but not the gradient stencil's, the shading
   # at the blocks' faces must change the image.
   add_test(NAME Distributed.WithoutTheStencilsGhostLayersTheImagesDiffer

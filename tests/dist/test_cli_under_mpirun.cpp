@@ -95,6 +95,45 @@ TEST_F(CliUnderMpirun, DeriveWritesTheSerialArrays) {
   }
 }
 
+// `mpirun volsig hist` on meshes: the counts byte for byte the serial command's, on a
+// Delaunay mesh of the sphere and on Blunt Fin, whose boundary-layer cells make most k-NN
+// fits ill-conditioned (the blocks gather the cells of their rings).
+void expect_mesh_counts(const std::vector<std::string>& input, const TempDir& dir, bool widens) {
+  std::vector<std::string> serial{"hist"};
+  serial.insert(serial.end(), input.begin(), input.end());
+  std::vector<std::string> args = serial;
+  for (const std::string& s : std::vector<std::string>{"-o", (dir / "a.png").string(), "--counts", (dir / "a.nrrd").string(), "-q"})
+    serial.push_back(s);
+  ASSERT_EQ(run_cli(serial).exit_code, 0);
+  for (const std::string& s : std::vector<std::string>{"-o", (dir / "b.png").string(), "--counts", (dir / "b.nrrd").string(), "--json",
+                               "--blocks", "4", "-q"})
+    args.push_back(s);
+  const RunResult r = run(mpirun(3, args));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(read_text(dir / "a.nrrd"), read_text(dir / "b.nrrd"));
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["distributed"]["blocks"], 4);
+  EXPECT_GT(j["distributed"]["ghost_points"].get<std::uint64_t>(), 0u);
+  if (widens) {
+    EXPECT_GT(j["widened"].get<std::uint64_t>(), 0u);
+    EXPECT_GT(j["distributed"]["ghost_cells"].get<std::uint64_t>(), 0u);
+  }
+}
+
+TEST_F(CliUnderMpirun, MeshCountsAreTheSerialCommandsByteForByte) {
+  TempDir dir;
+  const std::string f = (dir / "m.vtu").string();
+  ASSERT_EQ(run_cli({"synth", "sphere", "--points", "6000", "-o", f, "-q"}).exit_code, 0);
+  expect_mesh_counts({f}, dir, false);
+}
+
+TEST_F(CliUnderMpirun, BluntFinCountsAreTheSerialCommandsByteForByte) {
+  VOLSIG_REQUIRE_SHARED_DATA();
+  TempDir dir;
+  const fs::path d = shared_data() / "bluntfin";
+  expect_mesh_counts({(d / "bluntfinxyz.bin").string(), "--q", (d / "bluntfinq.bin").string()}, dir, true);
+}
+
 // `mpirun volsig render`: the picture of the sphere made box by box is the serial command's
 // picture of the same sphere read from a file, within what early termination allows (rays
 // stop at A ≥ 0.99 in one process; a block cannot know the opacity in front of it: 1 % of

@@ -13,6 +13,7 @@
 
 #include <unistd.h>
 
+#include "support/histogram_checks.hpp"
 #include "support/test_support.hpp"
 #include "volsig/dist.hpp"
 #include "volsig/error.hpp"
@@ -147,28 +148,6 @@ std::vector<std::pair<std::string, stats::HistogramRequest>> requests() {
   return list.out;
 }
 
-// The first difference between two histograms, or "" when they are the same bit for bit.
-std::string difference(const hist::Histogram& a, const hist::Histogram& b) {
-  if (a.axes.size() != b.axes.size()) return "axis count";
-  for (std::size_t i = 0; i < a.axes.size(); ++i) {
-    const hist::Axis &x = a.axes[i], &y = b.axes[i];
-    if (x.quantity != y.quantity || x.bins != y.bins || x.min != y.min || x.max != y.max ||
-        x.exact_min != y.exact_min || x.exact_max != y.exact_max || x.clipped != y.clipped)
-      return "axis " + std::to_string(i) + ": [" + std::to_string(x.min) + ", " + std::to_string(x.max) +
-             "] against [" + std::to_string(y.min) + ", " + std::to_string(y.max) + "]";
-  }
-  if (a.counts != b.counts) {
-    std::size_t c = 0;
-    while (c < a.counts.size() && c < b.counts.size() && a.counts[c] == b.counts[c]) ++c;
-    return "counts, first at cell " + std::to_string(c);
-  }
-  if (a.samples != b.samples || a.out_of_range != b.out_of_range || a.nonfinite != b.nonfinite ||
-      a.excluded != b.excluded)
-    return "totals";
-  if (a.overflow != b.overflow || a.underflow != b.underflow) return "edge rows";
-  return "";
-}
-
 dist::Options options(int blocks) {
   dist::Options o;
   o.blocks = blocks;
@@ -198,7 +177,7 @@ void expect_serial_counts(const dist::GridSource& source, const Dataset& whole, 
           EXPECT_TRUE(got.histogram.counts.empty());
           continue;
         }
-        EXPECT_EQ(difference(got.histogram, serial.histogram), "")
+        EXPECT_EQ(histogram_difference(got.histogram, serial.histogram), "")
             << "distributed counts differ from the serial ones (" << ranks << " ranks, " << blocks
             << " blocks, " << (recompute ? "computed again" : "kept") << ", " << report.ghost_layers
             << " ghost layers)";
@@ -245,7 +224,7 @@ TEST(DistributedGridHistogram, TheSphereMadeBoxByBoxIsTheSynthSphere) {
   const stats::HistogramResult serial = stats::compute_histogram(whole, r);
   const stats::HistogramResult got = dist::histogram(source, r, options(3 * dist::ranks()));
   if (dist::rank() == 0) {
-    EXPECT_EQ(difference(got.histogram, serial.histogram), "") << "distributed counts differ from the serial ones";
+    EXPECT_EQ(histogram_difference(got.histogram, serial.histogram), "") << "distributed counts differ from the serial ones";
   }
 }
 
@@ -284,7 +263,7 @@ void expect_serial_series_counts(const dist::GridSource& source, const Dataset& 
       const stats::HistogramResult got = dist::histogram(source, request, options(blocks));
       EXPECT_EQ(got.undefined_cov, serial.undefined_cov);
       if (dist::rank() != 0) continue;
-      EXPECT_EQ(difference(got.histogram, serial.histogram), "")
+      EXPECT_EQ(histogram_difference(got.histogram, serial.histogram), "")
           << "distributed counts differ from the serial ones (" << blocks << " blocks)";
       ASSERT_EQ(got.dynamics.has_value(), serial.dynamics.has_value());
       if (got.dynamics) {
