@@ -167,7 +167,8 @@ void run_distributed_render(const RenderState& st, const RenderRequest& request,
   std::ostringstream what;
   what << img.width << "x" << img.height << ", grid, " << report.ranks << " ranks, " << report.blocks << " blocks, "
        << std::fixed << std::setprecision(3) << report.seconds << " s, at most "
-       << std::setprecision(0) << static_cast<double>(report.peak_rank_bytes) / (1 << 20) << " MiB per rank";
+       << std::setprecision(0) << static_cast<double>(report.peak_rank_bytes) / (1 << 20) << " MiB per rank, "
+       << report.reduction_rounds << " compositing rounds, " << report.reduction_bytes << " bytes between ranks";
   report_written(st.output, what.str(), quiet);
 }
 

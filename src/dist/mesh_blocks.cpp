@@ -171,13 +171,14 @@ std::vector<std::vector<layer::PointRecord>> points_by_index(const std::vector<M
                                                              const MeshShare& share, std::uint64_t n, int nblocks,
                                                              layer::Traffic& traffic) {
   const int ranks = layer::size();
+  std::vector<std::uint64_t> starts;  // each rank's first point
+  for (int r = 0; r < ranks; ++r) starts.push_back(share_start(n, r, ranks));
   // Requests to the ranks: the asking block, then the indices.
   std::vector<std::vector<std::uint64_t>> ask(static_cast<std::size_t>(ranks));
   for (std::size_t i = 0; i < blocks.size(); ++i) {
     std::vector<std::vector<std::uint64_t>> by_rank(static_cast<std::size_t>(ranks));
     for (const std::uint64_t g : wanted[i]) {
-      int r = 0;
-      while (r + 1 < ranks && share_start(n, r + 1, ranks) <= g) ++r;
+      const auto r = std::upper_bound(starts.begin(), starts.end(), g) - starts.begin() - 1;
       by_rank[static_cast<std::size_t>(r)].push_back(g);
     }
     for (int r = 0; r < ranks; ++r) {
@@ -306,7 +307,8 @@ std::vector<MeshBlock> mesh_blocks(const MeshSource& source, MeshShare share, in
       for (std::size_t i = 0; i < blocks.size(); ++i) {
         MeshBlock& b = blocks[i];
         if (b.index.empty()) continue;
-        const deriv::Neighbours nb = deriv::knn_neighbours(b.points, k);
+        b.knn = deriv::knn_neighbours(b.points, k);
+        const deriv::Neighbours& nb = *b.knn;
         std::vector<std::uint32_t> own;
         for (const std::uint64_t x : own_index[i]) own.push_back(place(b, x));
         const std::size_t n = b.points.size();
@@ -348,6 +350,7 @@ std::vector<MeshBlock> mesh_blocks(const MeshSource& source, MeshShare share, in
     }
     auto found = points_by_index(blocks, missing, share, source.points, nblocks, g.traffic);
     for (std::size_t i = 0; i < blocks.size(); ++i) {
+      if (!found[i].empty()) blocks[i].knn.reset();  // more points: other rows for the ghosts
       merge_points(blocks[i], std::move(found[i]));
       for (const Tet& t : cells[i])
         blocks[i].tets.push_back({place(blocks[i], t[0]), place(blocks[i], t[1]), place(blocks[i], t[2]),

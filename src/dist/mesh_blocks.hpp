@@ -5,6 +5,7 @@
 // its own points' k nearest neighbours may be, and, where a k-NN fit is ill-conditioned
 // and the mesh has tets, the ghost cells and points its 1-ring and 2-ring fits read.
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "dist/diy_layer.hpp"
@@ -21,6 +22,7 @@ struct MeshBlock {
   std::vector<float> values;
   std::vector<std::uint32_t> own;  // the own points' places in `index`, ascending
   std::vector<Tet> tets;           // ghost cells around the ill-conditioned own points (local indices)
+  std::optional<deriv::Neighbours> knn;  // the points' k nearest neighbours, when already found
 };
 
 struct MeshGathering {

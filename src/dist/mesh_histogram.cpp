@@ -4,6 +4,7 @@
 // library's own mesh kernels, and its own points' columns go to the histogram engine
 // (unit_histogram.hpp), as the grid blocks' do.
 #include <chrono>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -79,7 +80,9 @@ stats::HistogramResult histogram(const MeshSource& source, const stats::Histogra
       deriv::Derivatives dv;
       if (gradmag || d2) {
         const TetMesh mesh{b.points, b.tets};
-        const deriv::Neighbours nb = deriv::knn_neighbours(b.points, e.k);
+        std::optional<deriv::Neighbours> found;
+        if (!b.knn) found = deriv::knn_neighbours(b.points, e.k);
+        const deriv::Neighbours& nb = b.knn ? *b.knn : *found;
         dv = deriv::mesh_derivatives(mesh, b.values, nb,
                                      {.gradient = gradient,
                                       .second = d2 ? e.second : deriv::SecondDerivative::none,
