@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 # SPDX-License-Identifier: MIT
-"""The distributed histogram (docs/DISTRIBUTED.md): what the code counts against the model,
-the model past this machine, and the times here.
+"""The distributed histogram and render (docs/DISTRIBUTED.md): what the code counts against
+the model, the model past this machine, and the times here.
 
 Usage: bench/distributed_scaling.py VOLSIG_BINARY WORK_DIR [--quick]
 
@@ -9,6 +9,7 @@ Usage: bench/distributed_scaling.py VOLSIG_BINARY WORK_DIR [--quick]
    reduction's rounds and bytes, the all-reduces' bytes and the nodes read (blocks with
    their ghost layers). The model below predicts them; a row whose counts differ from the
    model is marked, and the script exits 1.
+   The render's compositing is counted the same way (rounds, bytes between ranks).
 2. The model for 64 to 4096 ranks on 2048³ and 8192³ grids (what would limit it).
 3. Strong and weak scaling on this machine: 1 and 2 ranks on its 2 cores (4 ranks
    oversubscribed, marked so), best of 3, the whole command and the time inside it,
@@ -65,6 +66,31 @@ def model(ranks, bins, robust_axes, k=2):
     }
 
 
+def divisions(blocks):
+    """A cube's divisions per axis for `blocks` blocks (DIY's RegularDecomposer: the largest
+    prime factors first, each to the axis with the fewest divisions so far)."""
+    primes, n, f = [], blocks, 2
+    while n > 1:
+        while n % f == 0:
+            primes.append(f)
+            n //= f
+        f += 1
+    divs = [1, 1, 1]
+    for p in sorted(primes, reverse=True):
+        divs[divs.index(min(divs))] *= p
+    return divs
+
+
+def render_model(ranks, pixels, k=2):
+    """Sort-last compositing of one block per rank (docs/DISTRIBUTED.md "Rendering"): each
+    block sends (g − 1)/g of its part per round, the parts shrink by g, the last parts go to
+    rank 0 with their pixel ranges; 64 bytes of header per swap message."""
+    groups = [g for d in divisions(ranks) for g in factor(k, d)]
+    swap = ranks * 16 * pixels * (1 - 1 / ranks) + 64 * ranks * sum(g - 1 for g in groups)
+    gather = (ranks - 1) * (16 * pixels / ranks + 16)
+    return len(groups), round(swap + gather)
+
+
 def cubic_ghost_overhead(n, ranks, ghost):
     """Nodes read / nodes for cubic blocks of side n / ranks^(1/3) (interior blocks)."""
     side = n / ranks ** (1 / 3)
@@ -115,6 +141,27 @@ def main():
             print(f"| {np} | {label} | {d['reduction_rounds']} ({m['reduction_rounds']}) | "
                   f"{d['reduction_bytes']} ({m['reduction_bytes']}) | {d['all_reduce_bytes']} ({m['all_reduce_bytes']}) | "
                   f"{d['nodes_read'] / 96 ** 3:.3f} |{'' if same else ' differs from the model'}")
+
+    print("\n## Render compositing counted by the code against the model (synth:sphere:48, 256x192)\n")
+    print("| ranks | rounds (model) | bytes between ranks (model) |")
+    print("|---|---|---|")
+    doc = os.path.join(work, "tf.json")
+    sphere = os.path.join(work, "s48.nrrd")
+    subprocess.run([volsig, "synth", "sphere", "--grid", "48", "-o", sphere, "-q"], check=True)
+    subprocess.run([volsig, "tf", "auto", sphere, "-o", doc, "-q"], check=True)
+    for np in (1, 2, 3, 4, 8):
+        r = subprocess.run(mpirun(np, [volsig, "render", "synth:sphere:48", "--tf", doc, "--size", "256x192",
+                                       "-o", os.path.join(work, "r.png")]), env=ENV, capture_output=True, text=True)
+        if r.returncode != 0:
+            sys.exit(f"distributed_scaling: render under mpirun failed: {r.stderr.strip()}")
+        words = r.stderr.split(", ")
+        rounds = int(next(w for w in words if w.endswith("compositing rounds")).split()[0])
+        sent = int(next(w for w in words if "bytes between ranks" in w).split()[0])
+        m_rounds, m_sent = render_model(np, 256 * 192)
+        # Parts are whole pixels: a group that does not divide a part moves a few bytes more or less.
+        same = rounds == m_rounds and abs(sent - m_sent) <= 16 * np * max(1, rounds)
+        ok &= same
+        print(f"| {np} | {rounds} ({m_rounds}) | {sent} ({m_sent}) |{'' if same else ' differs from the model'}")
 
     print("\n## The model past this machine (k = 2 merge reduction, Prewitt: 1 ghost layer; f'': 2)\n")
     print("| grid | ranks | rounds | sent per rank | received by rank 0: 512² / 512²×128 bins | all-reduce per rank | nodes read / nodes (ghost 1, 2) |")
