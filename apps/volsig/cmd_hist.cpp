@@ -156,30 +156,12 @@ std::string clipped_note(const hist::Histogram& h) {
   return note;
 }
 
-nlohmann::json distributed_summary(const dist::Report& r, const dist::MeshSource& source) {
+// What a distributed run did (docs/DISTRIBUTED.md): the keys of both kinds of data, then a
+// grid's ghost layers or a mesh's ghosts.
+nlohmann::json distributed_summary(const dist::Report& r, const std::string& access) {
   return {{"ranks", r.ranks},
           {"blocks", r.blocks},
-          {"access", source.access},
-          {"kd_rounds", r.kd_rounds},
-          {"points_with_ghosts", r.nodes_read},
-          {"ghost_points", r.ghost_points},
-          {"ghost_cells", r.ghost_cells},
-          {"ghost_bytes", r.ghost_bytes},
-          {"ill_conditioned", r.ill_conditioned},
-          {"passes", r.passes},
-          {"reduction_rounds", r.reduction_rounds},
-          {"reduction_bytes", r.reduction_bytes},
-          {"all_reduces", r.all_reduces},
-          {"all_reduce_bytes", r.all_reduce_bytes},
-          {"seconds", r.seconds},
-          {"peak_rank_bytes", r.peak_rank_bytes}};
-}
-
-nlohmann::json distributed_summary(const dist::Report& r, const dist::GridSource& source) {
-  return {{"ranks", r.ranks},
-          {"blocks", r.blocks},
-          {"ghost_layers", r.ghost_layers},
-          {"access", source.access},
+          {"access", access},
           {"nodes_read", r.nodes_read},
           {"passes", r.passes},
           {"kept", r.kept},
@@ -189,6 +171,20 @@ nlohmann::json distributed_summary(const dist::Report& r, const dist::GridSource
           {"all_reduce_bytes", r.all_reduce_bytes},
           {"seconds", r.seconds},
           {"peak_rank_bytes", r.peak_rank_bytes}};
+}
+nlohmann::json distributed_summary(const dist::Report& r, const dist::GridSource& source) {
+  nlohmann::json j = distributed_summary(r, source.access);
+  j["ghost_layers"] = r.ghost_layers;
+  return j;
+}
+nlohmann::json distributed_summary(const dist::Report& r, const dist::MeshSource& source) {
+  nlohmann::json j = distributed_summary(r, source.access);
+  j["kd_rounds"] = r.kd_rounds;
+  j["ghost_points"] = r.ghost_points;
+  j["ghost_cells"] = r.ghost_cells;
+  j["ghost_bytes"] = r.ghost_bytes;
+  j["ill_conditioned"] = r.ill_conditioned;
+  return j;
 }
 
 }  // namespace

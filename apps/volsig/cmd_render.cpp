@@ -150,12 +150,7 @@ void run_distributed_render(const RenderState& st, const RenderRequest& request,
     throw Error(st.view.tf_file, "tf/nodes",
                 "the document reduces a TF by its histogram, which a distributed render does not compute");
   const tf::Table table = tf::bake(doc, bake);
-  render::RenderOptions o;
-  o.camera = request.camera;
-  o.step = request.step_length;
-  o.lighting.enabled = request.shading;
-  o.jitter = request.jitter;
-  o.threads = request.threads;
+  const render::RenderOptions o = render_options(request);
   const dist::GridRequest r{.step = st.data.step.value_or(0),
                             .needs = render::needs_for(table, request.shading),
                             .estimator = base_request(st.data).estimator};

@@ -143,6 +143,10 @@ struct RenderClaim {
 // filled bilinearly; full: every pixel.
 enum class Quality { preview, full };
 
+// The renderer's options for a request: its camera, step, shading, jitter and threads, and
+// at preview quality its subsampling (no cancellation flag).
+render::RenderOptions render_options(const RenderRequest& request, Quality quality = Quality::full);
+
 struct Frame {
   RgbaFloatImage image;
   render::RenderStats stats;

@@ -82,6 +82,17 @@ std::map<std::string, hist::Histogram> Session::reduction_histograms(const tf::D
   return impl_->reduction_histograms(doc, node.empty() ? doc.output : node, step, nullptr);
 }
 
+render::RenderOptions render_options(const RenderRequest& r, Quality quality) {
+  render::RenderOptions o;
+  o.camera = r.camera;
+  o.step = r.step_length;
+  o.lighting.enabled = r.shading;
+  o.jitter = r.jitter;
+  o.threads = r.threads;
+  o.subsample = quality == Quality::preview ? r.preview_subsample : 1;
+  return o;
+}
+
 Frame Session::Impl::render(const RenderRequest& r, Quality quality,
                             const std::shared_ptr<std::atomic<bool>>& cancel, detail::JobState* job) {
   std::shared_ptr<const tf::Document> doc;
@@ -108,13 +119,7 @@ Frame Session::Impl::render(const RenderRequest& r, Quality quality,
   const std::shared_ptr<const render::Renderer> caster = renderer(f.step, e, needs, job);
   cancelled();
   if (job) job->report("rendering", quality == Quality::preview ? 0.7 : 0.8);
-  render::RenderOptions o;
-  o.camera = r.camera;
-  o.step = r.step_length;
-  o.lighting.enabled = r.shading;
-  o.jitter = r.jitter;
-  o.threads = r.threads;
-  o.subsample = quality == Quality::preview ? r.preview_subsample : 1;
+  render::RenderOptions o = render_options(r, quality);
   o.cancel = cancel.get();
   f.image = caster->render(*tbl, o, &f.stats);
   if (r.highlight) {

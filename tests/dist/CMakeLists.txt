@@ -28,46 +28,29 @@ if(VOLSIG_MPI)
     set_tests_properties(Distributed.Ranks${np} PROPERTIES TIMEOUT 600 ENVIRONMENT "${VOLSIG_MPI_ENV}"
       PROCESSORS 2)
   endforeach()
-  # The control: without ghost layers the comparison with the serial counts must fail,
-  # and fail for that reason.
-  add_test(NAME Distributed.WithoutGhostLayersTheCountsDiffer
-    COMMAND ${VOLSIG_MPIEXEC} --oversubscribe -np 3 $<TARGET_FILE:volsig_dist_tests>
-      --gtest_filter=*GiveTheSerialCounts*
-    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(Distributed.WithoutGhostLayersTheCountsDiffer PROPERTIES TIMEOUT 600
-    ENVIRONMENT "${VOLSIG_MPI_ENV};VOLSIG_TEST_GHOST_LAYERS=0"
-    PASS_REGULAR_EXPRESSION "distributed counts differ from the serial ones" PROCESSORS 2)
-  add_test(NAME Distributed.WithoutGhostLayersTheDerivativesDiffer
-    COMMAND ${VOLSIG_MPIEXEC} --oversubscribe -np 3 $<TARGET_FILE:volsig_dist_tests> --gtest_filter=*Derive*
-    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(Distributed.WithoutGhostLayersTheDerivativesDiffer PROPERTIES TIMEOUT 600
-    ENVIRONMENT "${VOLSIG_MPI_ENV};VOLSIG_TEST_GHOST_LAYERS=0"
-    PASS_REGULAR_EXPRESSION "distributed .* differs? from the serial" PROCESSORS 2)
-  # The meshes': without the ghost points the counts change; without the ghost cells the
-  # widened fits do.
-  add_test(NAME Distributed.WithoutGhostPointsTheMeshCountsDiffer
-    COMMAND ${VOLSIG_MPIEXEC} --oversubscribe -np 3 $<TARGET_FILE:volsig_dist_tests>
-      --gtest_filter=DistributedMeshHistogram.TheSphereMesh*
-    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(Distributed.WithoutGhostPointsTheMeshCountsDiffer PROPERTIES TIMEOUT 600
-    ENVIRONMENT "${VOLSIG_MPI_ENV};VOLSIG_TEST_GHOST_LAYERS=0"
-    PASS_REGULAR_EXPRESSION "distributed mesh counts differ from the serial ones" PROCESSORS 2)
-  add_test(NAME Distributed.WithoutGhostCellsTheWidenedFitsDiffer
-    COMMAND ${VOLSIG_MPIEXEC} --oversubscribe -np 3 $<TARGET_FILE:volsig_dist_tests>
-      --gtest_filter=DistributedMeshHistogram.StretchedCells*
-    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(Distributed.WithoutGhostCellsTheWidenedFitsDiffer PROPERTIES TIMEOUT 600
-    ENVIRONMENT "${VOLSIG_MPI_ENV};VOLSIG_TEST_GHOST_LAYERS=1"
-    PASS_REGULAR_EXPRESSION "distributed mesh fits differ from the serial ones" PROCESSORS 2)
-  # The render's: with the sampling's two layers but not the gradient stencil's, the shading
+  # The controls: with the ghosts cut down (VOLSIG_TEST_GHOST_LAYERS) the comparison with
+  # the serial result must fail, and fail for that reason (the message the test prints).
+  function(volsig_dist_control name filter ghosts message)
+    add_test(NAME Distributed.${name}
+      COMMAND ${VOLSIG_MPIEXEC} --oversubscribe -np 3 $<TARGET_FILE:volsig_dist_tests> --gtest_filter=${filter}
+      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(Distributed.${name} PROPERTIES TIMEOUT 600
+      ENVIRONMENT "${VOLSIG_MPI_ENV};VOLSIG_TEST_GHOST_LAYERS=${ghosts}"
+      PASS_REGULAR_EXPRESSION "${message}" PROCESSORS 2)
+  endfunction()
+  volsig_dist_control(WithoutGhostLayersTheCountsDiffer DistributedGridHistogram.*GiveTheSerialCounts* 0
+    "distributed counts differ from the serial ones")
+  volsig_dist_control(WithoutGhostLayersTheDerivativesDiffer *Derive* 0 "distributed .* differs? from the serial")
+  # Meshes: without the ghost points the counts change; without the ghost cells the widened
+  # fits do.
+  volsig_dist_control(WithoutGhostPointsTheMeshCountsDiffer DistributedMeshHistogram.TheSphereMesh* 0
+    "distributed mesh counts differ from the serial ones")
+  volsig_dist_control(WithoutGhostCellsTheWidenedFitsDiffer DistributedMeshHistogram.StretchedCells* 1
+    "distributed mesh fits differ from the serial ones")
+  # The render: with the sampling's two layers but not the gradient stencil's, the shading
   # at the blocks' faces must change the image.
-  add_test(NAME Distributed.WithoutTheStencilsGhostLayersTheImagesDiffer
-    COMMAND ${VOLSIG_MPIEXEC} --oversubscribe -np 3 $<TARGET_FILE:volsig_dist_tests>
-      --gtest_filter=*TheImageIsTheSerialOne*
-    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(Distributed.WithoutTheStencilsGhostLayersTheImagesDiffer PROPERTIES TIMEOUT 600
-    ENVIRONMENT "${VOLSIG_MPI_ENV};VOLSIG_TEST_GHOST_LAYERS=2"
-    PASS_REGULAR_EXPRESSION "the distributed image differs from the serial one" PROCESSORS 2)
+  volsig_dist_control(WithoutTheStencilsGhostLayersTheImagesDiffer *TheImageIsTheSerialOne* 2
+    "the distributed image differs from the serial one")
 endif()
 
 # The CLI under mpirun, started from an ordinary test process.

@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <sstream>
 
+#include "rippled_field.hpp"
 #include "support/test_support.hpp"
 #include "volsig/dist.hpp"
 #include "volsig/error.hpp"
@@ -23,31 +24,7 @@
 namespace volsig::test {
 namespace {
 
-// 37 × 29 × 23 nodes, anisotropic, rotated about z: a blurred sphere with a ripple.
-Dataset field() {
-  GridGeometry g;
-  g.dims = {37, 29, 23};
-  g.spacing = {0.9, 1.1, 1.7};
-  g.origin = {-3, 2, 5};
-  const double c = std::cos(0.5), s = std::sin(0.5);
-  g.direction = {c, -s, 0, s, c, 0, 0, 0, 1};
-  const synth::BlurredSphere sphere{.centre = {0.5, 0.5, 0.5}, .radius = 0.3, .width = 0.2};
-  ScalarField f;
-  f.name = "rippled";
-  std::vector<float> v(g.node_count());
-  for (std::int64_t k = 0; k < g.dims[2]; ++k)
-    for (std::int64_t j = 0; j < g.dims[1]; ++j)
-      for (std::int64_t i = 0; i < g.dims[0]; ++i) {
-        const Vec3 p{i / 36.0, j / 28.0, k / 22.0};
-        v[g.index(i, j, k)] = static_cast<float>(sphere.value(p) + 0.05 * std::sin(9 * p[0] + 4 * p[1] * p[2]));
-      }
-  f.values = std::move(v);
-  update_stats(f);
-  Dataset d;
-  d.geometry = g;
-  d.steps.push_back(std::move(f));
-  return d;
-}
+Dataset field() { return rippled_field(false); }
 
 // A dataset held in memory as a source (each box copied out of it).
 dist::GridSource memory_source(const Dataset& d) {
