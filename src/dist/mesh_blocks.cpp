@@ -1,14 +1,15 @@
 // SPDX-License-Identifier: MIT
 // The blocks of a distributed mesh and their ghosts (mesh_blocks.hpp).
 //
-// Why the own points' k nearest neighbours are all present: a block's radius R is the
-// largest k-th neighbour distance among its own points alone, an upper bound of each own
-// point's true k-th distance (more points can only bring neighbours nearer). Every point
-// within R of the block's box is sent to it, so every point within the true k-th distance
-// of an own point is there; knn_neighbours keeps the k smallest (distance, index) pairs, and
-// the local points are ordered by their index in the whole mesh, so ties break alike and
-// the rows are the single process's. A block with no more than k own positions has an
-// infinite radius and receives every point.
+// Why the own points' k nearest neighbours are all present: an own point's radius is its
+// k-th neighbour distance among the block's own points alone, an upper bound of its true
+// k-th distance (more points can only bring neighbours nearer). The own points are grouped
+// in cells, each with its box and its points' largest radius; every point within a cell's
+// radius of the cell's box is sent to the block, so every point within the true k-th
+// distance of an own point is there. knn_neighbours keeps the k smallest (distance, index)
+// pairs, and the local points are ordered by their index in the whole mesh, so ties break
+// alike and the rows are the single process's. A block with no more than k own positions
+// has infinite radii and receives every point.
 #include "dist/mesh_blocks.hpp"
 
 #include <algorithm>
@@ -65,25 +66,56 @@ double distance(const Box& a, const Box& b) {
   return std::sqrt(s);
 }
 
-// What every rank learns of every block: its box and its radius.
+// What every rank learns of every block: the boxes of its own points in cells of up to
+// kCellPoints, each with the largest radius of its points. A point is sent to a block when
+// it lies within some cell's radius of that cell's box: every point within an own point's
+// radius of it is, and a graded mesh's sparse corner does not widen the reach of the rest.
 struct Reach {
   std::int64_t gid;
   Box box;
   double radius;
 };
+constexpr std::size_t kCellPoints = 256;
 
-// The k-th neighbour distance bound of a block's own points (an upper bound of the true one).
-double own_radius(const std::vector<Vec3>& own, std::size_t k) {
-  if (own.empty()) return 0;
+// The k-th neighbour distance of each own point among the own points: an upper bound of
+// its true one; infinite where the block has no more than k positions of its own.
+std::vector<double> own_radii(const std::vector<Vec3>& own, std::size_t k) {
+  std::vector<double> r(own.size(), 0.0);
+  if (own.empty()) return r;
   const deriv::Neighbours nb = deriv::knn_neighbours(own, k);
-  double r = 0;
   for (std::size_t i = 0; i < nb.size(); ++i) {
     const auto d = nb.distances_of(i);
-    if (d.size() < k) return kInf;  // no more than k positions of its own
-    r = std::max(r, static_cast<double>(d.back()));
+    // The distances are floats: a hair more, so that no point at the k-th distance is missed.
+    r[i] = d.size() < k ? kInf : static_cast<double>(d.back()) * (1 + 1e-6) + std::numeric_limits<double>::min();
   }
-  // The distances are floats: a hair more, so that no point at the k-th distance is missed.
-  return r * (1 + 1e-6) + std::numeric_limits<double>::min();
+  return r;
+}
+
+// The own points in cells (median splits along the longest side), each with its box and
+// largest radius; `members` gets each cell's points.
+void split_cells(const std::vector<Vec3>& p, const std::vector<double>& radius, std::vector<std::uint32_t>& idx,
+                 std::size_t lo, std::size_t hi, std::int64_t gid, std::vector<Reach>& cells,
+                 std::vector<std::vector<std::uint32_t>>& members) {
+  Box box;
+  double r = 0;
+  for (std::size_t a = lo; a < hi; ++a) {
+    box.grow(p[idx[a]]);
+    r = std::max(r, radius[idx[a]]);
+  }
+  if (hi - lo <= kCellPoints) {
+    cells.push_back({gid, box, r});
+    members.emplace_back(idx.begin() + static_cast<std::ptrdiff_t>(lo), idx.begin() + static_cast<std::ptrdiff_t>(hi));
+    return;
+  }
+  int axis = 0;
+  for (int a = 1; a < 3; ++a)
+    if (box.hi[a] - box.lo[a] > box.hi[axis] - box.lo[axis]) axis = a;
+  const std::size_t mid = lo + (hi - lo) / 2;
+  std::nth_element(idx.begin() + static_cast<std::ptrdiff_t>(lo), idx.begin() + static_cast<std::ptrdiff_t>(mid),
+                   idx.begin() + static_cast<std::ptrdiff_t>(hi),
+                   [&](std::uint32_t x, std::uint32_t y) { return p[x][axis] < p[y][axis]; });
+  split_cells(p, radius, idx, lo, mid, gid, cells, members);
+  split_cells(p, radius, idx, mid, hi, gid, cells, members);
 }
 
 // Inserts records into a block, keeping `index` ascending and unique.
@@ -248,7 +280,9 @@ std::vector<MeshBlock> mesh_blocks(const MeshSource& source, MeshShare share, in
   g.kd_rounds = kd.rounds;
 
   std::vector<MeshBlock> blocks(decomposed.size());
-  std::vector<Reach> reach(decomposed.size());
+  std::vector<Reach> cells;                                        // this rank's blocks' cells
+  std::vector<std::vector<std::vector<std::uint32_t>>> members(decomposed.size());  // per block, per cell
+  std::vector<std::size_t> first_cell(decomposed.size() + 1, 0);
   std::vector<std::vector<std::uint64_t>> own_index(decomposed.size());
   agreed([&] {
     for (std::size_t i = 0; i < decomposed.size(); ++i) {
@@ -256,39 +290,54 @@ std::vector<MeshBlock> mesh_blocks(const MeshSource& source, MeshShare share, in
       std::sort(pts.begin(), pts.end(), [](const auto& x, const auto& y) { return x.index < y.index; });
       MeshBlock& b = blocks[i];
       b.gid = decomposed[i].gid;
-      reach[i].gid = b.gid;
       for (const auto& r : pts) {
         b.index.push_back(r.index);
         b.points.push_back({r.x[0], r.x[1], r.x[2]});
         b.values.push_back(r.value);
-        reach[i].box.grow(b.points.back());
       }
       own_index[i] = b.index;
-      reach[i].radius = own_radius(b.points, k);
+      first_cell[i] = cells.size();
+      if (!b.points.empty()) {
+        const std::vector<double> radius = own_radii(b.points, k);
+        std::vector<std::uint32_t> idx(b.points.size());
+        for (std::size_t a = 0; a < idx.size(); ++a) idx[a] = static_cast<std::uint32_t>(a);
+        split_cells(b.points, radius, idx, 0, idx.size(), b.gid, cells, members[i]);
+      }
+      first_cell[i + 1] = cells.size();
     }
   });
   decomposed.clear();
 
-  // Every block's box and radius on every rank; each own point to every block it may be a
-  // neighbour in.
+  // Every block's cells on every rank; each own point to every other block that has a cell
+  // within whose radius it lies (cell against cell first, then point by point).
   std::vector<Reach> all;
-  for (const layer::Payload& p : layer::all_gather(bytes_of(reach))) {
+  for (const layer::Payload& p : layer::all_gather(bytes_of(cells))) {
     const auto r = from_bytes<Reach>(p);
     all.insert(all.end(), r.begin(), r.end());
   }
   std::vector<std::vector<std::pair<int, layer::Payload>>> out(blocks.size());
-  for (std::size_t i = 0; i < blocks.size(); ++i)
-    for (const Reach& other : all) {
-      if (other.gid == blocks[i].gid || other.box.empty() || reach[i].box.empty()) continue;
-      if (!(distance(reach[i].box, other.box) <= other.radius)) continue;
-      std::vector<layer::PointRecord> send;
-      for (std::size_t a = 0; a < blocks[i].index.size(); ++a)
-        if (distance(other.box, blocks[i].points[a]) <= other.radius) {
-          const Vec3& x = blocks[i].points[a];
-          send.push_back({{x[0], x[1], x[2]}, blocks[i].index[a], blocks[i].values[a], 0});
-        }
-      if (!send.empty()) out[i].emplace_back(static_cast<int>(other.gid), bytes_of(send));
+  for (std::size_t i = 0; i < blocks.size(); ++i) {
+    std::unordered_map<std::int64_t, std::vector<std::uint32_t>> to;  // target block → own points
+    for (std::size_t c = first_cell[i]; c < first_cell[i + 1]; ++c) {
+      const Reach& mine_cell = cells[c];
+      for (const Reach& other : all) {
+        if (other.gid == blocks[i].gid || !(distance(mine_cell.box, other.box) <= other.radius)) continue;
+        auto& list = to[other.gid];
+        for (const std::uint32_t a : members[i][c - first_cell[i]])
+          if (distance(other.box, blocks[i].points[a]) <= other.radius) list.push_back(a);
+      }
     }
+    for (auto& [gid, list] : to) {
+      std::sort(list.begin(), list.end());
+      list.erase(std::unique(list.begin(), list.end()), list.end());
+      std::vector<layer::PointRecord> send;
+      for (const std::uint32_t a : list) {
+        const Vec3& x = blocks[i].points[a];
+        send.push_back({{x[0], x[1], x[2]}, blocks[i].index[a], blocks[i].values[a], 0});
+      }
+      if (!send.empty()) out[i].emplace_back(static_cast<int>(gid), bytes_of(send));
+    }
+  }
   if (ghosts == Ghosts::none) out.assign(blocks.size(), {});  // the tests' control
   const auto in = layer::exchange(nblocks, std::move(out), g.traffic);
   for (std::size_t i = 0; i < blocks.size(); ++i) {
