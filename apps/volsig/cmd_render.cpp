@@ -138,7 +138,7 @@ struct RenderState {
 // image (docs/DISTRIBUTED.md).
 void run_distributed_render(const RenderState& st, const RenderRequest& request, const tf::Document& doc,
                             bool quiet) {
-  if (st.time) throw Error("", "--time", "under mpirun choose the series' step with --step");
+  if (st.time) throw Error("", "--time", "under mpirun choose the series' step with --data-step");
   if (request.highlight) throw Error("", "--highlight", "the highlight does not run distributed");
   if (st.view.subsample != 1) throw Error("", "--subsample", "a distributed render traces every pixel");
   const dist::GridSource source = distributed_grid(st.inputs, st.data.in, "render");
