@@ -12,6 +12,7 @@
 #include <atomic>
 #include <cstddef>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "volsig/camera.hpp"
@@ -46,6 +47,9 @@ SampleChannels make_channels(const Dataset& data, std::size_t step, const Channe
                              const stats::EstimatorOptions& estimator = {});
 // What a table needs (plus the gradient when shading).
 ChannelNeeds needs_for(const tf::Table& table, bool shading);
+// The cov channel of a series' steps (make_channels' rule: 0 where the CoV is undefined or
+// a step is not finite); Error naming `source` and "render/table" for fewer than 2 steps.
+std::vector<float> cov_channel(const std::vector<ScalarField>& steps, const std::string& source);
 
 struct Lighting {
   bool enabled = true;

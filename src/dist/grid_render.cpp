@@ -17,7 +17,6 @@
 #include "volsig/derivatives.hpp"
 #include "volsig/dist.hpp"
 #include "volsig/error.hpp"
-#include "volsig/time_stats.hpp"
 
 namespace volsig::dist {
 
@@ -31,34 +30,30 @@ constexpr int kSamplingLayers = 2;
 // The channels of one block's box, as render::make_channels makes them for the whole grid.
 render::SampleChannels box_channels(const detail::BoxReader& reader, const detail::BoxReader& raw,
                                     const layer::Block& b, const GridRequest& r, std::size_t steps,
-                                    GridGeometry& box_geometry, Index3& box_lo) {
-  const detail::BoxReader::Box box = reader.read(b, r.step);
+                                    const std::string& raw_name, GridGeometry& box_geometry, Index3& box_lo) {
+  detail::BoxReader::Box box = reader.read(b, r.step);
   box_geometry = box.geometry;
   box_lo = box.lo;
   render::SampleChannels ch;
   if (r.needs.gradient || r.needs.d2) {
-    const deriv::Derivatives dv = deriv::grid_derivatives(
+    deriv::Derivatives dv = deriv::grid_derivatives(
         box.geometry, box.values,
         {.gradient = r.estimator.gradient.value_or(deriv::GridDerivativeOptions{}.gradient),
          .second = r.needs.d2 ? r.estimator.second : deriv::SecondDerivative::none});
     if (r.needs.gradient) {
-      ch.gradmag = dv.gradmag;
-      ch.gx = dv.gx;
-      ch.gy = dv.gy;
-      ch.gz = dv.gz;
+      ch.gradmag = std::move(dv.gradmag);
+      ch.gx = std::move(dv.gx);
+      ch.gy = std::move(dv.gy);
+      ch.gz = std::move(dv.gz);
     }
-    if (r.needs.d2) ch.d2 = dv.d2;
+    if (r.needs.d2) ch.d2 = std::move(dv.d2);
   }
-  ch.value = box.values;
+  ch.value = std::move(box.values);
   if (r.needs.cov) {
-    // The coefficient of variation of the unsmoothed steps (render/channels.cpp), 0 where
-    // it is undefined.
+    // Of the unsmoothed steps, as render::make_channels.
     std::vector<ScalarField> series(steps);
     for (std::size_t s = 0; s < steps; ++s) series[s].values = raw.read(b, s).values;
-    std::vector<float> cov = hist::time_statistics(series).cov;
-    for (float& c : cov)
-      if (!std::isfinite(c)) c = 0.0f;
-    ch.cov = std::move(cov);
+    ch.cov = render::cov_channel(series, raw_name);
   }
   return ch;
 }
@@ -106,7 +101,7 @@ RgbaFloatImage render(const GridSource& source, const tf::Table& table, const re
       render::GridPiece piece;
       piece.whole = g;
       GridGeometry box;
-      render::SampleChannels ch = box_channels(reader, raw, b, r, source.steps, box, piece.box_lo);
+      render::SampleChannels ch = box_channels(reader, raw, b, r, source.steps, source.name, box, piece.box_lo);
       for (int a = 0; a < 3; ++a) {
         piece.own_lo[a] = b.lo[a];
         piece.own_hi[a] = std::min(b.hi[a], g.dims[a] - 1);

@@ -14,23 +14,18 @@
 
 namespace volsig::render {
 
-namespace {
-
 // CoV per sample over every step. Where it is undefined (mean 0, METHODS.md §6) or the
 // series has a non-finite value, the channel holds 0: the renderers interpolate channels
 // trilinearly or linearly inside tets, and a NaN would spread to every sample touching
 // that node (the histograms exclude such samples; an image has no such choice).
-std::vector<float> cov_channel(const Dataset& data) {
-  if (data.steps.size() < 2)
-    throw Error(data.source, "render/table",
-                "the TF is over cov, which needs a time series (more than one step)");
-  std::vector<float> cov = hist::time_statistics(data.steps).cov;
+std::vector<float> cov_channel(const std::vector<ScalarField>& steps, const std::string& source) {
+  if (steps.size() < 2)
+    throw Error(source, "render/table", "the TF is over cov, which needs a time series (more than one step)");
+  std::vector<float> cov = hist::time_statistics(steps).cov;
   for (float& c : cov)
     if (!std::isfinite(c)) c = 0.0f;
   return cov;
 }
-
-}  // namespace
 
 SampleChannels make_channels(const Dataset& data, std::size_t step, const ChannelNeeds& needs,
                              const stats::EstimatorOptions& estimator) {
@@ -60,7 +55,7 @@ SampleChannels make_channels(const Dataset& data, std::size_t step, const Channe
     // No derivative: only the smoothing the histograms applied (a copy when levels = 0).
     ch.value = stats::smooth(data, step, estimator.smooth_levels, estimator.k);
   }
-  if (needs.cov) ch.cov = cov_channel(data);
+  if (needs.cov) ch.cov = cov_channel(data.steps, data.source);
   return ch;
 }
 

@@ -180,7 +180,7 @@ TEST(DistributedGridRender, CoVOfThePulseIsTheSerialImage) {
   expect_serial_images(dist::pulse_source(pulse), d, cases, 3);
 }
 
-TEST(DistributedGridRender, ErrorsAreAgreedByEveryRank) {
+TEST(DistributedGridRender, ACovTableOnOneStepIsRefusedOnEveryRank) {
   const Dataset d = field();
   const tf::Table t = ramp_1d(tf::Quantity::cov, 0, 1, 0.5, 0.1, 0.5);
   dist::GridRequest request{.needs = render::needs_for(t, true)};
